@@ -1,0 +1,1 @@
+# Examples, tools and benchmarks (top level only).

@@ -1,0 +1,25 @@
+# Tests: doctest binaries run by ctest (one ctest entry per binary). Cross
+# builds run them through CMAKE_CROSSCOMPILING_EMULATOR (qemu-user).
+find_package(doctest REQUIRED)
+
+add_library(didslam_test_main STATIC test_main.cpp)
+target_link_libraries(didslam_test_main PUBLIC doctest::doctest didslam::core)
+# Tests may reach the core's private headers (they mirror src/).
+target_include_directories(didslam_test_main PUBLIC
+  ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(didslam_test_main PUBLIC -Wall -Wextra)
+
+# didslam_add_test(<name> <sources…>): a doctest binary registered with ctest.
+function(didslam_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE didslam_test_main)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 900)
+endfunction()
+
+add_subdirectory(core)
+foreach(area validation proofs)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()

@@ -1,0 +1,1 @@
+didslam_add_test(test_status test_status.cpp)
