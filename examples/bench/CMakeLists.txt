@@ -1,0 +1,10 @@
+# Benchmarks: programs that print their figures, never tests (the machine is
+# shared and noisy). bench_<name>.cpp becomes didslam_bench_<name>.
+file(GLOB DIDSLAM_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src IN LISTS DIDSLAM_BENCH_SOURCES)
+  get_filename_component(stem ${src} NAME_WE)
+  string(REPLACE "bench_" "" name ${stem})
+  add_executable(didslam_bench_${name} ${src})
+  target_link_libraries(didslam_bench_${name} PRIVATE didslam::core)
+  target_include_directories(didslam_bench_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+endforeach()
