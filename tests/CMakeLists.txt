@@ -17,6 +17,17 @@ function(didslam_add_test name)
   set_tests_properties(${name} PROPERTIES TIMEOUT 900)
 endfunction()
 
+# didslam_alloc_counter: link it into a test binary to count every heap
+# allocation (tests/support/alloc_counter.hpp). It replaces the allocator, as
+# ASan does, so it does not exist in sanitizer builds: guard its use with
+# if(TARGET didslam_alloc_counter).
+if(NOT DIDSLAM_SANITIZE)
+  add_library(didslam_alloc_counter OBJECT support/alloc_counter.cpp)
+  target_include_directories(didslam_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_features(didslam_alloc_counter PUBLIC cxx_std_17)
+  target_compile_options(didslam_alloc_counter PRIVATE -Wall -Wextra -fno-builtin)
+endif()
+
 add_subdirectory(core)
 foreach(area validation proofs)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)

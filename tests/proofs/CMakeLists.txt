@@ -1,0 +1,5 @@
+# Proofs of the fixed footprint (SPEC §11, STYLE 7).
+if(TARGET didslam_alloc_counter)
+  didslam_add_test(test_alloc_counter test_alloc_counter.cpp)
+  target_link_libraries(test_alloc_counter PRIVATE didslam_alloc_counter)
+endif()
