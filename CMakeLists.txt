@@ -50,6 +50,12 @@ if(DIDSLAM_TOP_LEVEL AND DIDSLAM_BUILD_TESTS AND NOT DIDSLAM_BARE_METAL)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# Bare metal still registers the proofs that need no target binary to run
+# (link-level heap check, stack budget, headers, poison link).
+if(DIDSLAM_TOP_LEVEL AND DIDSLAM_BUILD_TESTS AND DIDSLAM_BARE_METAL)
+  enable_testing()
+  add_subdirectory(tests/bare_metal)
+endif()
 if(DIDSLAM_TOP_LEVEL AND DIDSLAM_BUILD_EXAMPLES AND NOT DIDSLAM_BARE_METAL)
   add_subdirectory(examples)
 endif()

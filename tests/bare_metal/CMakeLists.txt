@@ -1,0 +1,58 @@
+# Bare-metal (arm-none-eabi) proofs: nothing runs on the target, so only the
+# checks that inspect build output are registered, plus the poison link.
+include(${PROJECT_SOURCE_DIR}/tests/proofs/static_checks.cmake)
+
+# ---- Poison link ----
+# Every heap / exception entry point is wrapped (--wrap=sym makes each
+# reference to sym a reference to __wrap_sym) and no __wrap_* exists, so any
+# such reference from the core, or from the newlib-nano / libstdc++ code it
+# pulls in, fails the link and the linker names it. --whole-archive links
+# every object of the core, used or not; no --gc-sections.
+set(_didslam_poison_symbols
+  malloc free calloc realloc reallocarray memalign aligned_alloc posix_memalign valloc pvalloc
+  _malloc_r _free_r _calloc_r _realloc_r _memalign_r
+  __cxa_throw __cxa_allocate_exception __cxa_rethrow)
+foreach(sz j m)  # size_t mangles as j on 32-bit ARM; m listed for completeness
+  foreach(kind w a)
+    list(APPEND _didslam_poison_symbols
+      _Zn${kind}${sz} _Zn${kind}${sz}RKSt9nothrow_t
+      _Zn${kind}${sz}St11align_val_t _Zn${kind}${sz}St11align_val_tRKSt9nothrow_t)
+  endforeach()
+  foreach(kind l a)
+    list(APPEND _didslam_poison_symbols
+      _Zd${kind}Pv${sz} _Zd${kind}Pv${sz}St11align_val_t)
+  endforeach()
+endforeach()
+foreach(kind l a)
+  list(APPEND _didslam_poison_symbols
+    _Zd${kind}Pv _Zd${kind}PvRKSt9nothrow_t _Zd${kind}PvSt11align_val_t
+    _Zd${kind}PvSt11align_val_tRKSt9nothrow_t)
+endforeach()
+set(_didslam_wrap_options "")
+foreach(sym IN LISTS _didslam_poison_symbols)
+  list(APPEND _didslam_wrap_options "LINKER:--wrap=${sym}")
+endforeach()
+
+function(didslam_poison_link name library)
+  add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/poison_main.cpp)
+  # newlib-nano comes from the toolchain file; nosys stubs the system calls.
+  target_link_options(${name} PRIVATE --specs=nosys.specs ${_didslam_wrap_options})
+  target_link_libraries(${name} PRIVATE
+    -Wl,--whole-archive $<TARGET_FILE:${library}> -Wl,--no-whole-archive)
+  add_dependencies(${name} ${library})
+endfunction()
+
+didslam_poison_link(didslam_poison_link didslam_core)
+list(LENGTH _didslam_poison_symbols _n)
+add_test(NAME proof_m7_poison_link
+  COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target didslam_poison_link)
+message(STATUS "didslam: Cortex-M7 poison link wraps ${_n} heap/exception symbols")
+
+# Negative control: the same link over a library that mallocs, news and
+# throws must fail, naming a wrapped symbol. Not part of `all`.
+didslam_poison_link(didslam_poison_negative didslam_negative_heap)
+set_target_properties(didslam_poison_negative PROPERTIES EXCLUDE_FROM_ALL ON)
+add_test(NAME proof_m7_poison_link_negative_control
+  COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target didslam_poison_negative)
+set_tests_properties(proof_m7_poison_link_negative_control PROPERTIES
+  PASS_REGULAR_EXPRESSION "undefined reference to `__wrap_malloc'")
