@@ -1,1 +1,333 @@
-// placeholder: filled by the foundation work
+// The EKF: prediction, joint innovation, batch update, feature add/remove.
+#include <didslam/filter.hpp>
+#include <didslam/rotation.hpp>
+#include <didslam/sinks.hpp>
+
+#include <cmath>
+#include <cstring>
+
+#include "dense.hpp"
+
+namespace didslam {
+
+namespace {
+
+using L = StateLayout;
+
+template <typename S>
+bool finite(const Eigen::MatrixBase<S>& m) {
+  return m.allFinite();
+}
+
+}  // namespace
+
+template <typename C>
+Status Filter<C>::reset(const CameraState<S>& xv, const CameraCovariance<S>& P_vv) {
+  if (!finite(xv) || !finite(P_vv)) return Status::kNonFinite;
+  const S qn = xv.template segment<4>(L::kQ).norm();
+  if (!(std::fabs(qn - S(1)) < S(1e-3))) return Status::kInvalidArgument;
+  // Symmetric and positive definite: factor a copy.
+  S chol[L::kCameraDim * L::kCameraDim];
+  for (int c = 0; c < L::kCameraDim; ++c)
+    for (int r = 0; r < L::kCameraDim; ++r) {
+      if (P_vv(r, c) != P_vv(c, r)) return Status::kNotPositiveDefinite;
+      chol[r + c * L::kCameraDim] = P_vv(r, c);
+    }
+  if (dense::choleskyInPlace(
+          MatrixView<S>{chol, L::kCameraDim, L::kCameraDim, L::kCameraDim}) != Status::kOk)
+    return Status::kNotPositiveDefinite;
+
+  n_ = 0;
+  rows_ = 0;
+  for (int i = 0; i < L::kCameraDim; ++i) x_[i] = xv(i);
+  for (int c = 0; c < L::kCameraDim; ++c)
+    for (int r = 0; r < L::kCameraDim; ++r) Pat(r, c) = P_vv(r, c);
+  initialised_ = true;
+  normaliseQuaternion();
+  return Status::kOk;
+}
+
+template <typename C>
+CameraState<typename C::Scalar> Filter<C>::cameraState() const {
+  return Eigen::Map<const CameraState<S>>(x_);
+}
+
+template <typename C>
+Mat<typename C::Scalar, 7, 1> Filter<C>::pose() const {
+  return Eigen::Map<const Mat<S, 7, 1>>(x_ + L::kR);
+}
+
+template <typename C>
+Vec6<typename C::Scalar> Filter<C>::feature(int i) const {
+  DIDSLAM_ASSERT(i >= 0 && i < n_);
+  return Eigen::Map<const Vec6<S>>(x_ + L::feature(i));
+}
+
+template <typename C>
+void Filter<C>::normaliseQuaternion() {
+  // q <- q/|q| with J = (I - q̂ q̂^T)/|q|: P_q,: <- J P_q,:, P_:,q <- P_:,q J^T.
+  const int d = dim();
+  Eigen::Map<Quat<S>> q(x_ + L::kQ);
+  Mat4<S> J;
+  q = normalisedQuat<S>(q, &J);
+  for (int c = 0; c < d; ++c) {
+    Vec4<S> col(Pat(L::kQ, c), Pat(L::kQ + 1, c), Pat(L::kQ + 2, c), Pat(L::kQ + 3, c));
+    const Vec4<S> out = J.lazyProduct(col);
+    for (int k = 0; k < 4; ++k) Pat(L::kQ + k, c) = out(k);
+  }
+  // Rows are J P; the q columns outside the q block mirror them, and the q
+  // block becomes (J P_qq) J^T.
+  for (int r = 0; r < d; ++r) {
+    if (r >= L::kQ && r < L::kQ + 4) continue;
+    for (int k = 0; k < 4; ++k) Pat(r, L::kQ + k) = Pat(L::kQ + k, r);
+  }
+  Mat4<S> Pqq;
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) Pqq(r, c) = Pat(L::kQ + r, L::kQ + c);
+  Mat4<S> out = Pqq.lazyProduct(J.transpose());
+  out = (out + out.transpose()).eval() * S(0.5);
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) Pat(L::kQ + r, L::kQ + c) = out(r, c);
+}
+
+template <typename C>
+Status Filter<C>::predict(S dt, const MotionNoise<S>& noise) {
+  if (!initialised_) return Status::kInvalidArgument;
+  if (!std::isfinite(dt) || !(dt > S(0)) || !std::isfinite(noise.sigma_a) ||
+      !std::isfinite(noise.sigma_alpha) || noise.sigma_a < S(0) || noise.sigma_alpha < S(0))
+    return Status::kInvalidArgument;
+
+  Mat<S, 13, 13> F;
+  Mat<S, 13, 6> G;
+  const CameraState<S> xv_new = predictCameraState<S>(cameraState(), dt, &F, &G);
+  CameraCovariance<S> Pvv;
+  for (int c = 0; c < L::kCameraDim; ++c)
+    for (int r = 0; r < L::kCameraDim; ++r) Pvv(r, c) = Pat(r, c);
+  // Eq. 7, camera block: F P_vv F^T + G Q G^T.
+  const Mat6<S> Q = impulseCovariance(noise, dt);
+  CameraCovariance<S> Pvv_new =
+      F.lazyProduct(Pvv).lazyProduct(F.transpose()) + G.lazyProduct(Q).lazyProduct(G.transpose());
+  if (!finite(xv_new) || !finite(Pvv_new)) return Status::kNonFinite;
+  Pvv_new = (Pvv_new + Pvv_new.transpose()).eval() * S(0.5);
+
+  // Only the camera block of the full F differs from identity (Eq. 6), so
+  // P_vy' = F_v P_vy column by column and P_yy is untouched: O(13² n).
+  const int d = dim();
+  for (int c = L::kCameraDim; c < d; ++c) {
+    Eigen::Map<Mat<S, 13, 1>> col(&Pat(0, c));
+    const Mat<S, 13, 1> out = F.lazyProduct(col);
+    col = out;
+    for (int r = 0; r < L::kCameraDim; ++r) Pat(c, r) = out(r);
+  }
+  for (int c = 0; c < L::kCameraDim; ++c)
+    for (int r = 0; r < L::kCameraDim; ++r) Pat(r, c) = Pvv_new(r, c);
+  for (int i = 0; i < L::kCameraDim; ++i) x_[i] = xv_new(i);
+  rows_ = 0;  // any cached innovation is stale now
+  normaliseQuaternion();
+  return Status::kOk;
+}
+
+template <typename C>
+Status Filter<C>::predictMeasurement(int i, const CameraModel<S>& camera,
+                                     Measurement<S>& out) const {
+  if (!initialised_ || i < 0 || i >= n_) return Status::kNotFound;
+  Vec2<S> h;
+  FeatureJacobian<S> J;
+  const Status st = predictFeaturePixel(camera, pose(), feature(i), h, &J);
+  if (st != Status::kOk) return st;
+  if (!finite(J.J_h_pose) || !finite(J.J_h_yi)) return Status::kNonFinite;
+  out.feature = i;
+  out.h = h;
+  out.J = J;
+  return Status::kOk;
+}
+
+template <typename C>
+Status Filter<C>::computeInnovation(const Measurement<S>* meas, int m) {
+  if (!initialised_ || meas == nullptr || m < 1 || m > kMaxMeasurements)
+    return Status::kInvalidArgument;
+  bool used[kMaxFeatures] = {};
+  for (int j = 0; j < m; ++j) {
+    const Measurement<S>& mj = meas[j];
+    if (mj.feature < 0 || mj.feature >= n_ || used[mj.feature]) return Status::kInvalidArgument;
+    used[mj.feature] = true;
+    if (!finite(mj.z) || !finite(mj.h) || !finite(mj.J.J_h_pose) || !finite(mj.J.J_h_yi) ||
+        !finite(mj.sigma_px))
+      return Status::kNonFinite;
+    if (!(mj.sigma_px(0) > S(0)) || !(mj.sigma_px(1) > S(0))) return Status::kInvalidArgument;
+  }
+  const int d = dim();
+  const int k = 2 * m;
+
+  // P H^T, dim x 2m: H_j is non-zero only in the pose columns and in y_j's,
+  // so column 2j+a is P_:,pose J_pose^T + P_:,y_j J_y^T — O(dim · 13) each.
+  for (int j = 0; j < m; ++j) {
+    const Measurement<S>& mj = meas[j];
+    const int off = L::feature(mj.feature);
+    for (int a = 0; a < 2; ++a) {
+      S* col = &PHt_[(2 * j + a) * kMaxDim];
+      for (int r = 0; r < d; ++r) col[r] = S(0);
+      for (int p = 0; p < L::kPoseDim; ++p) {
+        const S h = mj.J.J_h_pose(a, p);
+        const S* Pc = &Pat(0, L::kR + p);
+        for (int r = 0; r < d; ++r) col[r] += Pc[r] * h;
+      }
+      for (int f = 0; f < L::kFeatureDim; ++f) {
+        const S h = mj.J.J_h_yi(a, f);
+        const S* Pc = &Pat(0, off + f);
+        for (int r = 0; r < d; ++r) col[r] += Pc[r] * h;
+      }
+    }
+  }
+  // S = H (P H^T) + R (Eq. 10): row block i of H picks the pose rows and
+  // y_i's rows of P H^T. Lower triangle, then mirrored.
+  for (int i = 0; i < m; ++i) {
+    const Measurement<S>& mi = meas[i];
+    const int off = L::feature(mi.feature);
+    for (int a = 0; a < 2; ++a) {
+      const int row = 2 * i + a;
+      for (int col = 0; col <= row; ++col) {
+        const S* ph = &PHt_[col * kMaxDim];
+        S s = S(0);
+        for (int p = 0; p < L::kPoseDim; ++p) s += mi.J.J_h_pose(a, p) * ph[L::kR + p];
+        for (int f = 0; f < L::kFeatureDim; ++f) s += mi.J.J_h_yi(a, f) * ph[off + f];
+        S_[row + col * kMaxRows] = s;
+      }
+      S_[row + row * kMaxRows] += mi.sigma_px(a) * mi.sigma_px(a);
+      g_[row] = mi.z(a) - mi.h(a);
+    }
+  }
+  dense::mirrorLowerToUpper(MatrixView<S>{S_, k, k, kMaxRows});
+  if (!dense::allFinite(g_, k)) return Status::kNonFinite;
+  rows_ = k;
+  return Status::kOk;
+}
+
+template <typename C>
+Status Filter<C>::update(const std::uint8_t* accepted) {
+  if (!initialised_ || rows_ == 0) return Status::kInvalidArgument;
+  const int d = dim();
+  const int m = rows_ / 2;
+  // Rows of the accepted set A, in measurement order.
+  int idx[kMaxRows];
+  int ka = 0;
+  for (int j = 0; j < m; ++j)
+    if (accepted == nullptr || accepted[j] != 0) {
+      idx[ka++] = 2 * j;
+      idx[ka++] = 2 * j + 1;
+    }
+  if (ka == 0) return Status::kInvalidArgument;
+
+  // Factor S_AA = L L^T in scratch (S stays intact for a failed update).
+  MatrixView<S> Lv{L_, ka, ka, kMaxRows};
+  for (int c = 0; c < ka; ++c)
+    for (int r = c; r < ka; ++r) Lv(r, c) = S_[idx[r] + idx[c] * kMaxRows];
+  if (dense::choleskyInPlace(Lv) != Status::kOk) return Status::kNotPositiveDefinite;
+  for (int r = 0; r < ka; ++r) w_[r] = g_[idx[r]];
+  dense::solveLowerInPlace<S>(Lv, w_);  // w = L^-1 g_A
+
+  // Compact the accepted columns of P H^T to the front (columns only move
+  // left, so in order this is safe), then X = P H_A^T L^-T. Then
+  // W S_AA W^T = X X^T and W g_A = X w, so no inverse is ever formed.
+  for (int c = 0; c < ka; ++c)
+    if (idx[c] != c) std::memcpy(&PHt_[c * kMaxDim], &PHt_[idx[c] * kMaxDim], sizeof(S) * d);
+  MatrixView<S> X{PHt_, d, ka, kMaxDim};
+  dense::solveRightLowerTransposeInPlace<S>(Lv, X);
+  rows_ = 0;  // the innovation is consumed (P H^T was overwritten)
+  if (!dense::allFinite(w_, ka)) return Status::kNonFinite;
+  for (int c = 0; c < ka; ++c)
+    if (!dense::allFinite(&X(0, c), d)) return Status::kNonFinite;
+
+  // Eq. 13: x += W g_A = X w.
+  for (int r = 0; r < d; ++r) dx_[r] = S(0);
+  for (int c = 0; c < ka; ++c) {
+    const S wc = w_[c];
+    const S* xc = &X(0, c);
+    for (int r = 0; r < d; ++r) dx_[r] += xc[r] * wc;
+  }
+  for (int r = 0; r < d; ++r) x_[r] += dx_[r];
+
+  // Eq. 14: P -= X X^T on the lower triangle (the O(dim² · 2|A|) cost), then
+  // mirrored so P is exactly symmetric.
+  for (int c = 0; c < d; ++c) {
+    S* Pc = &Pat(0, c);
+    for (int k = 0; k < ka; ++k) {
+      const S* xk = &X(0, k);
+      const S xck = xk[c];
+      for (int r = c; r < d; ++r) Pc[r] -= xk[r] * xck;
+    }
+  }
+  dense::mirrorLowerToUpper(Pview());
+  normaliseQuaternion();
+  return Status::kOk;
+}
+
+template <typename C>
+Status Filter<C>::addFeature(const Vec6<S>& y, const Mat<S, 6, 13>& J, const Mat6<S>& P_extra,
+                             int* slot) {
+  if (!initialised_) return Status::kInvalidArgument;
+  if (n_ >= kMaxFeatures) return Status::kCapacityExceeded;
+  if (!finite(y) || !finite(J) || !finite(P_extra)) return Status::kNonFinite;
+  // With J depending on x_v only, the new P stays SPD iff P_extra is SPD
+  // (it is the Schur complement of the new block).
+  S chol[36];
+  for (int c = 0; c < 6; ++c)
+    for (int r = 0; r < 6; ++r) {
+      if (P_extra(r, c) != P_extra(c, r)) return Status::kNotPositiveDefinite;
+      chol[r + 6 * c] = P_extra(r, c);
+    }
+  if (dense::choleskyInPlace(MatrixView<S>{chol, 6, 6, 6}) != Status::kOk)
+    return Status::kNotPositiveDefinite;
+
+  const int d = dim();
+  const int off = L::feature(n_);
+  // Cross-covariance J P_v,: — one 6x13 by 13-vector product per column.
+  for (int c = 0; c < d; ++c) {
+    Eigen::Map<const Mat<S, 13, 1>> Pvc(&Pat(0, c));
+    const Vec6<S> cross = J.lazyProduct(Pvc);
+    for (int r = 0; r < 6; ++r) {
+      Pat(off + r, c) = cross(r);
+      Pat(c, off + r) = cross(r);
+    }
+  }
+  CameraCovariance<S> Pvv;
+  for (int c = 0; c < L::kCameraDim; ++c)
+    for (int r = 0; r < L::kCameraDim; ++r) Pvv(r, c) = Pat(r, c);
+  Mat6<S> B = J.lazyProduct(Pvv).lazyProduct(J.transpose()) + P_extra;
+  B = (B + B.transpose()).eval() * S(0.5);
+  for (int c = 0; c < 6; ++c)
+    for (int r = 0; r < 6; ++r) Pat(off + r, off + c) = B(r, c);
+  for (int r = 0; r < 6; ++r) x_[off + r] = y(r);
+  if (slot) *slot = n_;
+  ++n_;
+  rows_ = 0;
+  return Status::kOk;
+}
+
+template <typename C>
+Status Filter<C>::removeFeature(int i) {
+  if (!initialised_ || i < 0 || i >= n_) return Status::kNotFound;
+  const int d = dim();
+  const int off = L::feature(i);
+  constexpr int kF = L::kFeatureDim;
+  // Compaction (SPEC §8): drop rows/columns [off, off+6). Columns are moved
+  // in increasing order, so a destination column never holds data still
+  // needed; within a column rows only move up.
+  for (int c = 0; c < d; ++c) {
+    if (c >= off && c < off + kF) continue;
+    const int dst = c < off ? c : c - kF;
+    S* to = &Pat(0, dst);
+    const S* from = &Pat(0, c);
+    if (dst != c) std::memcpy(to, from, sizeof(S) * off);
+    std::memmove(to + off, from + off + kF, sizeof(S) * (d - off - kF));
+  }
+  std::memmove(x_ + off, x_ + off + kF, sizeof(S) * (d - off - kF));
+  --n_;
+  rows_ = 0;
+  return Status::kOk;
+}
+
+template class Filter<ConfigF>;
+template class Filter<ConfigD>;
+
+}  // namespace didslam

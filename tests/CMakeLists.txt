@@ -8,6 +8,9 @@ target_link_libraries(didslam_test_main PUBLIC doctest::doctest didslam::core)
 target_include_directories(didslam_test_main PUBLIC
   ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(didslam_test_main PUBLIC -Wall -Wextra)
+# didslam's toString(Status) is found by ADL inside doctest's stringifier and
+# returns a const char*; double stringification turns it into doctest's String.
+target_compile_definitions(didslam_test_main PUBLIC DOCTEST_CONFIG_DOUBLE_STRINGIFY)
 
 # didslam_add_test(<name> <sources…>): a doctest binary registered with ctest.
 function(didslam_add_test name)

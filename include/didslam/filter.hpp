@@ -1,0 +1,141 @@
+// Filter: the EKF over the camera and inverse-depth features (SPEC §1–3, §6, §8).
+#pragma once
+
+#include <cstdint>
+
+#include <didslam/camera_model.hpp>
+#include <didslam/config.hpp>
+#include <didslam/measurement_model.hpp>
+#include <didslam/motion_model.hpp>
+#include <didslam/state_layout.hpp>
+#include <didslam/status.hpp>
+#include <didslam/types.hpp>
+
+namespace didslam {
+
+/// One matched feature for the batch update: the measured pixel z, the
+/// predicted pixel h and the non-zero blocks of H_i, as
+/// Filter::predictMeasurement fills them, and the pixel noise.
+template <typename S>
+struct Measurement {
+  int feature = -1;                     ///< slot of y_i in the state
+  Vec2<S> z = Vec2<S>::Zero();          ///< measured pixel
+  Vec2<S> h = Vec2<S>::Zero();          ///< predicted pixel
+  FeatureJacobian<S> J{};               ///< H_i's non-zero blocks
+  Vec2<S> sigma_px = Vec2<S>::Ones();   ///< R_uv = diag(sigma_u², sigma_v²)
+};
+
+/// The EKF of SPEC §1–§6 over a fixed-capacity state.
+///
+/// Invariants: x holds the camera state and featureCount() features in slots
+/// 0..n-1, contiguous (SPEC §8); P is dim() x dim(), exactly symmetric; q_WC
+/// has unit norm after every predict() and update(). All storage — x, P, the
+/// gain and innovation scratch — is inside the object (sizeof(Filter) is the
+/// footprint of the filter); no call allocates or puts a state-sized matrix on
+/// the stack. A call that returns a status other than kOk leaves the filter as
+/// it was, except where said.
+template <typename ConfigT>
+class Filter {
+ public:
+  using Config = ConfigT;
+  using Scalar = typename Config::Scalar;
+  using S = Scalar;
+  static constexpr int kMaxFeatures = Config::kMaxFeatures;
+  static constexpr int kMaxDim = Config::kMaxStateDim;
+  static constexpr int kMaxMeasurements = Config::kMaxMeasurements;
+  static constexpr int kMaxRows = 2 * kMaxMeasurements;
+
+  Filter() = default;
+  Filter(const Filter&) = delete;
+  Filter& operator=(const Filter&) = delete;
+
+  /// Start over with camera state x_v, covariance P_vv, and no features.
+  /// kNonFinite for NaN/Inf, kInvalidArgument for a quaternion far from unit
+  /// norm, kNotPositiveDefinite when P_vv is not symmetric positive definite.
+  Status reset(const CameraState<S>& xv, const CameraCovariance<S>& P_vv);
+
+  bool initialised() const { return initialised_; }
+  int featureCount() const { return n_; }
+  int dim() const { return StateLayout::dim(n_); }
+
+  /// x, dim() values.
+  const S* x() const { return x_; }
+  /// P, dim() x dim(), column-major with stride kMaxDim.
+  ConstMatrixView<S> P() const { return ConstMatrixView<S>(P_, dim(), dim(), kMaxDim); }
+  CameraState<S> cameraState() const;
+  Mat<S, 7, 1> pose() const;  ///< [r_WC, q_WC]
+  Vec6<S> feature(int i) const;
+
+  /// Eq. 5–7 over dt seconds: x_v' = f_v(x_v), P_vv' = F P_vv F^T + G Q G^T,
+  /// P_vy' = F P_vy, P_yy unchanged — O(13² n), no dense product.
+  /// kInvalidArgument for dt <= 0 or NaN dt/noise; kNonFinite if the
+  /// prediction overflows.
+  Status predict(S dt, const MotionNoise<S>& noise);
+
+  /// h_i and H_i of feature i (Eq. 8) into out (its z and sigma untouched).
+  /// kNotFound for a bad slot; kBehindCamera, kNonFinite from the model.
+  Status predictMeasurement(int i, const CameraModel<S>& camera, Measurement<S>& out) const;
+
+  /// The joint innovation g = z - h (2m) and joint innovation covariance
+  /// S = H P H^T + R (2m x 2m, Eq. 10) of m measurements, kept inside the
+  /// filter for validation and for update(). kInvalidArgument for m outside
+  /// 1..kMaxMeasurements, a bad or repeated slot, or a non-positive sigma;
+  /// kNonFinite for NaN/Inf in z, h or H.
+  Status computeInnovation(const Measurement<S>* meas, int m);
+
+  /// Rows 2m of the current joint innovation (0 when there is none).
+  int innovationRows() const { return rows_; }
+  const S* innovation() const { return g_; }
+  ConstMatrixView<S> innovationCovariance() const {
+    return ConstMatrixView<S>(S_, rows_, rows_, kMaxRows);
+  }
+
+  /// The batch update (Eq. 11–14) with the measurements i of the last
+  /// computeInnovation() for which accepted[i] != 0 (all when accepted is
+  /// null): W = P H_A^T S_AA^-1 by Cholesky, x += W g_A, P -= W S_AA W^T,
+  /// P symmetrised, q_WC renormalised with its Jacobian. It consumes the
+  /// innovation. kInvalidArgument when there is no innovation or nothing is
+  /// accepted; kNotPositiveDefinite when S_AA is not SPD (the update is
+  /// skipped, the filter unchanged); kNonFinite when the gain is not finite
+  /// (skipped, unchanged).
+  Status update(const std::uint8_t* accepted);
+
+  /// Append y_new with its full covariance: P_new,x = J P_v,: and
+  /// P_new,new = J P_vv J^T + P_extra, where J = dy_new/dx_v (6x13; the new
+  /// feature depends on the state only through the camera) and P_extra is
+  /// the covariance of y_new's other inputs. kCapacityExceeded when N_max
+  /// features are held; kNonFinite for NaN/Inf; kNotPositiveDefinite when
+  /// P_extra is not SPD. On success *slot (if not null) receives its slot.
+  Status addFeature(const Vec6<S>& y_new, const Mat<S, 6, 13>& J_ynew_xv,
+                    const Mat6<S>& P_extra, int* slot);
+
+  /// Delete feature i's 6 rows and columns of x and P; features after it
+  /// move down one slot, keeping their order and values. kNotFound for a slot
+  /// not in 0..n-1.
+  Status removeFeature(int i);
+
+ private:
+  S& Pat(int r, int c) { return P_[r + c * kMaxDim]; }
+  S Pat(int r, int c) const { return P_[r + c * kMaxDim]; }
+  MatrixView<S> Pview() { return MatrixView<S>{P_, dim(), dim(), kMaxDim}; }
+  void normaliseQuaternion();
+
+  alignas(16) S x_[kMaxDim] = {};
+  alignas(16) S P_[kMaxDim * kMaxDim] = {};
+  // Joint innovation of the last computeInnovation(): g, S and P H^T, plus
+  // the Cholesky factor of S_AA and the slots, all sized for kMaxMeasurements.
+  alignas(16) S PHt_[kMaxDim * kMaxRows] = {};
+  alignas(16) S S_[kMaxRows * kMaxRows] = {};
+  alignas(16) S L_[kMaxRows * kMaxRows] = {};
+  S g_[kMaxRows] = {};
+  S w_[kMaxRows] = {};
+  S dx_[kMaxDim] = {};
+  int n_ = 0;
+  int rows_ = 0;
+  bool initialised_ = false;
+};
+
+extern template class Filter<ConfigF>;
+extern template class Filter<ConfigD>;
+
+}  // namespace didslam

@@ -1,0 +1,201 @@
+// Batch validation of a frame's data association (SPEC §5, paper Section 3):
+// HOHCT (Algorithm 8, Eq. 15–16), JCBB (Neira & Tardós 2001, Eq. 17), and the
+// individual-compatibility and no-validation baselines.
+//
+// Input of every method: m matched pairs, the joint innovation g = z - h
+// (2m values, pair j at rows 2j, 2j+1) and the joint innovation covariance
+// S = H P H^T + R (2m x 2m, dense, only its lower triangle is read). A
+// hypothesis is a subset K of the pairs; D²_K = g_K^T S_KK^-1 g_K (Eq. 15);
+// K is jointly compatible when D²_K <= chi2(2|K|, tau). The empty set is
+// jointly compatible (D² = 0 = chi2(0)).
+#pragma once
+
+#include <didslam/config.hpp>
+#include <didslam/status.hpp>
+#include <didslam/types.hpp>
+
+#include <cstdint>
+
+namespace didslam {
+
+enum class ValidationMethod : std::uint8_t {
+  kNone,        ///< accept every pair
+  kIndividual,  ///< each pair alone against chi2(2, tau)
+  kHohct,       ///< Highest Order Hypothesis Compatibility Test (Algorithm 8)
+  kJcbb,        ///< Joint Compatibility Branch and Bound
+};
+
+/// "none", "ic", "hohct", "jcbb" (static strings).
+const char* toString(ValidationMethod method);
+
+/// Bounds and confidence of the validators. Plain values; checked by
+/// BatchValidator::configure().
+struct ValidationOptions {
+  /// tau, the chi-square confidence level, in (0, 1).
+  double confidence = 0.95;
+  /// r_max: HOHCT searches the levels r = 1 .. r_max exactly (0..kMaxRejectDepth);
+  /// past it, greedy removal (flagged).
+  int maxRejected = 3;
+  /// HOHCT: hypotheses (D² evaluations) allowed for the exact levels. A level
+  /// is only started when all its C(m, r) hypotheses fit; otherwise greedy
+  /// removal (flagged). >= 1.
+  std::int64_t hypothesisBudget = 100000;
+  /// JCBB: interpretation-tree nodes allowed; at the limit it returns the best
+  /// jointly compatible hypothesis found so far (flagged). >= 1.
+  std::int64_t nodeBudget = 100000;
+};
+
+/// Deepest exact HOHCT level supported (the bound of options.maxRejected).
+inline constexpr int kMaxRejectDepth = 16;
+
+/// What one validation call decided and what it cost.
+template <typename S>
+struct ValidationResult {
+  ValidationMethod method = ValidationMethod::kNone;
+  int m = 0;             ///< pairs in the problem
+  int r = 0;             ///< pairs rejected (m - accepted)
+  S d2 = S(0);           ///< D² of the accepted set (Eq. 15)
+  /// The gate applied: chi2(2(m - r), tau) for HOHCT, JCBB and none (none
+  /// applies nothing; it reports the gate the full set would face), chi2(2,
+  /// tau) for individual compatibility.
+  S threshold = S(0);
+  /// HOHCT: hypotheses whose D² was computed, the full set included, so an
+  /// exact answer at level r costs 1 + sum_{i<=r} C(m, i) (Eq. 16 + 1), plus
+  /// one per pair tried by greedy removal. JCBB: interpretation-tree nodes
+  /// visited, root included. IC: m. None: 0.
+  std::int64_t evaluated = 0;
+  /// Complete hypotheses reached: HOHCT the level hypotheses (Eq. 16 counts
+  /// these), JCBB the leaves of the interpretation tree (Eq. 17).
+  std::int64_t leaves = 0;
+  /// A bound (r_max, a hypothesis or node budget) cut the exact search short:
+  /// HOHCT then answered by greedy removal, JCBB with its best so far. The
+  /// accepted set is jointly compatible either way.
+  bool budgetHit = false;
+};
+
+namespace validation {
+
+/// Scratch a validator works in: views over storage its owner holds (a
+/// BatchValidator). Sized for `capacity` pairs.
+template <typename S>
+struct Workspace {
+  int capacity = 0;            ///< M: pairs the storage is sized for
+  S* matrix = nullptr;         ///< (2M)^2: factor, inverse, information matrix
+  S* vecA = nullptr;           ///< 2M
+  S* vecB = nullptr;           ///< 2M
+  S* vecC = nullptr;           ///< 2M
+  S* vecD = nullptr;           ///< 2M
+  S* pairBlocks = nullptr;     ///< 3M: per-pair 2x2 blocks (00, 10, 11)
+  S* depthFactor = nullptr;    ///< (2 kMaxRejectDepth)^2: HOHCT level factor
+  S* depthVec = nullptr;       ///< 2 kMaxRejectDepth + 2
+  S* depthD2 = nullptr;        ///< kMaxRejectDepth + 1
+  S* nodeD2 = nullptr;         ///< M + 1: JCBB D² per depth
+  int* index = nullptr;        ///< M + 1
+  int* nodeCount = nullptr;    ///< M + 1: JCBB accepted count per depth
+  int* bestIndex = nullptr;    ///< M + 1
+  std::uint8_t* stage = nullptr;  ///< M + 1
+  std::uint8_t* mask = nullptr;   ///< M
+};
+
+/// One problem: m pairs, g (2m) and S (2m x 2m, lower triangle read).
+template <typename S>
+struct Problem {
+  int m = 0;
+  const S* g = nullptr;
+  ConstMatrixView<S> S_joint;
+};
+
+/// The four methods over views; `thresholds[d]` = chi2(d, tau) for
+/// d = 0 .. 2 * ws.capacity. `accepted` receives m flags (1 = accepted).
+/// kInvalidArgument (shape), kCapacityExceeded (m > ws.capacity), kNonFinite,
+/// kNotPositiveDefinite (S or a sub-block of it fails its factorisation); on
+/// an error `accepted` and `result` are unspecified.
+template <typename S>
+[[nodiscard]] Status validateHohct(const Problem<S>& problem, const ValidationOptions& options,
+                                   const S* thresholds, const Workspace<S>& ws,
+                                   std::uint8_t* accepted, ValidationResult<S>* result);
+template <typename S>
+[[nodiscard]] Status validateJcbb(const Problem<S>& problem, const ValidationOptions& options,
+                                  const S* thresholds, const Workspace<S>& ws,
+                                  std::uint8_t* accepted, ValidationResult<S>* result);
+template <typename S>
+[[nodiscard]] Status validateIndividual(const Problem<S>& problem, const S* thresholds,
+                                        const Workspace<S>& ws, std::uint8_t* accepted,
+                                        ValidationResult<S>* result);
+template <typename S>
+[[nodiscard]] Status validateNone(const Problem<S>& problem, const S* thresholds,
+                                  const Workspace<S>& ws, std::uint8_t* accepted,
+                                  ValidationResult<S>* result);
+
+/// D² of the pairs flagged in `mask` (m flags), by a Cholesky factorisation
+/// of S restricted to them in ws.matrix (Eq. 15, directly). Used for the
+/// reported D² of the baselines and by tests as the direct reference.
+template <typename S>
+[[nodiscard]] Status subsetD2(const Problem<S>& problem, const std::uint8_t* mask,
+                              const Workspace<S>& ws, S* d2);
+
+/// Shape and finiteness checks shared by the methods.
+template <typename S>
+[[nodiscard]] Status checkProblem(const Problem<S>& problem, int capacity);
+
+/// thresholds[d] = chi2(d, confidence) for d = 0 .. maxDof (thresholds[0] = 0).
+template <typename S>
+[[nodiscard]] Status fillThresholds(double confidence, int maxDof, S* thresholds);
+
+}  // namespace validation
+
+/// The validators with their scratch, sized by ConfigT::kMaxPairs (M_max).
+/// Invariant: thresholds_ always hold chi2(d, options().confidence) for
+/// d = 0 .. 2 M_max. The object is large (about 4 M_max² scalars: 64 KiB for
+/// float, 128 KiB for double at M_max = 64): own it statically or as a member
+/// of the engine, never on the stack. It allocates nothing.
+template <typename ConfigT>
+class BatchValidator {
+ public:
+  using Scalar = typename ConfigT::Scalar;
+  static constexpr int kMaxPairs = ConfigT::kMaxPairs;
+  static constexpr int kRows = 2 * kMaxPairs;
+
+  /// Default options (tau = 0.95, r_max = 3).
+  BatchValidator();
+
+  /// Replace the options and recompute the thresholds. kInvalidArgument (and
+  /// nothing changed) for a confidence outside (0, 1), r_max outside
+  /// 0..kMaxRejectDepth or a budget below 1.
+  [[nodiscard]] Status configure(const ValidationOptions& options);
+  const ValidationOptions& options() const { return options_; }
+  /// chi2(dof, tau), dof in 0 .. 2 M_max.
+  Scalar threshold(int dof) const { return thresholds_[dof]; }
+
+  /// Validate m pairs: S_joint is 2m x 2m (lower triangle read), g has 2m
+  /// values, accepted receives m flags. Errors as validation::validateHohct.
+  [[nodiscard]] Status validate(ValidationMethod method, ConstMatrixView<Scalar> S_joint,
+                                const Scalar* g, std::uint8_t* accepted,
+                                ValidationResult<Scalar>* result);
+
+ private:
+  validation::Workspace<Scalar> workspace();
+
+  ValidationOptions options_;
+  Scalar thresholds_[kRows + 1];
+  Scalar matrix_[kRows * kRows];
+  Scalar vecA_[kRows];
+  Scalar vecB_[kRows];
+  Scalar vecC_[kRows];
+  Scalar vecD_[kRows];
+  Scalar pairBlocks_[3 * kMaxPairs];
+  Scalar depthFactor_[4 * kMaxRejectDepth * kMaxRejectDepth];
+  Scalar depthVec_[2 * kMaxRejectDepth + 2];
+  Scalar depthD2_[kMaxRejectDepth + 1];
+  Scalar nodeD2_[kMaxPairs + 1];
+  int index_[kMaxPairs + 1];
+  int nodeCount_[kMaxPairs + 1];
+  int bestIndex_[kMaxPairs + 1];
+  std::uint8_t stage_[kMaxPairs + 1];
+  std::uint8_t mask_[kMaxPairs];
+};
+
+extern template class BatchValidator<ConfigF>;
+extern template class BatchValidator<ConfigD>;
+
+}  // namespace didslam
