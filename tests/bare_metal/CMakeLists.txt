@@ -36,7 +36,9 @@ endforeach()
 function(didslam_poison_link name library)
   add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/poison_main.cpp)
   # newlib-nano comes from the toolchain file; nosys stubs the system calls.
-  target_link_options(${name} PRIVATE --specs=nosys.specs ${_didslam_wrap_options})
+  # The map file shows which object pulled in an offending symbol.
+  target_link_options(${name} PRIVATE --specs=nosys.specs ${_didslam_wrap_options}
+    "LINKER:-Map=${CMAKE_CURRENT_BINARY_DIR}/${name}.map")
   target_link_libraries(${name} PRIVATE
     -Wl,--whole-archive $<TARGET_FILE:${library}> -Wl,--no-whole-archive)
   add_dependencies(${name} ${library})
@@ -46,6 +48,8 @@ didslam_poison_link(didslam_poison_link didslam_core)
 list(LENGTH _didslam_poison_symbols _n)
 add_test(NAME proof_m7_poison_link
   COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target didslam_poison_link)
+# Both tests drive the build tool in this build tree: never at the same time.
+set_tests_properties(proof_m7_poison_link PROPERTIES RESOURCE_LOCK didslam_build_tree)
 message(STATUS "didslam: Cortex-M7 poison link wraps ${_n} heap/exception symbols")
 
 # Negative control: the same link over a library that mallocs, news and
@@ -55,4 +59,5 @@ set_target_properties(didslam_poison_negative PROPERTIES EXCLUDE_FROM_ALL ON)
 add_test(NAME proof_m7_poison_link_negative_control
   COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target didslam_poison_negative)
 set_tests_properties(proof_m7_poison_link_negative_control PROPERTIES
-  PASS_REGULAR_EXPRESSION "undefined reference to `__wrap_malloc'")
+  PASS_REGULAR_EXPRESSION "undefined reference to `__wrap_malloc'"
+  RESOURCE_LOCK didslam_build_tree)
