@@ -177,7 +177,7 @@ class BatchValidator {
   validation::Workspace<Scalar> workspace();
 
   ValidationOptions options_;
-  Scalar thresholds_[kRows + 1];
+  Scalar thresholds_[kRows + 1] = {};  // zero until configure() fills them
   Scalar matrix_[kRows * kRows];
   Scalar vecA_[kRows];
   Scalar vecB_[kRows];

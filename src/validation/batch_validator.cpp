@@ -1,0 +1,113 @@
+// BatchValidator: the validators with their scratch and chi-square gates,
+// sized by a Config. The methods themselves live in hohct.cpp, jcbb.cpp,
+// individual_compatibility.cpp and no_validation.cpp, over views.
+#include <didslam/chi_square.hpp>
+#include <didslam/sinks.hpp>
+#include <didslam/validation.hpp>
+
+namespace didslam {
+
+const char* toString(ValidationMethod method) {
+  switch (method) {
+    case ValidationMethod::kNone: return "none";
+    case ValidationMethod::kIndividual: return "ic";
+    case ValidationMethod::kHohct: return "hohct";
+    case ValidationMethod::kJcbb: return "jcbb";
+  }
+  return "unknown";
+}
+
+namespace validation {
+
+template <typename S>
+Status fillThresholds(double confidence, int maxDof, S* thresholds) {
+  if (!(confidence > 0.0) || !(confidence < 1.0) || maxDof < 0) return Status::kInvalidArgument;
+  thresholds[0] = S(0);  // the empty hypothesis: D² = 0 passes
+  for (int d = 1; d <= maxDof; ++d) {
+    double q = 0.0;
+    const Status s = chiSquareQuantile(d, confidence, &q);
+    if (!ok(s)) return s;
+    thresholds[d] = static_cast<S>(q);
+  }
+  return Status::kOk;
+}
+
+template Status fillThresholds<float>(double, int, float*);
+template Status fillThresholds<double>(double, int, double*);
+
+}  // namespace validation
+
+template <typename ConfigT>
+BatchValidator<ConfigT>::BatchValidator() {
+  const Status s = configure(ValidationOptions{});
+  DIDSLAM_ASSERT(ok(s));  // the defaults are valid
+}
+
+template <typename ConfigT>
+Status BatchValidator<ConfigT>::configure(const ValidationOptions& options) {
+  if (!(options.confidence > 0.0) || !(options.confidence < 1.0) || options.maxRejected < 0 ||
+      options.maxRejected > kMaxRejectDepth || options.hypothesisBudget < 1 ||
+      options.nodeBudget < 1)
+    return Status::kInvalidArgument;
+  // Recompute the gates only when tau changes: ~2 M_max quantiles.
+  if (options.confidence != options_.confidence || thresholds_[1] == Scalar(0)) {
+    Scalar fresh[kRows + 1];
+    const Status s = validation::fillThresholds(options.confidence, kRows, fresh);
+    if (!ok(s)) return s;
+    for (int d = 0; d <= kRows; ++d) thresholds_[d] = fresh[d];
+  }
+  options_ = options;
+  return Status::kOk;
+}
+
+template <typename ConfigT>
+validation::Workspace<typename BatchValidator<ConfigT>::Scalar>
+BatchValidator<ConfigT>::workspace() {
+  validation::Workspace<Scalar> ws;
+  ws.capacity = kMaxPairs;
+  ws.matrix = matrix_;
+  ws.vecA = vecA_;
+  ws.vecB = vecB_;
+  ws.vecC = vecC_;
+  ws.vecD = vecD_;
+  ws.pairBlocks = pairBlocks_;
+  ws.depthFactor = depthFactor_;
+  ws.depthVec = depthVec_;
+  ws.depthD2 = depthD2_;
+  ws.nodeD2 = nodeD2_;
+  ws.index = index_;
+  ws.nodeCount = nodeCount_;
+  ws.bestIndex = bestIndex_;
+  ws.stage = stage_;
+  ws.mask = mask_;
+  return ws;
+}
+
+template <typename ConfigT>
+Status BatchValidator<ConfigT>::validate(ValidationMethod method, ConstMatrixView<Scalar> S_joint,
+                                         const Scalar* g, std::uint8_t* accepted,
+                                         ValidationResult<Scalar>* result) {
+  if (accepted == nullptr || result == nullptr) return Status::kInvalidArgument;
+  validation::Problem<Scalar> problem;
+  problem.m = S_joint.rows / 2;
+  problem.g = g;
+  problem.S_joint = S_joint;
+  if (S_joint.rows % 2 != 0) return Status::kInvalidArgument;
+  const validation::Workspace<Scalar> ws = workspace();
+  switch (method) {
+    case ValidationMethod::kNone:
+      return validation::validateNone(problem, thresholds_, ws, accepted, result);
+    case ValidationMethod::kIndividual:
+      return validation::validateIndividual(problem, thresholds_, ws, accepted, result);
+    case ValidationMethod::kHohct:
+      return validation::validateHohct(problem, options_, thresholds_, ws, accepted, result);
+    case ValidationMethod::kJcbb:
+      return validation::validateJcbb(problem, options_, thresholds_, ws, accepted, result);
+  }
+  return Status::kInvalidArgument;
+}
+
+template class BatchValidator<ConfigF>;
+template class BatchValidator<ConfigD>;
+
+}  // namespace didslam

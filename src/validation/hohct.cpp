@@ -1,0 +1,347 @@
+// HOHCT, the Highest Order Hypothesis Compatibility Test (paper Section 3,
+// Algorithm 8; SPEC §5).
+//
+// Level r = 0 tests all m pairs. Level r >= 1 enumerates every hypothesis
+// that rejects exactly r pairs — the C(m, r) subsets HOHCT-Rec of Algorithm 8
+// builds — and keeps the smallest D²: all hypotheses of a level face the same
+// gate chi2(2(m - r), tau), so the smallest passes iff any does, and the
+// first level with a passing hypothesis gives the largest jointly compatible
+// set (ties by smallest D²), which is what brute-force enumeration returns.
+//
+// Cost. S is factored once (S = C C^T). With L = S^-1 and w = L g the
+// block-inverse identity gives, for a rejected set R,
+//     D²_(all but R) = D² - w_R^T (L_RR)^-1 w_R,
+// so a hypothesis costs a 2|R| x 2|R| solve instead of a 2m x 2m
+// factorisation. The enumeration is depth-first over R in increasing pair
+// order and grows the Cholesky factor of L_RR by one pair per depth, so a
+// hypothesis costs O(|R|^2) on top of its parent's work.
+//
+// Only what a level needs is computed: level 0 needs C alone; level 1 the
+// 2x2 diagonal blocks of L and w (from C^-1, O(m^3)); level 2 and deeper the
+// full L (one more O(m^3) product).
+//
+// Bounds (beyond the paper). r_max and the hypothesis budget stop the exact
+// search; a level is only started when all of its C(m, r) hypotheses fit the
+// budget, so the cut is deterministic. Past them HOHCT falls back to greedy
+// removal — starting from the best hypothesis of the deepest completed
+// level, repeatedly drop the pair whose removal lowers D² most, until the
+// remainder is jointly compatible — and flags the result (budgetHit).
+#include <didslam/validation.hpp>
+
+#include "dense.hpp"
+#include "validation/validation_detail.hpp"
+
+namespace didslam::validation {
+namespace {
+
+using detail::PairExtension;
+
+// A <- A^-1 for lower-triangular A (n x n), in place, column by column from
+// the right. Column j below the diagonal becomes -A22^-1 a21 / a_jj, where
+// A22^-1 (columns j+1..) is already final; the triangular product is done as
+// axpys over contiguous columns, processing k downwards so that every entry
+// is read before it is overwritten.
+template <typename S>
+void invertLowerInPlace(MatrixView<S> A) {
+  const int n = A.rows;
+  for (int j = n - 1; j >= 0; --j) {
+    const S djj = S(1) / A(j, j);
+    A(j, j) = djj;
+    S* col = &A(0, j);
+    for (int k = n - 1; k > j; --k) {
+      const S t = col[k];
+      const S* ak = &A(0, k);
+      col[k] = ak[k] * t;
+      for (int i = k + 1; i < n; ++i) col[i] += ak[i] * t;
+    }
+    for (int i = j + 1; i < n; ++i) col[i] *= -djj;
+  }
+}
+
+// From A = C^-1 (lower): w = C^-T y (= S^-1 g, since y = C^-1 g) and the 2x2
+// diagonal blocks of L = S^-1 = C^-T C^-1, L(p, q) = sum_{k >= max(p,q)}
+// A(k, p) A(k, q): contiguous column dot products, O(m^2).
+template <typename S>
+void levelOneTerms(ConstMatrixView<S> A, const S* y, S* w, S* pairBlocks, int m) {
+  const int n = 2 * m;
+  for (int p = 0; p < n; ++p) {
+    const S* ap = &A(0, p);
+    S s = S(0);
+    for (int k = p; k < n; ++k) s += ap[k] * y[k];
+    w[p] = s;
+  }
+  for (int j = 0; j < m; ++j) {
+    const S* a0 = &A(0, 2 * j);
+    const S* a1 = &A(0, 2 * j + 1);
+    S s00 = a0[2 * j] * a0[2 * j], s10 = S(0), s11 = S(0);
+    for (int k = 2 * j + 1; k < n; ++k) {
+      s00 += a0[k] * a0[k];
+      s10 += a0[k] * a1[k];
+      s11 += a1[k] * a1[k];
+    }
+    pairBlocks[3 * j + 0] = s00;
+    pairBlocks[3 * j + 1] = s10;
+    pairBlocks[3 * j + 2] = s11;
+  }
+}
+
+// A = C^-1 (lower) becomes the full symmetric L = C^-T C^-1. U = C^-T is
+// first moved into the strict upper triangle (its diagonal into diagU), which
+// frees the lower triangle for L: column j of L is sum_{k >= j} U(j, k) U(:, k)
+// restricted to rows j..k, an axpy over a contiguous column of U, so reads
+// (strict upper, diagU) and writes (lower, diagonal) never overlap.
+template <typename S>
+void buildInformation(MatrixView<S> A, S* diagU) {
+  const int n = A.rows;
+  for (int c = 0; c < n; ++c) {
+    diagU[c] = A(c, c);
+    for (int r = 0; r < c; ++r) A(r, c) = A(c, r);
+  }
+  for (int j = 0; j < n; ++j) {
+    S* lj = &A(0, j);
+    for (int i = j; i < n; ++i) lj[i] = S(0);
+    for (int k = j; k < n; ++k) {
+      const S* uk = &A(0, k);
+      const S ujk = (k == j) ? diagU[j] : uk[j];
+      for (int i = j; i < k; ++i) lj[i] += ujk * uk[i];
+      lj[k] += ujk * diagU[k];
+    }
+  }
+  dense::mirrorLowerToUpper(A);
+}
+
+// Remove pair j from the active set of the information form (L, w, D²) by a
+// Schur complement: L' = L - L_:J L_JJ^-1 L_J:, w' = w - L_:J L_JJ^-1 w_J,
+// D²' = D² - w_J^T L_JJ^-1 w_J — the same identity as the level search, one
+// pair at a time. Rows of inactive pairs are updated too (harmless, never
+// read) so the inner loop stays branch-free. v0, v1 are n-vectors of scratch.
+template <typename S>
+bool removePair(MatrixView<S> L, S* w, S* d2, const std::uint8_t* active, int m, int j, S* v0,
+                S* v1) {
+  const int n = 2 * m;
+  const int p0 = 2 * j, p1 = 2 * j + 1;
+  const S a00 = L(p0, p0), a10 = L(p1, p0), a11 = L(p1, p1);
+  const S det = a00 * a11 - a10 * a10;
+  if (!(a00 > S(0)) || !(det > S(0))) return false;
+  const S i00 = a11 / det, i10 = -a10 / det, i11 = a00 / det;  // L_JJ^-1
+  const S* c0 = &L(0, p0);
+  const S* c1 = &L(0, p1);
+  for (int p = 0; p < n; ++p) {
+    v0[p] = c0[p] * i00 + c1[p] * i10;
+    v1[p] = c0[p] * i10 + c1[p] * i11;
+  }
+  const S wj0 = w[p0], wj1 = w[p1];
+  S q = S(0);
+  if (!detail::quadForm2(a00, a10, a11, wj0, wj1, &q)) return false;
+  *d2 -= q;
+  for (int p = 0; p < n; ++p) w[p] -= v0[p] * wj0 + v1[p] * wj1;
+  for (int b = 0; b < m; ++b) {
+    if (!active[b] || b == j) continue;
+    for (int c = 2 * b; c < 2 * b + 2; ++c) {
+      const S l0 = L(c, p0), l1 = L(c, p1);
+      S* col = &L(0, c);
+      for (int p = 0; p < n; ++p) col[p] -= v0[p] * l0 + v1[p] * l1;
+    }
+  }
+  return true;
+}
+
+// One level of Algorithm 8 (HOHCT-Rec): all subsets R of `level` pairs, in
+// lexicographic order, depth-first. Depth d holds rejected pair index[d] and
+// rows 2d, 2d+1 of the Cholesky factor of L_RR (in ws.depthFactor);
+// depthD2[d + 1] accumulates w_R^T L_RR^-1 w_R. Writes the smallest
+// D²_(all but R) and its R (ws.bestIndex); returns the leaves evaluated.
+template <typename S>
+std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const S* pairBlocks, int m, int level,
+                         S d2Full, const Workspace<S>& ws, S* bestD2) {
+  const int ld = 2 * kMaxRejectDepth;
+  const MatrixView<S> C{ws.depthFactor, ld, ld, ld};
+  S* t0 = ws.vecC;
+  S* t1 = ws.vecD;
+  int* index = ws.index;
+  std::int64_t leaves = 0;
+  bool found = false;
+  ws.depthD2[0] = S(0);
+  int d = 0;
+  index[0] = -1;
+  while (true) {
+    const int j = ++index[d];
+    if (j > m - level + d) {  // no room left for the deeper pairs
+      if (d == 0) break;
+      --d;
+      continue;
+    }
+    const int rows = 2 * d;
+    for (int a = 0; a < d; ++a) {  // gather L_{R,j}
+      const int pa = 2 * index[a];
+      t0[2 * a] = L(pa, 2 * j);
+      t0[2 * a + 1] = L(pa + 1, 2 * j);
+      t1[2 * a] = L(pa, 2 * j + 1);
+      t1[2 * a + 1] = L(pa + 1, 2 * j + 1);
+    }
+    PairExtension<S> e;
+    if (!detail::extendByPair<S>(C, rows, t0, t1, pairBlocks[3 * j], pairBlocks[3 * j + 1],
+                                 pairBlocks[3 * j + 2], ws.depthVec, w[2 * j], w[2 * j + 1], &e))
+      continue;  // L_RR numerically singular: no hypothesis below this one
+    const S removed = ws.depthD2[d] + e.d2Increment;
+    if (d + 1 == level) {
+      ++leaves;
+      const S d2 = d2Full - removed;  // the downdate
+      if (!found || d2 < *bestD2) {
+        found = true;
+        *bestD2 = d2;
+        for (int a = 0; a < d; ++a) ws.bestIndex[a] = index[a];
+        ws.bestIndex[d] = j;
+      }
+      continue;
+    }
+    detail::storeExtension(C, rows, t0, t1, e);
+    ws.depthVec[rows] = e.y0;
+    ws.depthVec[rows + 1] = e.y1;
+    ws.depthD2[d + 1] = removed;
+    ++d;
+    index[d] = j;
+  }
+  if (!found) *bestD2 = d2Full;  // every subset was singular: never passes
+  return leaves;
+}
+
+template <typename S>
+void copyLower(ConstMatrixView<S> src, MatrixView<S> dst) {
+  for (int c = 0; c < dst.cols; ++c)
+    for (int r = c; r < dst.rows; ++r) dst(r, c) = src(r, c);
+}
+
+template <typename S>
+void finish(ValidationResult<S>* result, int m, int accepted, S d2, const S* thresholds) {
+  result->r = m - accepted;
+  result->d2 = d2;
+  result->threshold = thresholds[2 * accepted];
+}
+
+}  // namespace
+
+template <typename S>
+Status validateHohct(const Problem<S>& problem, const ValidationOptions& options,
+                     const S* thresholds, const Workspace<S>& ws, std::uint8_t* accepted,
+                     ValidationResult<S>* result) {
+  const Status checked = checkProblem(problem, ws.capacity);
+  if (!ok(checked)) return checked;
+  if (options.maxRejected < 0 || options.maxRejected > kMaxRejectDepth ||
+      options.hypothesisBudget < 1)
+    return Status::kInvalidArgument;
+  const int m = problem.m;
+  const int n = 2 * m;
+  *result = ValidationResult<S>{};
+  result->method = ValidationMethod::kHohct;
+  result->m = m;
+  for (int j = 0; j < m; ++j) accepted[j] = 1;
+  if (m == 0) {
+    finish(result, 0, 0, S(0), thresholds);
+    return Status::kOk;
+  }
+
+  // Level 0: factor S once and test the optimistic hypothesis (Eq. 15).
+  const MatrixView<S> A{ws.matrix, n, n, n};
+  copyLower(problem.S_joint, A);
+  if (!ok(dense::choleskyInPlace(A))) return Status::kNotPositiveDefinite;
+  S* y = ws.vecA;
+  for (int p = 0; p < n; ++p) y[p] = problem.g[p];
+  dense::solveLowerInPlace(ConstMatrixView<S>(A), y);
+  S d2 = S(0);
+  for (int p = 0; p < n; ++p) d2 += y[p] * y[p];
+  result->evaluated = 1;
+  if (d2 <= thresholds[n]) {
+    finish(result, m, m, d2, thresholds);
+    return Status::kOk;
+  }
+
+  // Levels 1..r_max (Algorithm 8's reducer loop, "while i < m").
+  invertLowerInPlace(A);
+  S* w = ws.vecB;
+  levelOneTerms(ConstMatrixView<S>(A), y, w, ws.pairBlocks, m);
+  bool haveInformation = false;
+  const int lastLevel = options.maxRejected < m - 1 ? options.maxRejected : m - 1;
+  int completed = 0;
+  bool cut = options.maxRejected < m - 1;
+  for (int level = 1; level <= lastLevel; ++level) {
+    if (double(result->evaluated) + detail::binomial(m, level) >
+        double(options.hypothesisBudget)) {
+      cut = true;
+      break;
+    }
+    if (level >= 2 && !haveInformation) {
+      buildInformation(A, ws.vecC);
+      haveInformation = true;
+    }
+    S best = S(0);
+    const std::int64_t leaves =
+        searchLevel(ConstMatrixView<S>(A), w, ws.pairBlocks, m, level, d2, ws, &best);
+    result->evaluated += leaves;
+    result->leaves += leaves;
+    completed = level;
+    if (best <= thresholds[2 * (m - level)]) {
+      for (int a = 0; a < level; ++a) accepted[ws.bestIndex[a]] = 0;
+      finish(result, m, m - level, best, thresholds);
+      return Status::kOk;
+    }
+  }
+  if (!cut) {
+    // Every level up to m - 1 failed: only the empty hypothesis is left, and
+    // it is compatible by definition (Algorithm 8 ends its loop at i = m).
+    for (int j = 0; j < m; ++j) accepted[j] = 0;
+    finish(result, m, 0, S(0), thresholds);
+    return Status::kOk;
+  }
+
+  // Greedy fallback (flagged), on the information form.
+  result->budgetHit = true;
+  if (!haveInformation) buildInformation(A, ws.vecC);
+  int active = m;
+  S d2Active = d2;
+  if (completed >= 1) {
+    // Start from the best hypothesis of the deepest completed level (still
+    // in ws.bestIndex: no later level was started): it is the smallest-D²
+    // set of that size, a better start than the full set.
+    for (int a = 0; a < completed; ++a) {
+      const int j = ws.bestIndex[a];
+      if (!removePair(A, w, &d2Active, accepted, m, j, ws.vecC, ws.vecD))
+        return Status::kNotPositiveDefinite;
+      accepted[j] = 0;
+      --active;
+    }
+  }
+  while (active > 0 && d2Active > thresholds[2 * active]) {
+    int bestPair = -1;
+    S bestDrop = S(0);
+    for (int j = 0; j < m; ++j) {
+      if (!accepted[j]) continue;
+      S drop = S(0);
+      ++result->evaluated;
+      if (!detail::quadForm2(A(2 * j, 2 * j), A(2 * j + 1, 2 * j), A(2 * j + 1, 2 * j + 1),
+                             w[2 * j], w[2 * j + 1], &drop))
+        continue;
+      if (bestPair < 0 || drop > bestDrop) {
+        bestPair = j;
+        bestDrop = drop;
+      }
+    }
+    if (bestPair < 0) return Status::kNotPositiveDefinite;
+    if (!removePair(A, w, &d2Active, accepted, m, bestPair, ws.vecC, ws.vecD))
+      return Status::kNotPositiveDefinite;
+    accepted[bestPair] = 0;
+    --active;
+  }
+  if (active == 0) d2Active = S(0);
+  finish(result, m, active, d2Active, thresholds);
+  return Status::kOk;
+}
+
+template Status validateHohct<float>(const Problem<float>&, const ValidationOptions&,
+                                     const float*, const Workspace<float>&, std::uint8_t*,
+                                     ValidationResult<float>*);
+template Status validateHohct<double>(const Problem<double>&, const ValidationOptions&,
+                                      const double*, const Workspace<double>&, std::uint8_t*,
+                                      ValidationResult<double>*);
+
+}  // namespace didslam::validation
