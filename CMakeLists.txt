@@ -45,6 +45,7 @@ if(DIDSLAM_SANITIZE)
 endif()
 
 add_subdirectory(src)
+add_subdirectory(port)
 
 if(DIDSLAM_TOP_LEVEL AND DIDSLAM_BUILD_TESTS AND NOT DIDSLAM_BARE_METAL)
   enable_testing()

@@ -1,2 +1,4 @@
 didslam_add_test(test_status test_status.cpp)
 didslam_add_test(test_jacobians test_jacobians.cpp)
+didslam_add_test(test_consistency test_consistency.cpp)
+target_link_libraries(test_consistency PRIVATE didslam::measurement_sim)

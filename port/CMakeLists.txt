@@ -1,0 +1,2 @@
+# Ports: what feeds the core from outside. Each port is its own target.
+add_subdirectory(sim)
