@@ -1,0 +1,6 @@
+# Validation tests (SPEC §5): chi-square gates, HOHCT against brute force,
+# JCBB against HOHCT, budgets, no allocation, the problem format and tool.
+didslam_add_test(test_chi_square test_chi_square.cpp)
+didslam_add_test(test_hohct test_hohct.cpp)
+didslam_add_test(test_jcbb test_jcbb.cpp)
+didslam_add_test(test_validation_budgets test_validation_budgets.cpp)

@@ -1,0 +1,181 @@
+// HOHCT (SPEC §5, Algorithm 8) against independent references: brute-force
+// enumeration with direct D² (validation_test_util.hpp), and the downdate
+// D²_(all but R) = D² - w_R^T (L_RR)^-1 w_R against the direct distance.
+#include <didslam/validation.hpp>
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "validation/validation_test_util.hpp"
+
+using namespace didslam;
+using namespace didslam::test;
+
+namespace {
+
+BatchValidator<ConfigD>& exactValidatorD() {
+  static BatchValidator<ConfigD> v;
+  ValidationOptions o;
+  o.maxRejected = kMaxRejectDepth;  // >= m - 1 for m <= 14: always exact
+  o.hypothesisBudget = std::int64_t(1) << 40;
+  REQUIRE(ok(v.configure(o)));
+  return v;
+}
+
+double binom(int n, int k) {
+  double c = 1.0;
+  for (int i = 0; i < k; ++i) c = c * (n - i) / (i + 1);
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("HOHCT equals brute-force enumeration on 4200 seeded EKF-like problems (double)") {
+  BatchValidator<ConfigD>& v = exactValidatorD();
+  ProblemRng rng(20130662);
+  const int kProblems = 4200;
+  int identical = 0, ties = 0, eq16 = 0;
+  int histogram[15] = {};
+  for (int i = 0; i < kProblems; ++i) {
+    const int m = 1 + i % 14;
+    const int planted = rng.uniformInt(0, std::min(m, 6));
+    GeneratorOptions go;
+    go.outlierMinSigma = rng.uniform(0.5, 4.0);  // from invisible to blatant
+    go.outlierMaxSigma = go.outlierMinSigma + rng.uniform(0.0, 30.0);
+    go.poseScale = rng.uniform(0.3, 3.0);
+    const GeneratedProblem p = generateProblem(rng, m, planted, go);
+    std::uint8_t accepted[ConfigD::kMaxPairs];
+    ValidationResult<double> res;
+    REQUIRE(ok(v.validate(ValidationMethod::kHohct, viewOf(p.S), p.g.data(), accepted, &res)));
+    CHECK_FALSE(res.budgetHit);
+    const BruteForce bf = bruteForce(p, [&](int d) { return v.threshold(d); });
+    const std::uint64_t mask = maskOf(accepted, m);
+    const double direct = directD2(p, mask);
+    CHECK(res.r == m - popcount(mask));
+    CHECK(std::fabs(res.d2 - direct) <= 1e-9 * direct + 1e-12);  // the downdate, in situ
+    CHECK(direct <= v.threshold(2 * popcount(mask)));
+    if (mask == bf.mask) {
+      ++identical;
+    } else {
+      // Only an exact tie of two same-size hypotheses may differ.
+      const bool tie = popcount(mask) == bf.count && std::fabs(direct - bf.d2) <= 1e-9 * bf.d2;
+      CHECK_MESSAGE(tie, "problem " << i << " m=" << m << " hohct=" << mask << " brute=" << bf.mask);
+      ties += tie ? 1 : 0;
+    }
+    ++histogram[res.r];
+    // Eq. 16: an exact answer at level r evaluated 1 + sum_{i<=r} C(m, i).
+    double expected = 1.0;
+    for (int l = 1; l <= std::min(res.r, m - 1); ++l) expected += binom(m, l);
+    if (double(res.evaluated) == expected) ++eq16;
+  }
+  std::printf("HOHCT vs brute force (double): %d of %d identical, %d equal-D2 ties, %d differ\n",
+              identical, kProblems, ties, kProblems - identical - ties);
+  std::printf("  r histogram:");
+  for (int r = 0; r <= 14; ++r)
+    if (histogram[r]) std::printf(" r=%d:%d", r, histogram[r]);
+  std::printf("\n  evaluated == 1 + sum C(m,i) (Eq. 16 + 1): %d of %d\n", eq16, kProblems);
+  CHECK(identical + ties == kProblems);
+  CHECK(eq16 == kProblems);
+  CHECK(histogram[0] > 0);
+  CHECK(histogram[3] > 0);  // outliers of every size were really planted
+}
+
+TEST_CASE("HOHCT in float agrees with double brute force on the rejected count") {
+  static BatchValidator<ConfigF> v;
+  ValidationOptions o;
+  o.maxRejected = kMaxRejectDepth;
+  o.hypothesisBudget = std::int64_t(1) << 40;
+  REQUIRE(ok(v.configure(o)));
+  BatchValidator<ConfigD>& vd = exactValidatorD();
+  ProblemRng rng(77);
+  const int kProblems = 1400;
+  int sameR = 0;
+  for (int i = 0; i < kProblems; ++i) {
+    const int m = 1 + i % 14;
+    const GeneratedProblem p = generateProblem(rng, m, rng.uniformInt(0, std::min(m, 4)));
+    const Eigen::MatrixXf Sf = p.S.cast<float>();
+    const Eigen::VectorXf gf = p.g.cast<float>();
+    std::uint8_t accepted[ConfigF::kMaxPairs];
+    ValidationResult<float> res;
+    REQUIRE(ok(v.validate(ValidationMethod::kHohct, viewOf(Sf), gf.data(), accepted, &res)));
+    const BruteForce bf = bruteForce(p, [&](int d) { return vd.threshold(d); });
+    if (res.r == m - bf.count) ++sameR;
+  }
+  std::printf("HOHCT float vs double brute force: same r in %d of %d\n", sameR, kProblems);
+  CHECK(sameR >= kProblems * 99 / 100);  // float rounding may flip a borderline gate
+}
+
+TEST_CASE("downdate formula equals the direct D² to 1e-9 relative") {
+  ProblemRng rng(4242);
+  double worst = 0.0;
+  int cases = 0;
+  for (int i = 0; i < 400; ++i) {
+    const int m = rng.uniformInt(2, 40);
+    const GeneratedProblem p = generateProblem(rng, m, rng.uniformInt(0, 3));
+    const int n = 2 * m;
+    // Independent reference of L = S^-1 and w = L g (Eigen, test side).
+    const Eigen::LLT<Eigen::MatrixXd> llt(p.S);
+    const Eigen::MatrixXd L = llt.solve(Eigen::MatrixXd::Identity(n, n));
+    const Eigen::VectorXd w = L * p.g;
+    const double d2 = p.g.dot(w);
+    for (int t = 0; t < 5; ++t) {
+      const int rsize = rng.uniformInt(1, std::min(4, m - 1));
+      std::vector<int> R;
+      while (int(R.size()) < rsize) {
+        const int j = rng.uniformInt(0, m - 1);
+        if (std::find(R.begin(), R.end(), j) == R.end()) R.push_back(j);
+      }
+      Eigen::MatrixXd LRR(2 * rsize, 2 * rsize);
+      Eigen::VectorXd wR(2 * rsize);
+      for (int a = 0; a < 2 * rsize; ++a) {
+        const int pa = 2 * R[a / 2] + a % 2;
+        wR(a) = w(pa);
+        for (int b = 0; b < 2 * rsize; ++b) LRR(a, b) = L(pa, 2 * R[b / 2] + b % 2);
+      }
+      const double downdated = d2 - wR.dot(LRR.llt().solve(wR));
+      std::uint64_t keep = (m == 64) ? ~std::uint64_t(0) : (std::uint64_t(1) << m) - 1;
+      for (int j : R) keep &= ~(std::uint64_t(1) << j);
+      const double direct = directD2(p, keep);
+      const double rel = std::fabs(downdated - direct) / direct;
+      CHECK(rel < 1e-9);
+      worst = std::max(worst, rel);
+      ++cases;
+    }
+  }
+  std::printf("downdate vs direct D2: %d cases, worst relative difference %.3g\n", cases, worst);
+}
+
+TEST_CASE("HOHCT's reported D² equals the direct D² for large m and for the greedy path") {
+  static BatchValidator<ConfigD> v;
+  ProblemRng rng(99);
+  double worst = 0.0;
+  int greedy = 0;
+  for (int i = 0; i < 200; ++i) {
+    const int m = rng.uniformInt(15, 64);
+    const int planted = rng.uniformInt(0, 6);  // beyond r_max = 3 sometimes
+    GeneratorOptions go;
+    go.outlierMinSigma = 5.0;
+    const GeneratedProblem p = generateProblem(rng, m, planted, go);
+    std::uint8_t accepted[ConfigD::kMaxPairs];
+    ValidationResult<double> res;
+    REQUIRE(ok(v.validate(ValidationMethod::kHohct, viewOf(p.S), p.g.data(), accepted, &res)));
+    std::uint64_t mask = 0;
+    int kept = 0;
+    for (int j = 0; j < m; ++j) kept += accepted[j];
+    // directD2 takes a 64-bit mask: build it only over the kept pairs.
+    for (int j = 0; j < m; ++j)
+      if (accepted[j]) mask |= std::uint64_t(1) << j;
+    const double direct = directD2(p, mask);
+    const double rel = std::fabs(res.d2 - direct) / std::max(direct, 1e-300);
+    CHECK(rel < 1e-9);
+    CHECK(direct <= v.threshold(2 * kept));  // jointly compatible, also when greedy
+    CHECK(res.r == m - kept);
+    worst = std::max(worst, rel);
+    greedy += res.budgetHit ? 1 : 0;
+  }
+  std::printf("HOHCT m=15..64: worst |d2 - direct| / direct = %.3g; %d greedy fallbacks\n", worst,
+              greedy);
+  CHECK(greedy > 0);
+}
