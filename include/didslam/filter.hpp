@@ -29,7 +29,10 @@ struct Measurement {
 ///
 /// Invariants: x holds the camera state and featureCount() features in slots
 /// 0..n-1, contiguous (SPEC §8); P is dim() x dim(), exactly symmetric; q_WC
-/// has unit norm after every predict() and update(). All storage — x, P, the
+/// has unit norm after every predict() and update(), and P carries no
+/// variance along q_WC itself (the renormalisation Jacobian removes it: a unit
+/// quaternion has no norm error), so P is positive definite on the tangent
+/// space — in every direction but that one. All storage — x, P, the
 /// gain and innovation scratch — is inside the object (sizeof(Filter) is the
 /// footprint of the filter); no call allocates or puts a state-sized matrix on
 /// the stack. A call that returns a status other than kOk leaves the filter as
