@@ -46,8 +46,12 @@ endfunction()
 
 didslam_poison_link(didslam_poison_link didslam_core)
 list(LENGTH _didslam_poison_symbols _n)
+find_program(DIDSLAM_SIZE NAMES ${CMAKE_CXX_COMPILER_TARGET}-size arm-none-eabi-size)
 add_test(NAME proof_m7_poison_link
-  COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target didslam_poison_link)
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DTARGET=didslam_poison_link
+          -DMAP=${CMAKE_CURRENT_BINARY_DIR}/didslam_poison_link.map
+          -DELF=$<TARGET_FILE:didslam_poison_link> -DSIZE=${DIDSLAM_SIZE}
+          -P ${PROJECT_SOURCE_DIR}/cmake/check_poison_link.cmake)
 # Both tests drive the build tool in this build tree: never at the same time.
 set_tests_properties(proof_m7_poison_link PROPERTIES RESOURCE_LOCK didslam_build_tree)
 message(STATUS "didslam: Cortex-M7 poison link wraps ${_n} heap/exception symbols")
