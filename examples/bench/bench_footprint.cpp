@@ -1,0 +1,102 @@
+// didslam_bench_footprint: the footprint table of the README — sizeof the
+// filter and the deepest stack any filter call reaches — for the float and
+// double configurations of this build.
+//
+// Stack depth is measured, not estimated: before each call the stack below
+// the caller is painted with a pattern, and afterwards the lowest overwritten
+// byte gives the depth the call (with everything it called) reached. The run
+// is the measurement-level simulation with features removed and re-added, so
+// every filter entry point is exercised at full state size.
+#include <didslam/filter.hpp>
+#include <didslam/sim/measurement_sim.hpp>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+
+using namespace didslam;
+
+namespace {
+
+constexpr std::size_t kProbeBytes = 64 * 1024;  // painted below the caller
+constexpr std::size_t kMargin = 512;             // left for the painter itself
+constexpr unsigned char kPaint = 0xA5;
+
+std::size_t g_deepest = 0;
+
+/// Runs op and records how deep below this frame the stack went.
+template <typename Op>
+__attribute__((noinline)) void probe(Op&& op) {
+  volatile unsigned char* top = static_cast<volatile unsigned char*>(__builtin_frame_address(0));
+  volatile unsigned char* low = top - kProbeBytes;
+  for (volatile unsigned char* p = low; p < top - kMargin; ++p) *p = kPaint;
+  op();
+  volatile unsigned char* p = low;
+  while (p < top - kMargin && *p == kPaint) ++p;
+  const std::size_t depth = std::size_t(top - p);
+  if (depth > g_deepest) g_deepest = depth;
+}
+
+template <typename Cfg>
+std::size_t deepestStack() {
+  using F = Filter<Cfg>;
+  using S = typename F::Scalar;
+  static F filter;
+  static sim::MeasurementSim<64> sim;
+  static Measurement<S> meas[F::kMaxMeasurements];
+  g_deepest = 0;
+  sim::MeasurementSimParams params;
+  params.points = F::kMaxFeatures < 64 ? F::kMaxFeatures : 64;
+  if (!sim.init(params, 3)) std::abort();
+  CameraState<S> xv;
+  CameraCovariance<S> P0;
+  sim.initialEstimate<S>(xv, P0);
+  probe([&] { static_cast<void>(filter.reset(xv, P0)); });
+  for (int j = 0; j < params.points; ++j) {
+    Vec6<S> y;
+    Mat6<S> Py;
+    if (!sim.pointPrior<S>(j, y, Py)) std::abort();
+    probe([&] { static_cast<void>(filter.addFeature(y, Mat<S, 6, 13>::Zero(), Py, nullptr)); });
+  }
+  const CameraModel<S> camera = sim.camera<S>();
+  for (int k = 0; k < 100; ++k) {
+    sim.step();
+    probe([&] { static_cast<void>(filter.predict(S(sim.dt()), sim.motionNoise<S>())); });
+    int m = 0;
+    for (int i = 0; i < filter.featureCount(); ++i) {
+      Status st = Status::kOk;
+      probe([&] { st = filter.predictMeasurement(i, camera, meas[m]); });
+      Vec2<double> z;
+      if (st != Status::kOk || !sim.observe(i, 5.0, z)) continue;
+      meas[m++].z = z.cast<S>();
+    }
+    if (m > 0) {
+      probe([&] { static_cast<void>(filter.computeInnovation(meas, m)); });
+      probe([&] { static_cast<void>(filter.update(nullptr)); });
+    }
+    if (k % 20 == 19) {
+      const Vec6<S> y = filter.feature(0);
+      probe([&] { static_cast<void>(filter.removeFeature(0)); });
+      probe([&] {
+        static_cast<void>(filter.addFeature(y, Mat<S, 6, 13>::Zero(), Mat6<S>::Identity() * S(1e-4), nullptr));
+      });
+    }
+  }
+  return g_deepest;
+}
+
+}  // namespace
+
+int main() {
+  std::printf("didslam footprint, N_max = %d features (state dim %d), measurement rows <= %d\n",
+              ConfigF::kMaxFeatures, ConfigF::kMaxStateDim, 2 * ConfigF::kMaxMeasurements);
+  std::printf("| configuration | sizeof(Filter) | deepest stack of a filter call |\n");
+  std::printf("|---|---|---|\n");
+  const std::size_t sf = deepestStack<ConfigF>();
+  std::printf("| float,  N_max %d | %zu B | %zu B |\n", ConfigF::kMaxFeatures,
+              sizeof(Filter<ConfigF>), sf);
+  const std::size_t sd = deepestStack<ConfigD>();
+  std::printf("| double, N_max %d | %zu B | %zu B |\n", ConfigD::kMaxFeatures,
+              sizeof(Filter<ConfigD>), sd);
+  return 0;
+}
