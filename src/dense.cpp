@@ -8,20 +8,24 @@ namespace didslam::dense {
 template <typename S>
 Status choleskyInPlace(MatrixView<S> A) {
   const int n = A.rows;
-  // Right-looking variant by columns (column j is final once its pivot is
-  // taken), contiguous in column-major storage.
+  // Left-looking by columns: column j (rows j..n-1) receives the axpys
+  // -A(j,k) * A(j.., k) of the finished columns k < j, then is scaled by its
+  // pivot. Each element sees the same subtractions in the same order k = 0..j-1
+  // as the dot-product form, so the result is the same, but the inner loop
+  // runs down contiguous columns and vectorises.
   for (int j = 0; j < n; ++j) {
-    S d = A(j, j);
-    for (int k = 0; k < j; ++k) d -= A(j, k) * A(j, k);
+    S* __restrict cj = &A(0, j);  // columns k < j and j never overlap
+    for (int k = 0; k < j; ++k) {
+      const S* __restrict ck = &A(0, k);
+      const S ajk = ck[j];
+      for (int i = j; i < n; ++i) cj[i] -= ck[i] * ajk;
+    }
+    const S d = cj[j];
     if (!(d > S(0)) || !std::isfinite(d)) return Status::kNotPositiveDefinite;
     const S ljj = std::sqrt(d);
-    A(j, j) = ljj;
+    cj[j] = ljj;
     const S inv = S(1) / ljj;
-    for (int i = j + 1; i < n; ++i) {
-      S s = A(i, j);
-      for (int k = 0; k < j; ++k) s -= A(i, k) * A(j, k);
-      A(i, j) = s * inv;
-    }
+    for (int i = j + 1; i < n; ++i) cj[i] *= inv;
   }
   return Status::kOk;
 }
