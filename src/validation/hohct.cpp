@@ -47,10 +47,10 @@ void invertLowerInPlace(MatrixView<S> A) {
   for (int j = n - 1; j >= 0; --j) {
     const S djj = S(1) / A(j, j);
     A(j, j) = djj;
-    S* col = &A(0, j);
+    S* __restrict col = &A(0, j);  // columns j and k > j never overlap
     for (int k = n - 1; k > j; --k) {
       const S t = col[k];
-      const S* ak = &A(0, k);
+      const S* __restrict ak = &A(0, k);
       col[k] = ak[k] * t;
       for (int i = k + 1; i < n; ++i) col[i] += ak[i] * t;
     }
@@ -98,11 +98,12 @@ void buildInformation(MatrixView<S> A, S* diagU) {
     for (int r = 0; r < c; ++r) A(r, c) = A(c, r);
   }
   for (int j = 0; j < n; ++j) {
-    S* lj = &A(0, j);
+    S* __restrict lj = &A(0, j);
     for (int i = j; i < n; ++i) lj[i] = S(0);
-    for (int k = j; k < n; ++k) {
-      const S* uk = &A(0, k);
-      const S ujk = (k == j) ? diagU[j] : uk[j];
+    lj[j] = diagU[j] * diagU[j];
+    for (int k = j + 1; k < n; ++k) {
+      const S* __restrict uk = &A(0, k);  // k > j: a different column
+      const S ujk = uk[j];
       for (int i = j; i < k; ++i) lj[i] += ujk * uk[i];
       lj[k] += ujk * diagU[k];
     }
@@ -146,11 +147,66 @@ bool removePair(MatrixView<S> L, S* w, S* d2, const std::uint8_t* active, int m,
   return true;
 }
 
+// The leaves below one prefix P of a level (P = the first level-1 rejected
+// pairs, its factor in rows 0..rows-1 of C, C^-1 w_P in yP and
+// w_P^T L_PP^-1 w_P in removedP): for every last pair j >= first,
+//     D²_(all but P+j) = D² - removedP - (r_j^T Z_j^-1 r_j),
+// Z_j = L_jj - X_j^T X_j and r_j = w_j - X_j^T yP with X_j = C^-1 L_Pj: the
+// last step of the downdate, with no factor stored. kRows >= 0 fixes rows at
+// compile time (levels 1..3, unrolled; a call costs more than its arithmetic
+// there); kRows < 0 takes it at run time. Updates the level's best.
+template <int kRows, typename S>
+void sweepLeaves(ConstMatrixView<S> L, const S* w, const S* pairBlocks, int m, int rowsRuntime,
+                 const int* prefixRows, const S* invDiag, ConstMatrixView<S> C, const S* yP,
+                 S d2Full, S removedP, int first, const int* prefix, const Workspace<S>& ws,
+                 std::int64_t* leaves, bool* found, S* bestD2) {
+  const int rows = kRows >= 0 ? kRows : rowsRuntime;
+  S x0[2 * kMaxRejectDepth];
+  S x1[2 * kMaxRejectDepth];
+  for (int j = first; j < m; ++j) {
+    // L_Pj by symmetry from the contiguous columns of the prefix rows.
+    for (int l = 0; l < rows; ++l) {
+      const S* col = &L(0, prefixRows[l]);
+      x0[l] = col[2 * j];
+      x1[l] = col[2 * j + 1];
+    }
+    S s00 = pairBlocks[3 * j], s10 = pairBlocks[3 * j + 1], s11 = pairBlocks[3 * j + 2];
+    S r0 = w[2 * j], r1 = w[2 * j + 1];
+    for (int l = 0; l < rows; ++l) {  // X = C^-1 L_Pj, and the Schur terms on the fly
+      S a0 = x0[l], a1 = x1[l];
+      for (int k = 0; k < l; ++k) {
+        a0 -= C(l, k) * x0[k];
+        a1 -= C(l, k) * x1[k];
+      }
+      a0 *= invDiag[l];
+      a1 *= invDiag[l];
+      x0[l] = a0;
+      x1[l] = a1;
+      s00 -= a0 * a0;
+      s10 -= a1 * a0;
+      s11 -= a1 * a1;
+      r0 -= a0 * yP[l];
+      r1 -= a1 * yP[l];
+    }
+    S q = S(0);
+    if (!detail::quadForm2(s00, s10, s11, r0, r1, &q)) continue;  // numerically singular
+    ++*leaves;
+    const S d2 = d2Full - (removedP + q);  // the downdate
+    if (!*found || d2 < *bestD2) {
+      *found = true;
+      *bestD2 = d2;
+      for (int a = 0; a < rows / 2; ++a) ws.bestIndex[a] = prefix[a];
+      ws.bestIndex[rows / 2] = j;
+    }
+  }
+}
+
 // One level of Algorithm 8 (HOHCT-Rec): all subsets R of `level` pairs, in
-// lexicographic order, depth-first. Depth d holds rejected pair index[d] and
-// rows 2d, 2d+1 of the Cholesky factor of L_RR (in ws.depthFactor);
-// depthD2[d + 1] accumulates w_R^T L_RR^-1 w_R. Writes the smallest
-// D²_(all but R) and its R (ws.bestIndex); returns the leaves evaluated.
+// lexicographic order, depth-first over the prefixes of level - 1 pairs; the
+// leaves below each prefix are swept by sweepLeaves. Prefix depth d holds
+// pair index[d] and rows 2d, 2d+1 of the Cholesky factor of L_PP (in
+// ws.depthFactor); depthD2[d + 1] accumulates w_P^T L_PP^-1 w_P. Writes the
+// smallest D²_(all but R) and its R (ws.bestIndex); returns the leaves.
 template <typename S>
 std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const S* pairBlocks, int m, int level,
                          S d2Full, const Workspace<S>& ws, S* bestD2) {
@@ -159,48 +215,74 @@ std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const S* pairBlocks, 
   S* t0 = ws.vecC;
   S* t1 = ws.vecD;
   int* index = ws.index;
+  int prefixRows[2 * kMaxRejectDepth];
+  S invDiag[2 * kMaxRejectDepth];
   std::int64_t leaves = 0;
   bool found = false;
   ws.depthD2[0] = S(0);
-  int d = 0;
-  index[0] = -1;
-  while (true) {
-    const int j = ++index[d];
-    if (j > m - level + d) {  // no room left for the deeper pairs
-      if (d == 0) break;
-      --d;
-      continue;
+  const int prefixSize = level - 1;
+  auto sweep = [&](int first) {
+    const int rows = 2 * prefixSize;
+    const ConstMatrixView<S> Cc(C);
+    const S removedP = ws.depthD2[prefixSize];
+    switch (rows) {
+      case 0:
+        sweepLeaves<0>(L, w, pairBlocks, m, rows, prefixRows, invDiag, Cc, ws.depthVec, d2Full,
+                       removedP, first, index, ws, &leaves, &found, bestD2);
+        break;
+      case 2:
+        sweepLeaves<2>(L, w, pairBlocks, m, rows, prefixRows, invDiag, Cc, ws.depthVec, d2Full,
+                       removedP, first, index, ws, &leaves, &found, bestD2);
+        break;
+      case 4:
+        sweepLeaves<4>(L, w, pairBlocks, m, rows, prefixRows, invDiag, Cc, ws.depthVec, d2Full,
+                       removedP, first, index, ws, &leaves, &found, bestD2);
+        break;
+      default:
+        sweepLeaves<-1>(L, w, pairBlocks, m, rows, prefixRows, invDiag, Cc, ws.depthVec, d2Full,
+                        removedP, first, index, ws, &leaves, &found, bestD2);
     }
-    const int rows = 2 * d;
-    for (int a = 0; a < d; ++a) {  // gather L_{R,j}
-      const int pa = 2 * index[a];
-      t0[2 * a] = L(pa, 2 * j);
-      t0[2 * a + 1] = L(pa + 1, 2 * j);
-      t1[2 * a] = L(pa, 2 * j + 1);
-      t1[2 * a + 1] = L(pa + 1, 2 * j + 1);
-    }
-    PairExtension<S> e;
-    if (!detail::extendByPair<S>(C, rows, t0, t1, pairBlocks[3 * j], pairBlocks[3 * j + 1],
-                                 pairBlocks[3 * j + 2], ws.depthVec, w[2 * j], w[2 * j + 1], &e))
-      continue;  // L_RR numerically singular: no hypothesis below this one
-    const S removed = ws.depthD2[d] + e.d2Increment;
-    if (d + 1 == level) {
-      ++leaves;
-      const S d2 = d2Full - removed;  // the downdate
-      if (!found || d2 < *bestD2) {
-        found = true;
-        *bestD2 = d2;
-        for (int a = 0; a < d; ++a) ws.bestIndex[a] = index[a];
-        ws.bestIndex[d] = j;
+  };
+  if (prefixSize == 0) {
+    sweep(0);
+  } else {
+    int d = 0;
+    index[0] = -1;
+    while (true) {
+      const int j = ++index[d];
+      if (j > m - level + d) {  // no room left for the deeper pairs
+        if (d == 0) break;
+        --d;
+        continue;
       }
-      continue;
+      const int rows = 2 * d;
+      for (int a = 0; a < d; ++a) {  // gather L_{P,j}
+        const int pa = 2 * index[a];
+        t0[2 * a] = L(pa, 2 * j);
+        t0[2 * a + 1] = L(pa + 1, 2 * j);
+        t1[2 * a] = L(pa, 2 * j + 1);
+        t1[2 * a + 1] = L(pa + 1, 2 * j + 1);
+      }
+      PairExtension<S> e;
+      if (!detail::extendByPair<S>(C, rows, t0, t1, pairBlocks[3 * j], pairBlocks[3 * j + 1],
+                                   pairBlocks[3 * j + 2], ws.depthVec, w[2 * j], w[2 * j + 1],
+                                   &e))
+        continue;  // L_PP numerically singular: no hypothesis below this one
+      detail::storeExtension(C, rows, t0, t1, e);
+      ws.depthVec[rows] = e.y0;
+      ws.depthVec[rows + 1] = e.y1;
+      ws.depthD2[d + 1] = ws.depthD2[d] + e.d2Increment;
+      prefixRows[rows] = 2 * j;
+      prefixRows[rows + 1] = 2 * j + 1;
+      invDiag[rows] = S(1) / e.c00;
+      invDiag[rows + 1] = S(1) / e.c11;
+      if (d + 1 == prefixSize) {
+        sweep(j + 1);
+        continue;
+      }
+      ++d;
+      index[d] = j;
     }
-    detail::storeExtension(C, rows, t0, t1, e);
-    ws.depthVec[rows] = e.y0;
-    ws.depthVec[rows + 1] = e.y1;
-    ws.depthD2[d + 1] = removed;
-    ++d;
-    index[d] = j;
   }
   if (!found) *bestD2 = d2Full;  // every subset was singular: never passes
   return leaves;

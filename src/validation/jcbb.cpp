@@ -96,7 +96,7 @@ Status validateJcbb(const Problem<S>& problem, const ValidationOptions& options,
       detail::PairExtension<S> e;
       if (!detail::extendByPair<S>(C, rows, t0, t1, Sj(2 * j, 2 * j), Sj(2 * j + 1, 2 * j),
                                    Sj(2 * j + 1, 2 * j + 1), yK, g[2 * j], g[2 * j + 1], &e))
-        continue;  // S_KK numerically singular: treat as incompatible
+        return Status::kNotPositiveDefinite;  // S_KK is a principal block of S: S is not SPD
       const S d2 = nodeD2[j] + e.d2Increment;
       if (!(d2 <= thresholds[rows + 2])) continue;  // not jointly compatible
       detail::storeExtension(C, rows, t0, t1, e);

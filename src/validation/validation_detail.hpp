@@ -39,10 +39,18 @@ struct PairExtension {
 template <typename S>
 inline bool extendByPair(ConstMatrixView<S> C, int rows, S* t0, S* t1, S a00, S a10, S a11,
                          const S* yPrev, S v0, S v1, PairExtension<S>* out) {
-  if (rows > 0) {
-    const ConstMatrixView<S> Ck(C.data, rows, rows, C.stride);
-    dense::solveLowerInPlace(Ck, t0);
-    dense::solveLowerInPlace(Ck, t1);
+  // t <- C^-1 t for both columns at once (forward substitution, inline: at
+  // HOHCT's levels rows is 2..6 and a call costs more than the arithmetic).
+  for (int l = 0; l < rows; ++l) {
+    const S* cl = &C(0, l);
+    const S inv = S(1) / cl[l];
+    const S x0 = t0[l] * inv, x1 = t1[l] * inv;
+    t0[l] = x0;
+    t1[l] = x1;
+    for (int i = l + 1; i < rows; ++i) {
+      t0[i] -= cl[i] * x0;
+      t1[i] -= cl[i] * x1;
+    }
   }
   S s00 = a00, s10 = a10, s11 = a11, r0 = v0, r1 = v1;
   for (int l = 0; l < rows; ++l) {
