@@ -16,6 +16,12 @@ const char* toString(Status s) {
     case Status::kNotConverged: return "iteration did not converge";
     case Status::kDegenerate: return "degenerate geometry";
     case Status::kBudgetExhausted: return "work budget exhausted";
+    case Status::kEndOfStream: return "end of stream";
+    case Status::kTimeout: return "timed out";
+    case Status::kDeviceLost: return "device lost";
+    case Status::kUnsupportedFormat: return "unsupported format";
+    case Status::kBadData: return "bad data";
+    case Status::kBadState: return "call not valid in this state";
   }
   return "unknown status";
 }

@@ -20,6 +20,13 @@ enum class [[nodiscard]] Status : std::uint8_t {
   kNotConverged,        ///< a bounded iteration ended before its tolerance
   kDegenerate,          ///< the geometry does not determine the answer
   kBudgetExhausted,     ///< a work budget was used up; the result is flagged
+  // Camera ports and frames (SPEC §12).
+  kEndOfStream,         ///< a recorded or simulated sequence has no more frames
+  kTimeout,             ///< no frame arrived within the requested time
+  kDeviceLost,          ///< the camera vanished (unplugged, ENODEV, EIO)
+  kUnsupportedFormat,   ///< the camera or file offers no usable format or size
+  kBadData,             ///< a frame or file is corrupt, truncated or of the wrong size
+  kBadState,            ///< the call is not valid in the object's current state
 };
 
 /// A static string naming the status; never null.

@@ -10,7 +10,9 @@ TEST_CASE("every status has a distinct name") {
   const Status all[] = {Status::kOk, Status::kInvalidArgument, Status::kNonFinite,
                         Status::kNotPositiveDefinite, Status::kCapacityExceeded,
                         Status::kNotFound, Status::kBehindCamera, Status::kOutsideImage,
-                        Status::kNotConverged, Status::kDegenerate, Status::kBudgetExhausted};
+                        Status::kNotConverged, Status::kDegenerate, Status::kBudgetExhausted,
+                        Status::kEndOfStream, Status::kTimeout, Status::kDeviceLost,
+                        Status::kUnsupportedFormat, Status::kBadData, Status::kBadState};
   for (Status a : all) {
     CHECK(std::strcmp(toString(a), "unknown status") != 0);
     for (Status b : all)
