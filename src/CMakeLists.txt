@@ -14,8 +14,12 @@ add_library(didslam_core STATIC
   dense.cpp
   filter.cpp
 )
-# Validation (HOHCT, JCBB, IC) lists its own sources.
-include(${CMAKE_CURRENT_SOURCE_DIR}/validation/sources.cmake OPTIONAL)
+# Each module folder (validation/, frontend/, …) lists its own sources in a
+# sources.cmake of target_sources(didslam_core PRIVATE …).
+file(GLOB DIDSLAM_MODULE_SOURCE_LISTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/sources.cmake)
+foreach(list IN LISTS DIDSLAM_MODULE_SOURCE_LISTS)
+  include(${list})
+endforeach()
 
 add_library(didslam::core ALIAS didslam_core)
 set_target_properties(didslam_core PROPERTIES OUTPUT_NAME didslam_core EXPORT_NAME core)

@@ -32,7 +32,8 @@ if(NOT DIDSLAM_SANITIZE)
 endif()
 
 add_subdirectory(core)
-foreach(area validation proofs)
+# One folder per area of src/ (plus proofs/); each has its own CMakeLists.txt.
+foreach(area validation proofs frontend pnp sim engine ports tool)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
