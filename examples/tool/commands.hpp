@@ -1,0 +1,9 @@
+// The subcommands of the `didslam` tool. Each lives in <name>_command.cpp and
+// takes (argc, argv) with argv[0] = the subcommand's name; it returns the
+// process exit status: 0 success, 2 bad usage or malformed input (after a
+// one-line reason on stderr), 1 anything else that failed.
+//
+// To add one: declare it here and add a row to kCommands in main.cpp.
+#pragma once
+
+int validateCommand(int argc, char** argv);
