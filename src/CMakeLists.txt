@@ -13,6 +13,7 @@ add_library(didslam_core STATIC
   measurement_model.cpp
   dense.cpp
   filter.cpp
+  delayed_init.cpp
 )
 # Each module folder (validation/, frontend/, …) lists its own sources in a
 # sources.cmake of target_sources(didslam_core PRIVATE …).

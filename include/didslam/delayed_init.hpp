@@ -1,0 +1,63 @@
+// Delayed inverse-depth (DI-D) initialisation: parallax of a tracked
+// candidate and its promotion to a state feature (SPEC §7, Fig. 3,
+// Algorithm 7).
+#pragma once
+
+#include <didslam/camera_model.hpp>
+#include <didslam/pose.hpp>
+#include <didslam/status.hpp>
+#include <didslam/types.hpp>
+
+namespace didslam {
+
+/// The triangle of a candidate λ: first seen at pixel uv1 from pose 1, now
+/// at uv2 from pose 2. b = r_WC2 - r_WC1; beta = angle(d1, b),
+/// gamma = angle(d2, -b), alpha = pi - beta - gamma (the angle at the point).
+template <typename S>
+struct Parallax {
+  S alpha = S(0);       ///< rad, parallax angle at the point
+  S beta = S(0);        ///< rad
+  S gamma = S(0);       ///< rad
+  S baseline_m = S(0);  ///< |b|
+};
+
+/// The promoted feature y_new = g(r1, q1, u1, v1, r_WC, q_WC, u2, v2) and its
+/// Jacobians: J_y_xv (6x13) with respect to the current camera state (non-zero
+/// in the r_WC, q_WC columns) and J_y_lambda (6x11) with respect to the
+/// candidate's own inputs [r1 (3), q1 (4), u1 v1 (2), u2 v2 (2)].
+template <typename S>
+struct Promotion {
+  Parallax<S> parallax;
+  Vec6<S> y = Vec6<S>::Zero();
+  Mat<S, 6, 13> J_y_xv = Mat<S, 6, 13>::Zero();
+  Mat<S, 6, 11> J_y_lambda = Mat<S, 6, 11>::Zero();
+};
+
+/// Unit ray in W through distorted pixel uv seen from pose (SPEC §7: d = R(q) ray(u, v)).
+/// kNotConverged / kNonFinite from the camera's unprojection.
+template <typename S>
+Status worldRay(const CameraModel<S>& camera, const Pose<S>& pose, const Vec2<S>& uv, Vec3<S>& d);
+
+/// The parallax of a candidate. kDegenerate when the baseline is zero or a
+/// ray is parallel to it.
+template <typename S>
+Status computeParallax(const CameraModel<S>& camera, const Pose<S>& pose1, const Vec2<S>& uv1,
+                       const Pose<S>& pose2, const Vec2<S>& uv2, Parallax<S>& out);
+
+/// y_new = [r1, theta(d1), phi(d1), rho] with rho = sin(alpha) / (|b| sin(gamma))
+/// (the sine rule: the depth along d1 is |b| sin(gamma) / sin(alpha)), and its
+/// Jacobians. pose2 is the current camera pose. kDegenerate for a degenerate
+/// triangle (alpha, beta or gamma near 0 or pi) or a ray along ±y (theta
+/// undefined).
+template <typename S>
+Status promoteCandidate(const CameraModel<S>& camera, const Pose<S>& pose1, const Vec2<S>& uv1,
+                        const Pose<S>& pose2, const Vec2<S>& uv2, Promotion<S>& out);
+
+/// P_extra = J_lambda blkdiag(P_pose1, R_uv, R_uv) J_lambda^T, the part of the
+/// new feature's covariance that comes from the candidate's own inputs
+/// (SPEC §7); the filter adds J_y_xv P_vv J_y_xv^T and the cross-covariance.
+template <typename S>
+Mat6<S> promotionInputCovariance(const Mat<S, 6, 11>& J_y_lambda, const Mat<S, 7, 7>& P_pose1,
+                                 S sigma_px);
+
+}  // namespace didslam

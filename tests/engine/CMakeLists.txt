@@ -1,0 +1,2 @@
+didslam_add_test(test_delayed_init test_delayed_init.cpp)
+target_link_libraries(test_delayed_init PRIVATE didslam::measurement_sim)

@@ -1,0 +1,234 @@
+// DI-D (SPEC §7): parallax geometry, the promotion Jacobians against central
+// differences, and a Monte-Carlo check that the promoted feature's covariance
+// matches the sampled spread of the initialisation function.
+#include <didslam/delayed_init.hpp>
+#include <didslam/inverse_depth.hpp>
+#include <didslam/rotation.hpp>
+#include <didslam/sim/random.hpp>
+#include <doctest/doctest.h>
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <cstdio>
+
+#include "support/numeric_diff.hpp"
+
+using namespace didslam;
+using didslam::test::centralDifference;
+using didslam::test::relativeError;
+
+namespace {
+
+template <typename S>
+CameraModel<S> camera() {
+  CameraIntrinsics<S> k;
+  k.width = 424;
+  k.height = 240;
+  k.fx = k.fy = S(220);
+  k.cx = S(211.5);
+  k.cy = S(119.5);
+  k.k1 = S(-0.12);
+  k.k2 = S(0.02);
+  CameraModel<S> cam;
+  REQUIRE(cam.init(k) == Status::kOk);
+  return cam;
+}
+
+/// Two poses and a point seen from both; the pixels are exact.
+template <typename S>
+struct Scene {
+  Pose<S> pose1, pose2;
+  Vec2<S> uv1, uv2;
+  Vec3<double> point;
+};
+
+template <typename S>
+bool makeScene(sim::Random& rng, const CameraModel<S>& cam, double baseline, Scene<S>& sc) {
+  Pose<double> p1, p2;
+  p1.r_WC = Vec3<double>(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+  p1.q_WC = quatFromRotationVector<double>(
+      Vec3<double>(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)), nullptr);
+  const Vec3<double> dir(rng.uniform(-1, 1), rng.uniform(-0.3, 0.3), rng.uniform(-1, 1));
+  p2.r_WC = p1.r_WC + baseline * dir.normalized();
+  p2.q_WC = quatMultiply<double>(
+      p1.q_WC, quatFromRotationVector<double>(
+                   Vec3<double>(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)),
+                   nullptr));
+  // A point in front of camera 1, 1 to 4 m away, seen by both.
+  const double depth = rng.uniform(1.0, 4.0);
+  const Vec3<double> p_C1(rng.uniform(-0.5, 0.5) * depth, rng.uniform(-0.3, 0.3) * depth, depth);
+  sc.point = rotationMatrix<double>(p1.q_WC) * p_C1 + p1.r_WC;
+  const CameraModel<double> camd = [&] {
+    CameraIntrinsics<double> k;
+    const auto& ks = cam.intrinsics();
+    k.width = ks.width; k.height = ks.height;
+    k.fx = double(ks.fx); k.fy = double(ks.fy); k.cx = double(ks.cx); k.cy = double(ks.cy);
+    k.k1 = double(ks.k1); k.k2 = double(ks.k2);
+    CameraModel<double> c;
+    static_cast<void>(c.init(k));
+    return c;
+  }();
+  Vec2<double> uv1, uv2;
+  const Vec3<double> p_C2 = rotationMatrix<double>(p2.q_WC).transpose() * (sc.point - p2.r_WC);
+  if (camd.project(p_C1, uv1, nullptr) != Status::kOk || !camd.inImage(uv1, 6)) return false;
+  if (camd.project(p_C2, uv2, nullptr) != Status::kOk || !camd.inImage(uv2, 6)) return false;
+  sc.pose1.r_WC = p1.r_WC.cast<S>();
+  sc.pose1.q_WC = p1.q_WC.cast<S>();
+  sc.pose2.r_WC = p2.r_WC.cast<S>();
+  sc.pose2.q_WC = p2.q_WC.cast<S>();
+  sc.uv1 = uv1.cast<S>();
+  sc.uv2 = uv2.cast<S>();
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("the promoted feature is the triangulated point", S, float, double) {
+  const CameraModel<S> cam = camera<S>();
+  sim::Random rng(11);
+  int tested = 0;
+  for (int i = 0; i < 500 && tested < 200; ++i) {
+    Scene<S> sc;
+    if (!makeScene(rng, cam, rng.uniform(0.05, 0.6), sc)) continue;
+    Promotion<S> pr;
+    if (promoteCandidate<S>(cam, sc.pose1, sc.uv1, sc.pose2, sc.uv2, pr) != Status::kOk) continue;
+    ++tested;
+    Vec3<S> p;
+    REQUIRE(inverseDepthToEuclidean<S>(pr.y, p, nullptr) == Status::kOk);
+    // Exact pixels: the point comes back up to the unprojection tolerance,
+    // which the sine rule amplifies by depth / baseline.
+    const double depth = (sc.point - sc.pose1.r_WC.template cast<double>()).norm();
+    const double tol = (sizeof(S) == 4 ? 2e-4 : 1e-7) * depth * depth / double(pr.parallax.baseline_m);
+    CHECK((p.template cast<double>() - sc.point).norm() < tol + (sizeof(S) == 4 ? 1e-4 : 1e-9));
+    CHECK(pr.parallax.alpha > S(0));
+    CHECK(std::fabs(double(pr.parallax.alpha + pr.parallax.beta + pr.parallax.gamma) - M_PI) < 1e-5);
+    Parallax<S> px;
+    REQUIRE(computeParallax<S>(cam, sc.pose1, sc.uv1, sc.pose2, sc.uv2, px) == Status::kOk);
+    CHECK(std::fabs(double(px.alpha - pr.parallax.alpha)) < 1e-4);
+  }
+  CHECK(tested >= 150);
+  // No baseline, NaN: statuses.
+  Scene<S> sc;
+  while (!makeScene(rng, cam, 0.3, sc)) {
+  }
+  Promotion<S> pr;
+  CHECK(promoteCandidate<S>(cam, sc.pose1, sc.uv1, sc.pose1, sc.uv1, pr) == Status::kDegenerate);
+  Vec2<S> bad = sc.uv2;
+  bad(0) = S(NAN);
+  CHECK(promoteCandidate<S>(cam, sc.pose1, sc.uv1, sc.pose2, bad, pr) == Status::kNonFinite);
+}
+
+TEST_CASE_TEMPLATE("promotion Jacobians against central differences", S, float, double) {
+  const CameraModel<S> cam = camera<S>();
+  sim::Random rng(12);
+  int tested = 0;
+  for (int i = 0; i < 400 && tested < 100; ++i) {
+    Scene<S> sc;
+    if (!makeScene(rng, cam, rng.uniform(0.1, 0.6), sc)) continue;
+    Promotion<S> pr;
+    if (promoteCandidate<S>(cam, sc.pose1, sc.uv1, sc.pose2, sc.uv2, pr) != Status::kOk) continue;
+    ++tested;
+    // Current camera state x_v = [r_WC, q_WC, v_W, w_C].
+    Mat<S, 13, 1> xv = Mat<S, 13, 1>::Zero();
+    xv.template head<3>() = sc.pose2.r_WC;
+    xv.template segment<4>(3) = sc.pose2.q_WC;
+    auto fx = [&](const Mat<S, 13, 1>& x) {
+      Pose<S> p2;
+      p2.r_WC = x.template head<3>();
+      p2.q_WC = x.template segment<4>(3);
+      Promotion<S> o;
+      REQUIRE(promoteCandidate<S>(cam, sc.pose1, sc.uv1, p2, sc.uv2, o) == Status::kOk);
+      return o.y;
+    };
+    Mat<S, 11, 1> lam;
+    lam << sc.pose1.r_WC, sc.pose1.q_WC, sc.uv1, sc.uv2;
+    auto fl = [&](const Mat<S, 11, 1>& l) {
+      Pose<S> p1;
+      p1.r_WC = l.template head<3>();
+      p1.q_WC = l.template segment<4>(3);
+      Promotion<S> o;
+      REQUIRE(promoteCandidate<S>(cam, p1, Vec2<S>(l.template segment<2>(7)), sc.pose2,
+                                  Vec2<S>(l.template segment<2>(9)), o) == Status::kOk);
+      return o.y;
+    };
+    const S h = didslam::test::DiffTolerance<S>::kStep;
+    const S tol = (sizeof(S) == 4 ? S(2e-2) : S(1e-5));
+    CHECK(relativeError(pr.J_y_xv, centralDifference<6, 13>(fx, xv, h)) < tol);
+    // Pixel inputs are O(100): the step scales with them.
+    CHECK(relativeError(pr.J_y_lambda, centralDifference<6, 11>(fl, lam, h)) < tol);
+  }
+  CHECK(tested >= 80);
+}
+
+TEST_CASE("Monte-Carlo: the promoted covariance matches the sampled spread") {
+  using S = double;
+  const CameraModel<S> cam = camera<S>();
+  sim::Random rng(13);
+  Scene<S> sc;
+  Promotion<S> pr;
+  while (!makeScene(rng, cam, 0.25, sc) ||
+         promoteCandidate<S>(cam, sc.pose1, sc.uv1, sc.pose2, sc.uv2, pr) != Status::kOk) {
+  }
+  // Input uncertainty: positions 3 mm, orientation errors 2 mrad per axis
+  // (a rotation vector applied on the right, so the 4x4 quaternion covariance
+  // is its image, rank 3), pixels 1 px. Pose 1 (stored with the candidate)
+  // and the current pose are independent, as SPEC §7 treats them.
+  const double sr = 3e-3, sq = 2e-3, spx = 1.0;
+  auto poseCov = [&](const Quat<double>& q) {
+    Mat<double, 7, 7> P = Mat<double, 7, 7>::Zero();
+    P.block<3, 3>(0, 0) = Mat3<double>::Identity() * sr * sr;
+    const Mat<double, 4, 3> J = quatLeft<double>(q).rightCols<3>() * 0.5;
+    P.block<4, 4>(3, 3) = J * J.transpose() * sq * sq;
+    return P;
+  };
+  const Mat<double, 7, 7> P1 = poseCov(sc.pose1.q_WC), P2 = poseCov(sc.pose2.q_WC);
+  const Mat6<double> predicted =
+      promotionInputCovariance<double>(pr.J_y_lambda, P1, spx) +
+      pr.J_y_xv.leftCols<7>() * P2 * pr.J_y_xv.leftCols<7>().transpose();
+
+  const int kSamples = 20000;
+  Vec6<double> mean = Vec6<double>::Zero();
+  Mat6<double> second = Mat6<double>::Zero();
+  int used = 0;
+  auto perturb = [&](const Pose<double>& p) {
+    Pose<double> o;
+    o.r_WC = p.r_WC + sr * Vec3<double>(rng.normal(), rng.normal(), rng.normal());
+    o.q_WC = quatMultiply<double>(
+        p.q_WC, quatFromRotationVector<double>(
+                    sq * Vec3<double>(rng.normal(), rng.normal(), rng.normal()), nullptr));
+    return o;
+  };
+  for (int i = 0; i < kSamples; ++i) {
+    const Pose<double> p1 = perturb(sc.pose1), p2 = perturb(sc.pose2);
+    const Vec2<double> uv1 = sc.uv1 + spx * Vec2<double>(rng.normal(), rng.normal());
+    const Vec2<double> uv2 = sc.uv2 + spx * Vec2<double>(rng.normal(), rng.normal());
+    Promotion<double> o;
+    if (promoteCandidate<double>(cam, p1, uv1, p2, uv2, o) != Status::kOk) continue;
+    const Vec6<double> d = o.y - pr.y;
+    mean += d;
+    second += d * d.transpose();
+    ++used;
+  }
+  REQUIRE(used > kSamples * 99 / 100);
+  mean /= used;
+  const Mat6<double> sampled = second / used - mean * mean.transpose();
+  // Compare as correlation-normalised differences: (C_s - C_p)_ij /
+  // sqrt(C_p,ii C_p,jj). Sampling error alone is ~1/sqrt(N) = 0.007.
+  double worst = 0;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      worst = std::max(worst, std::fabs(sampled(i, j) - predicted(i, j)) /
+                                  std::sqrt(predicted(i, i) * predicted(j, j)));
+  std::printf("DI-D Monte-Carlo (%d samples, baseline %.3f m, parallax %.2f deg, depth %.2f m): "
+              "sigma_rho predicted %.4g sampled %.4g 1/m; worst normalised covariance error %.4f\n",
+              used, pr.parallax.baseline_m, pr.parallax.alpha * 57.29578,
+              1.0 / pr.y(5), std::sqrt(predicted(5, 5)), std::sqrt(sampled(5, 5)), worst);
+  CHECK(worst < 0.05);
+  for (int i = 0; i < 6; ++i)
+    CHECK(sampled(i, i) == doctest::Approx(predicted(i, i)).epsilon(0.08));
+  // The same comparison with the current-pose term left out must fail: the
+  // check can tell a wrong covariance from a right one.
+  const Mat6<double> incomplete = promotionInputCovariance<double>(pr.J_y_lambda, P1, spx);
+  CHECK(std::fabs(sampled(5, 5) - incomplete(5, 5)) / predicted(5, 5) > 0.08);
+}
