@@ -7,3 +7,4 @@
 #pragma once
 
 int validateCommand(int argc, char** argv);
+int demoCommand(int argc, char** argv);

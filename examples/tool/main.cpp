@@ -17,6 +17,8 @@ struct Command {
 
 // The dispatch table: one row per subcommand (declared in commands.hpp).
 const Command kCommands[] = {
+    {"demo", demoCommand,
+     "the EKF on the built-in measurement-level simulation, with its error"},
     {"validate", validateCommand,
      "replay association problems through HOHCT, JCBB, IC or none (SPEC §5)"},
 };
