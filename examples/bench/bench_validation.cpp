@@ -12,7 +12,7 @@
 // 2^m - sum_{i=1}^{r} 2^(m-i)), both evaluated at the planted r.
 //
 // Usage: didslam_bench_validation [--float] [--problems N] [--cell M R]
-// [--reps N] (--cell runs the one cell m = M, r = R, e.g. under valgrind --tool=callgrind with --reps, which
+// [--reps N] [--outliers MIN MAX] (outlier offsets in sigma, default 8 20; --cell runs the one cell m = M, r = R, e.g. under valgrind --tool=callgrind with --reps, which
 // makes every method run exactly N times per problem).
 #include <didslam/validation.hpp>
 
@@ -36,6 +36,7 @@ using didslam::test::ProblemRng;
 namespace {
 
 int gFixedReps = 0;  // --reps N: exactly N calls per problem and method
+double gOutlierMin = 8.0, gOutlierMax = 20.0;  // --outliers MIN MAX, in sigma
 
 struct Sample {
   double us = 0.0;
@@ -108,10 +109,14 @@ void runTable(int problems, int onlyM, int onlyR) {
   using Scalar = typename ConfigT::Scalar;
   auto v = std::make_unique<BatchValidator<ConfigT>>();  // ~130 KiB: not on the stack
   const ValidationOptions& o = v->options();
-  std::printf("scalar=%s tau=%.2f r_max=%d hypothesis_budget=%lld node_budget=%lld problems/cell=%d\n",
-              sizeof(Scalar) == 8 ? "double" : "float", o.confidence, o.maxRejected,
-              static_cast<long long>(o.hypothesisBudget), static_cast<long long>(o.nodeBudget),
-              problems);
+  std::printf(
+      "scalar=%s tau=%.2f r_max=%d hypothesis_budget=%lld node_budget=%lld problems/cell=%d "
+      "outliers=%.1f..%.1f sigma\n",
+      sizeof(Scalar) == 8 ? "double" : "float", o.confidence, o.maxRejected,
+      static_cast<long long>(o.hypothesisBudget), static_cast<long long>(o.nodeBudget), problems,
+      gOutlierMin, gOutlierMax);
+  std::printf("sizeof(BatchValidator) = %zu bytes (M_max = %d)\n", sizeof(BatchValidator<ConfigT>),
+              ConfigT::kMaxPairs);
   std::printf("%3s %2s | %9s %8s | %9s %8s | %7s %7s | %7s | %6s | %9s %9s | %9s %9s | %4s %5s\n",
               "m", "r", "hohct_us", "hyp", "jcbb_us", "nodes", "ic_us", "none_us", "jc/ho",
               "r_hoh", "hoh_leaf", "Eq16", "jcbb_leaf", "Eq17", "cutH", "cutJ");
@@ -122,8 +127,8 @@ void runTable(int problems, int onlyM, int onlyR) {
       if (onlyM >= 0 && (m != onlyM || r != onlyR)) continue;
       ProblemRng rng(1000u * m + r);
       GeneratorOptions go;
-      go.outlierMinSigma = 8.0;
-      go.outlierMaxSigma = 20.0;
+      go.outlierMinSigma = gOutlierMin;
+      go.outlierMaxSigma = gOutlierMax;
       std::vector<double> us[4], ev[4], lf[4], rh;
       int cut[4] = {};
       for (int p = 0; p < problems; ++p) {
@@ -161,13 +166,16 @@ int main(int argc, char** argv) {
       useFloat = true;
     } else if (std::strcmp(argv[i], "--problems") == 0 && i + 1 < argc) {
       problems = std::atoi(argv[++i]);
+    } else if (std::strcmp(argv[i], "--outliers") == 0 && i + 2 < argc) {
+      gOutlierMin = std::atof(argv[++i]);
+      gOutlierMax = std::atof(argv[++i]);
     } else if (std::strcmp(argv[i], "--reps") == 0 && i + 1 < argc) {
       gFixedReps = std::atoi(argv[++i]);
     } else if (std::strcmp(argv[i], "--cell") == 0 && i + 2 < argc) {
       onlyM = std::atoi(argv[++i]);
       onlyR = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: didslam_bench_validation [--float] [--problems N] [--cell M R] [--reps N]\n");
+      std::fprintf(stderr, "usage: didslam_bench_validation [--float] [--problems N] [--cell M R] [--reps N] [--outliers MIN MAX]\n");
       return 2;
     }
   }

@@ -94,7 +94,6 @@ struct Workspace {
   int* nodeCount = nullptr;    ///< M + 1: JCBB accepted count per depth
   int* bestIndex = nullptr;    ///< M + 1
   std::uint8_t* stage = nullptr;  ///< M + 1
-  std::uint8_t* mask = nullptr;   ///< M
 };
 
 /// One problem: m pairs, g (2m) and S (2m x 2m, lower triangle read).
@@ -146,9 +145,10 @@ template <typename S>
 
 /// The validators with their scratch, sized by ConfigT::kMaxPairs (M_max).
 /// Invariant: thresholds_ always hold chi2(d, options().confidence) for
-/// d = 0 .. 2 M_max. The object is large (about 4 M_max² scalars: 64 KiB for
-/// float, 128 KiB for double at M_max = 64): own it statically or as a member
-/// of the engine, never on the stack. It allocates nothing.
+/// d = 0 .. 2 M_max. The object is large (4 M_max² scalars of scratch plus
+/// small arrays: 144 KiB in double, 73 KiB in float at M_max = 64, as
+/// didslam_bench_validation prints): own it statically or as a member of the
+/// engine, never on the stack. It allocates nothing.
 template <typename ConfigT>
 class BatchValidator {
  public:
@@ -192,7 +192,6 @@ class BatchValidator {
   int nodeCount_[kMaxPairs + 1];
   int bestIndex_[kMaxPairs + 1];
   std::uint8_t stage_[kMaxPairs + 1];
-  std::uint8_t mask_[kMaxPairs];
 };
 
 extern template class BatchValidator<ConfigF>;

@@ -79,7 +79,6 @@ BatchValidator<ConfigT>::workspace() {
   ws.nodeCount = nodeCount_;
   ws.bestIndex = bestIndex_;
   ws.stage = stage_;
-  ws.mask = mask_;
   return ws;
 }
 
