@@ -143,6 +143,34 @@ Status Filter<C>::predictMeasurement(int i, const CameraModel<S>& camera,
 }
 
 template <typename C>
+Mat2<typename C::Scalar> Filter<C>::measurementCovariance(const Measurement<S>& meas) const {
+  DIDSLAM_ASSERT(meas.feature >= 0 && meas.feature < n_);
+  // H_i's 13 non-zero columns: the pose's and y_i's.
+  int cols[L::kPoseDim + L::kFeatureDim];
+  for (int p = 0; p < L::kPoseDim; ++p) cols[p] = L::kR + p;
+  for (int f = 0; f < L::kFeatureDim; ++f) cols[L::kPoseDim + f] = L::feature(meas.feature) + f;
+  Mat<S, 2, 13> H;
+  H.template leftCols<7>() = meas.J.J_h_pose;
+  H.template rightCols<6>() = meas.J.J_h_yi;
+  Mat<S, 13, 13> Pb;
+  for (int c = 0; c < 13; ++c)
+    for (int r = 0; r < 13; ++r) Pb(r, c) = Pat(cols[r], cols[c]);
+  Mat2<S> Si = H.lazyProduct(Pb).lazyProduct(H.transpose());
+  Si(0, 1) = Si(1, 0) = S(0.5) * (Si(0, 1) + Si(1, 0));
+  Si(0, 0) += meas.sigma_px(0) * meas.sigma_px(0);
+  Si(1, 1) += meas.sigma_px(1) * meas.sigma_px(1);
+  return Si;
+}
+
+template <typename C>
+Mat<typename C::Scalar, 7, 7> Filter<C>::poseCovariance() const {
+  Mat<S, 7, 7> out;
+  for (int c = 0; c < 7; ++c)
+    for (int r = 0; r < 7; ++r) out(r, c) = Pat(L::kR + r, L::kR + c);
+  return out;
+}
+
+template <typename C>
 Status Filter<C>::computeInnovation(const Measurement<S>* meas, int m) {
   if (!initialised_ || meas == nullptr || m < 1 || m > kMaxMeasurements)
     return Status::kInvalidArgument;

@@ -79,6 +79,14 @@ class Filter {
   /// kNotFound for a bad slot; kBehindCamera, kNonFinite from the model.
   Status predictMeasurement(int i, const CameraModel<S>& camera, Measurement<S>& out) const;
 
+  /// S_i = H_i P H_i^T + R_uv of one measurement (Eq. 10), pixels²: the
+  /// ellipse of its active search. O(13²). Precondition: meas.feature is a
+  /// slot in 0..n-1 (as predictMeasurement leaves it).
+  Mat2<S> measurementCovariance(const Measurement<S>& meas) const;
+
+  /// The 7x7 covariance of the pose [r_WC, q_WC] (a DI-D candidate stores it).
+  Mat<S, 7, 7> poseCovariance() const;
+
   /// The joint innovation g = z - h (2m) and joint innovation covariance
   /// S = H P H^T + R (2m x 2m, Eq. 10) of m measurements, kept inside the
   /// filter for validation and for update(). kInvalidArgument for m outside

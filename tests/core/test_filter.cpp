@@ -177,6 +177,12 @@ TEST_CASE("batch update equals the dense Kalman update with an explicit inverse"
     for (int r = 0; r < 2 * m; ++r) Sf(r, c) = f.innovationCovariance()(r, c);
   CHECK((Sf - S).cwiseAbs().maxCoeff() < 1e-9 * S.cwiseAbs().maxCoeff());
   for (int r = 0; r < 2 * m; ++r) CHECK(f.innovation()[r] == doctest::Approx(g(r)).epsilon(1e-12));
+  // Each pair's own S_i (the active-search ellipse) is its diagonal block.
+  for (int j = 0; j < m; ++j) {
+    const Mat2<double> Si = f.measurementCovariance(run.meas[size_t(j)]);
+    CHECK((Si - S.block<2, 2>(2 * j, 2 * j)).cwiseAbs().maxCoeff() < 1e-9 * S.cwiseAbs().maxCoeff());
+  }
+  CHECK((MatX(f.poseCovariance()) - P.topLeftCorner(7, 7)).cwiseAbs().maxCoeff() == 0.0);
 
   // Accept all but two pairs; the reference uses the accepted rows only.
   std::vector<std::uint8_t> accepted(size_t(m), 1);
