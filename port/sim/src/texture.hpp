@@ -1,0 +1,86 @@
+// Procedural textures sampled on texel grids with bilinear interpolation:
+// seeded value noise, the marker and the checkerboard. Private to the
+// synthetic camera; inline because the renderer calls them per pixel.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+namespace didslam::sim::detail {
+
+/// Integer hash with full avalanche (Wellons' "lowbias32"): lattice values
+/// must show no visible structure, or the texture repeats.
+inline std::uint32_t hash32(std::uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7FEB352Du;
+  x ^= x >> 15;
+  x *= 0x846CA68Bu;
+  x ^= x >> 16;
+  return x;
+}
+
+/// Value in [0, 1) of lattice point (i, j) of the texture `key`.
+inline float latticeValue(std::uint32_t key, std::int32_t i, std::int32_t j) {
+  const std::uint32_t h =
+      hash32(key ^ (static_cast<std::uint32_t>(i) * 0x8DA6B343u + static_cast<std::uint32_t>(j) * 0xD8163841u));
+  return static_cast<float>(h >> 8) * (1.0f / 16777216.0f);
+}
+
+/// Bilinear interpolation of the lattice at (u, v), in lattice units.
+inline float bilinearLattice(std::uint32_t key, float u, float v) {
+  const float fu = std::floor(u), fv = std::floor(v);
+  const std::int32_t i = static_cast<std::int32_t>(fu), j = static_cast<std::int32_t>(fv);
+  const float a = u - fu, b = v - fv;
+  const float v00 = latticeValue(key, i, j), v10 = latticeValue(key, i + 1, j);
+  const float v01 = latticeValue(key, i, j + 1), v11 = latticeValue(key, i + 1, j + 1);
+  const float top = v00 + a * (v10 - v00);
+  const float bottom = v01 + a * (v11 - v01);
+  return top + b * (bottom - top);
+}
+
+/// Octaves of the value noise: texel sizes (metres) and amplitudes. The
+/// coarsest gives blobs a few pixels to tens of pixels across at 1–4 m, the
+/// finest the corners that ZNCC patches lock on to.
+constexpr int kNoiseOctaves = 4;
+constexpr float kNoiseTexel_m[kNoiseOctaves] = {0.24f, 0.10f, 0.045f, 0.02f};
+constexpr float kNoiseAmplitude[kNoiseOctaves] = {1.0f, 0.7f, 0.5f, 0.35f};
+constexpr float kNoiseAmplitudeSum = 1.0f + 0.7f + 0.5f + 0.35f;
+
+/// Multi-octave value noise in [0, 1], mean 0.5. An octave whose texel is
+/// not at least 1.5 pixel footprints wide fades to its mean (gone at 2/3 of
+/// a texel per pixel): without that the far and grazing surfaces alias and
+/// shimmer from frame to frame, which makes corners that are not in the scene.
+inline float valueNoise(std::uint32_t key, float s_m, float t_m, float footprint_m) {
+  float sum = 0.0f;
+  for (int k = 0; k < kNoiseOctaves; ++k) {
+    const float texel = kNoiseTexel_m[k];
+    float w = 2.0f - 3.0f * footprint_m / texel;
+    w = w < 0.0f ? 0.0f : (w > 1.0f ? 1.0f : w);
+    float value = 0.5f;
+    if (w > 0.0f) {
+      // A per-octave key and offset, so the octaves' lattices do not line up.
+      const float offset = 0.37f * static_cast<float>(k + 1);
+      const float n = bilinearLattice(key + 0x9E3779B9u * static_cast<std::uint32_t>(k + 1),
+                                      s_m / texel + offset, t_m / texel + offset);
+      value = 0.5f + w * (n - 0.5f);
+    }
+    sum += kNoiseAmplitude[k] * value;
+  }
+  return sum * (1.0f / kNoiseAmplitudeSum);
+}
+
+/// Bilinear sampling of a texel function f(i, j) at (u, v) in texel units
+/// (texel (i, j) has its centre at (i + 0.5, j + 0.5)).
+template <typename F>
+inline float bilinearTexels(const F& f, float u, float v) {
+  const float x = u - 0.5f, y = v - 0.5f;
+  const float fx = std::floor(x), fy = std::floor(y);
+  const int i = static_cast<int>(fx), j = static_cast<int>(fy);
+  const float a = x - fx, b = y - fy;
+  const float v00 = f(i, j), v10 = f(i + 1, j), v01 = f(i, j + 1), v11 = f(i + 1, j + 1);
+  const float top = v00 + a * (v10 - v00);
+  const float bottom = v01 + a * (v11 - v01);
+  return top + b * (bottom - top);
+}
+
+}  // namespace didslam::sim::detail

@@ -1,0 +1,77 @@
+// Closed-form trajectories: the rail guide and a hand-held wander.
+#include <didslam/rotation.hpp>
+#include <didslam/sim/trajectory.hpp>
+
+#include <cmath>
+
+namespace didslam::sim {
+
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
+constexpr double kDeg = 0.017453292519943295;
+
+Quat<double> axisAngle(int axis, double angle_rad) {
+  Vec3<double> u = Vec3<double>::Zero();
+  u(axis) = angle_rad;
+  return quatFromRotationVector<double>(u, nullptr);
+}
+
+// The camera's mount: pitched 6 degrees down (y is down, so a negative
+// rotation about x tilts the optical axis towards the floor) so the floor
+// enters the lower image and the depths vary across it, and rolled 1 degree,
+// as a real mount never is level.
+Quat<double> mount() { return quatMultiply(axisAngle(0, -6.0 * kDeg), axisAngle(2, 1.0 * kDeg)); }
+
+// One sinusoid a (sin(2 pi f t + phi) - sin(phi)): zero at t = 0, so the
+// start pose (and the marker in view) does not depend on the terms.
+struct Wave {
+  double amplitude, frequency_hz, phase_rad;
+};
+double sumWaves(const Wave* waves, int n, double t_s) {
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i)
+    sum += waves[i].amplitude *
+           (std::sin(kTwoPi * waves[i].frequency_hz * t_s + waves[i].phase_rad) - std::sin(waves[i].phase_rad));
+  return sum;
+}
+
+Pose<double> rail(double t_s) {
+  // s(t) = L/2 (1 - asin(k cos wt) / asin(k)): a triangle wave as k -> 1;
+  // k = 0.97 keeps the legs almost straight in time (about 0.23 m/s) and
+  // rounds the reversals over about a second, as a hand pushing a carriage.
+  constexpr double k = 0.97;
+  const double w = kTwoPi / kRailPeriod_s;
+  const double s = 0.5 * kRailLength_m * (1.0 - std::asin(k * std::cos(w * t_s)) / std::asin(k));
+  Pose<double> T_WC;
+  T_WC.r_WC = Vec3<double>(-0.5 * kRailLength_m + s, 0.0, 0.0);
+  // Yaw +4 degrees at the left end (towards the marker), -2 at the right.
+  const double yaw = (4.0 - 6.0 * s / kRailLength_m) * kDeg;
+  T_WC.q_WC = quatMultiply(axisAngle(1, yaw), mount());
+  return T_WC;
+}
+
+Pose<double> handHeld(double t_s) {
+  // Metres and radians; frequencies 0.08–0.6 Hz, a hand that drifts and sways.
+  static constexpr Wave kX[] = {{0.20, 0.11, 0.3}, {0.07, 0.37, 1.9}};
+  static constexpr Wave kY[] = {{0.06, 0.17, 2.2}, {0.03, 0.53, 0.7}};
+  static constexpr Wave kZ[] = {{0.10, 0.08, 4.1}, {0.04, 0.29, 5.3}};
+  static constexpr Wave kPitch[] = {{0.06, 0.13, 0.9}, {0.02, 0.41, 3.3}};
+  static constexpr Wave kYaw[] = {{0.12, 0.09, 2.7}, {0.03, 0.33, 1.1}};
+  static constexpr Wave kRoll[] = {{0.04, 0.21, 5.9}, {0.015, 0.61, 0.4}};
+  Pose<double> T_WC;
+  T_WC.r_WC = Vec3<double>(sumWaves(kX, 2, t_s), sumWaves(kY, 2, t_s), sumWaves(kZ, 2, t_s));
+  // The sway is a rotation vector in the mounted camera's frame (right
+  // multiplication, as the filter's own orientation increments, Eq. 5).
+  const Vec3<double> u(sumWaves(kPitch, 2, t_s), sumWaves(kYaw, 2, t_s), sumWaves(kRoll, 2, t_s));
+  T_WC.q_WC = quatMultiply(mount(), quatFromRotationVector<double>(u, nullptr));
+  return T_WC;
+}
+
+}  // namespace
+
+Pose<double> trajectoryPose(TrajectoryKind kind, double t_s) {
+  return kind == TrajectoryKind::kRail ? rail(t_s) : handHeld(t_s);
+}
+
+}  // namespace didslam::sim
