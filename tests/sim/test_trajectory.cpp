@@ -1,0 +1,104 @@
+// Trajectories: unit quaternions, smooth, inside the room, always looking at
+// textured surfaces 1–4 m away; the rail goes back and forth over ~1 m.
+#include <doctest/doctest.h>
+
+#include <didslam/rotation.hpp>
+#include <didslam/sim/scene.hpp>
+#include <didslam/sim/trajectory.hpp>
+
+#include <cmath>
+
+#include "sim_test_support.hpp"
+
+using namespace didslam;
+using namespace didslam::sim;
+using L = RoomLayout;
+
+TEST_CASE("trajectory: both stay in the room looking at surfaces 1-4 m away, smoothly") {
+  CameraModel<double> model;
+  CameraIntrinsics<double> k;
+  k.width = 424;
+  k.height = 240;
+  k.fx = k.fy = 320;
+  k.cx = 211.5;
+  k.cy = 119.5;
+  k.k1 = -0.1;
+  REQUIRE(model.init(k) == Status::kOk);
+  SceneSwitches sw;
+  sw.moving_object = true;
+  const Scene scene(1, sw);
+  for (TrajectoryKind kind : {TrajectoryKind::kRail, TrajectoryKind::kHandHeld}) {
+    double min_depth = 1e9, max_depth = 0, max_step = 0, max_turn = 0, min_x = 1e9, max_x = -1e9;
+    Pose<double> prev = trajectoryPose(kind, 0.0);
+    for (int i = 0; i < 1800; ++i) {  // two minutes at 15 fps
+      const double t = i / 15.0;
+      const Pose<double> T = trajectoryPose(kind, t);
+      CHECK(T.q_WC.norm() == doctest::Approx(1.0).epsilon(1e-12));
+      CHECK(T.r_WC(0) > L::kMinX + 1.0);
+      CHECK(T.r_WC(0) < L::kMaxX - 1.0);
+      CHECK(T.r_WC(1) > L::kMinY + 0.5);
+      CHECK(T.r_WC(1) < L::kMaxY - 0.5);
+      CHECK(T.r_WC(2) > L::kMinZ + 1.0);
+      min_x = T.r_WC(0) < min_x ? T.r_WC(0) : min_x;
+      max_x = T.r_WC(0) > max_x ? T.r_WC(0) : max_x;
+      const double step = (T.r_WC - prev.r_WC).norm();
+      const Quat<double> dq = quatMultiply<double>(Quat<double>(prev.q_WC(0), -prev.q_WC(1), -prev.q_WC(2), -prev.q_WC(3)), T.q_WC);
+      const double turn = rotationVectorFromQuat<double>(dq).norm();
+      max_step = step > max_step ? step : max_step;
+      max_turn = turn > max_turn ? turn : max_turn;
+      prev = T;
+      if (i % 10) continue;
+      const SceneFrame f = scene.frameState(std::uint32_t(i), t);
+      for (int gy = 0; gy <= 4; ++gy)
+        for (int gx = 0; gx <= 8; ++gx) {
+          Vec3<double> d_W = Vec3<double>::Zero();
+          REQUIRE(test::pixelRay(model, T, Vec2<double>(gx * 423.0 / 8, gy * 239.0 / 4), &d_W));
+          const RayHit hit = scene.castRay(f, T.r_WC.cast<float>(), d_W.cast<float>());
+          REQUIRE(hit.surface != Surface::kNone);
+          CHECK(hit.surface != Surface::kBackWall);
+          const double depth = double(hit.t) * d_W.norm();
+          min_depth = depth < min_depth ? depth : min_depth;
+          max_depth = depth > max_depth ? depth : max_depth;
+        }
+    }
+    MESSAGE(doctest::String(kind == TrajectoryKind::kRail ? "rail" : "hand-held") << ": distance to the surfaces seen "
+            << min_depth << " to " << max_depth << " m; x from " << min_x << " to " << max_x
+            << " m; per frame at most " << max_step << " m and " << max_turn * 57.29578 << " deg");
+    CHECK(min_depth > 1.0);
+    CHECK(max_depth < 4.1);  // the image corners on the front wall, 1.3 x 3 m
+    CHECK(max_step < 0.03);  // < 0.45 m/s
+    CHECK(max_turn < 0.02);  // < 17 deg/s
+    if (kind == TrajectoryKind::kRail) {
+      CHECK(min_x == doctest::Approx(-0.5 * kRailLength_m).epsilon(1e-3));
+      CHECK(max_x == doctest::Approx(0.5 * kRailLength_m).epsilon(1e-3));
+    }
+  }
+}
+
+TEST_CASE("trajectory: the rail is straight along x, moves at near-constant speed and reverses smoothly") {
+  int reversals = 0;
+  double prev_v = 0, max_dv = 0;
+  int near_constant = 0, moving = 0;
+  for (int i = 1; i < 600; ++i) {
+    const Pose<double> a = trajectoryPose(TrajectoryKind::kRail, (i - 1) / 15.0);
+    const Pose<double> b = trajectoryPose(TrajectoryKind::kRail, i / 15.0);
+    CHECK(b.r_WC(1) == 0.0);
+    CHECK(b.r_WC(2) == 0.0);
+    const double v = (b.r_WC(0) - a.r_WC(0)) * 15.0;
+    if (i > 1) {
+      reversals += (v > 0) != (prev_v > 0);
+      const double dv = std::fabs(v - prev_v);
+      max_dv = dv > max_dv ? dv : max_dv;
+    }
+    if (std::fabs(v) > 0.05) {
+      ++moving;
+      near_constant += std::fabs(std::fabs(v) - 0.23) < 0.05;
+    }
+    prev_v = v;
+  }
+  MESSAGE("rail: " << reversals << " reversals in 40 s, largest speed change per frame " << max_dv << " m/s");
+  CHECK(reversals >= 7);
+  CHECK(reversals <= 9);
+  CHECK(max_dv < 0.06);  // no jerk at the ends: < 0.9 m/s²
+  CHECK(near_constant > moving / 2);
+}
