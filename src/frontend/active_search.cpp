@@ -1,0 +1,191 @@
+// Active search inside the innovation ellipse (SPEC §4, Eq. 9–10,
+// Algorithm 5).
+//
+// Cost: the region is walked row by row over the exact span of the ellipse
+// in that row, so no pixel of the bounding box outside the ellipse is
+// visited, and each visited pixel costs one ZNCC (zncc_kernel.hpp: integer
+// sums, the stored patch's mean and norm precomputed). A first pass counts
+// the region (a few operations per row) so that an oversized region is
+// refused before any ZNCC is spent on it.
+#include <didslam/active_search.hpp>
+
+#include <cmath>
+
+#include "frontend/peak_refinement.hpp"
+#include "frontend/zncc_kernel.hpp"
+
+namespace didslam {
+
+const char* toString(MatchOutcome outcome) {
+  switch (outcome) {
+    case MatchOutcome::kMatched: return "matched";
+    case MatchOutcome::kNoMatch: return "no match";
+    case MatchOutcome::kAreaTooLarge: return "area too large";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// ceil/floor of a finite value, clamped to [lo, hi] before the conversion so
+// that a prediction far off the image cannot overflow an int.
+template <typename S>
+int clampToInt(S v, int lo, int hi) {
+  if (!(v >= S(lo))) return lo;
+  if (v > S(hi)) return hi;
+  return int(v);
+}
+
+// The search region of Eq. 9 with its bounding box. The gate is tested in
+// adjugate form, (z − h)^T adj(S_i) (z − h) <= chi2 det(S_i), which is Eq. 9
+// multiplied by det(S_i) > 0: S_i is never inverted (STYLE 11).
+template <typename S>
+struct SearchRegion {
+  S hx, hy;
+  S s11, s12, s22, det;
+  S gate, gateDet;
+  S boxU, boxV;  // half-widths n_sigma sqrt(S_i(k, k))
+  int xMin, xMax, yMin, yMax;  // where a patch window fits
+
+  bool inside(int x, int y) const {
+    const S dx = S(x) - hx;
+    const S dy = S(y) - hy;
+    if (std::abs(dx) > boxU || std::abs(dy) > boxV) return false;
+    return s22 * dx * dx - S(2) * s12 * dx * dy + s11 * dy * dy <= gateDet;  // Eq. 9
+  }
+
+  // Rows that can hold region pixels: the ellipse spans |dy| <= sqrt(chi2
+  // S_22), cut by the box; one row of slack either side, the exact test
+  // decides.
+  void rows(int& y0, int& y1) const {
+    const S ext = std::fmin(boxV, std::sqrt(gate * s22));
+    y0 = clampToInt(std::ceil(hy - ext) - S(1), yMin, yMax + 1);
+    y1 = clampToInt(std::floor(hy + ext) + S(1), yMin - 1, yMax);
+  }
+
+  // The region's pixels in row y are [x0, x1] (empty when x0 > x1): the
+  // ellipse meets the row in the interval centred on hx + S_12 dy / S_22 of
+  // half-width sqrt(det (chi2 S_22 − dy²)) / S_22; a row of an ellipse cut
+  // by a box is one interval, so trimming its ends by the exact test is
+  // enough.
+  void span(int y, int& x0, int& x1) const {
+    const S dy = S(y) - hy;
+    S disc = det * (gate * s22 - dy * dy);
+    if (disc < S(0)) disc = S(0);
+    const S half = std::sqrt(disc) / s22;
+    const S centre = hx + s12 * dy / s22;
+    const S lo = std::fmax(centre - half, hx - boxU);
+    const S hi = std::fmin(centre + half, hx + boxU);
+    x0 = clampToInt(std::ceil(lo) - S(1), xMin, xMax + 1);
+    x1 = clampToInt(std::floor(hi) + S(1), xMin - 1, xMax);
+    while (x0 <= x1 && !inside(x0, y)) ++x0;
+    while (x1 >= x0 && !inside(x1, y)) --x1;
+  }
+};
+
+template <typename S>
+bool finite(const ActiveSearchParams<S>& p) {
+  return std::isfinite(p.chi2Gate) && std::isfinite(p.nSigma) &&
+         std::isfinite(p.maxSearchArea_px) && std::isfinite(p.tauNcc);
+}
+
+}  // namespace
+
+template <typename S>
+Status activeSearch(const Patch& patch, const GreyImageView& image, const Vec2<S>& h,
+                    const Mat2<S>& S_i, const ActiveSearchParams<S>& params,
+                    PatchMatch<S>& result) {
+  result = PatchMatch<S>{};
+  if (!image.valid() || !patch.valid()) return Status::kInvalidArgument;
+  if (!finite(params)) return Status::kNonFinite;
+  if (!(params.chi2Gate > S(0)) || !(params.nSigma > S(0)) ||
+      !(params.maxSearchArea_px > S(0)) || params.tauNcc < -1.0f || params.tauNcc > 1.0f)
+    return Status::kInvalidArgument;
+  if (!h.allFinite() || !std::isfinite(S_i(0, 0)) || !std::isfinite(S_i(1, 0)) ||
+      !std::isfinite(S_i(1, 1)))
+    return Status::kNonFinite;
+
+  SearchRegion<S> region;
+  region.hx = h.x();
+  region.hy = h.y();
+  region.s11 = S_i(0, 0);
+  region.s12 = S_i(1, 0);
+  region.s22 = S_i(1, 1);
+  // 2x2 SPD test: positive leading minor and determinant.
+  region.det = region.s11 * region.s22 - region.s12 * region.s12;
+  if (!std::isfinite(region.det)) return Status::kNonFinite;
+  if (!(region.s11 > S(0)) || !(region.det > S(0))) return Status::kNotPositiveDefinite;
+  region.gate = params.chi2Gate;
+  region.gateDet = params.chi2Gate * region.det;
+  region.boxU = params.nSigma * std::sqrt(region.s11);
+  region.boxV = params.nSigma * std::sqrt(region.s22);
+  region.xMin = Patch::kHalf;
+  region.xMax = image.width - 1 - Patch::kHalf;
+  region.yMin = Patch::kHalf;
+  region.yMax = image.height - 1 - Patch::kHalf;
+
+  // Bounded cost: the analytic area first (O(1), refuses a huge ellipse
+  // before walking its rows), then the exact pixel count (a thin ellipse
+  // can hold more lattice pixels than its area).
+  result.ellipseArea_px = S(kPi) * params.chi2Gate * std::sqrt(region.det);
+  if (result.ellipseArea_px > params.maxSearchArea_px) {
+    result.outcome = MatchOutcome::kAreaTooLarge;
+    return Status::kOk;
+  }
+  int y0 = 0;
+  int y1 = -1;
+  if (region.xMin <= region.xMax && region.yMin <= region.yMax) region.rows(y0, y1);
+  int count = 0;
+  for (int y = y0; y <= y1; ++y) {
+    int x0, x1;
+    region.span(y, x0, x1);
+    if (x1 >= x0) count += x1 - x0 + 1;
+  }
+  result.regionPixels = count;
+  if (S(count) > params.maxSearchArea_px) {
+    result.outcome = MatchOutcome::kAreaTooLarge;
+    return Status::kOk;
+  }
+
+  // Algorithm 5: keep the best ZNCC over the region (first in raster order
+  // on ties, so the result is deterministic).
+  frontend::detail::ScanBest best;
+  int evaluated = 0;
+  for (int y = y0; y <= y1; ++y) {
+    int x0, x1;
+    region.span(y, x0, x1);
+    if (x1 < x0) continue;
+    frontend::detail::scanRow(patch, image, y, x0, x1, best);
+    evaluated += x1 - x0 + 1;
+  }
+  const int bestX = best.x;
+  const int bestY = best.y;
+  result.evaluated = evaluated;
+  result.score = best.score;
+  result.peakX_px = bestX;
+  result.peakY_px = bestY;
+  result.z = Vec2<S>(S(bestX), S(bestY));
+  if (evaluated == 0 || best.score < params.tauNcc) {
+    result.outcome = MatchOutcome::kNoMatch;
+    return Status::kOk;
+  }
+  if (params.subpixel) {
+    float dx = 0.0f;
+    float dy = 0.0f;
+    frontend::detail::refinePeakAt(patch, image, bestX, bestY, best.score, dx, dy);
+    result.z = Vec2<S>(S(bestX) + S(dx), S(bestY) + S(dy));
+  }
+  result.outcome = MatchOutcome::kMatched;
+  return Status::kOk;
+}
+
+template Status activeSearch<float>(const Patch&, const GreyImageView&, const Vec2<float>&,
+                                    const Mat2<float>&, const ActiveSearchParams<float>&,
+                                    PatchMatch<float>&);
+template Status activeSearch<double>(const Patch&, const GreyImageView&, const Vec2<double>&,
+                                     const Mat2<double>&, const ActiveSearchParams<double>&,
+                                     PatchMatch<double>&);
+
+}  // namespace didslam

@@ -1,0 +1,210 @@
+// Shi–Tomasi corners over a grid of empty cells (SPEC §7 "Detection"); why
+// Shi–Tomasi rather than FAST is in corner_detector.hpp.
+//
+// Per cell the score is computed row by row with running sums, so the
+// workspace is a few rows (< 2 KiB of stack) whatever the cell size:
+//   gradients   g_x = I(x+1, y) − I(x−1, y), g_y = I(x, y+1) − I(x, y−1)
+//   tensor      [Σ g_x², Σ g_x g_y; Σ g_x g_y, Σ g_y²] over the 3x3 window,
+//               as column sums updated by one row in, one row out, then a
+//               running sum along the row (exact 32-bit integers)
+//   score       λ_min = (a + c − sqrt((a − c)² + 4 b²)) / 2, divided by
+//               4 · 9 (central differences are twice the gradient; the
+//               mean over the window) to read in (grey levels / pixel)².
+// Non-maximum suppression needs each pixel's 3x3 neighbours, so the score
+// is computed over the cell plus a one-pixel halo and kept for three rows.
+#include <didslam/corner_detector.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace didslam {
+
+namespace {
+
+constexpr int kR = CornerDetector::kWindowRadius_px;
+constexpr int kRespCols = CornerDetector::kMaxCellSize_px + 2;  // cell + halo
+constexpr int kProdCols = kRespCols + 2 * kR;                   // + window
+constexpr float kScoreScale = 1.0f / float(4 * (2 * kR + 1) * (2 * kR + 1));
+
+// Adds sign times the gradient products of image row y, columns
+// [x0, x0 + n), to the column sums.
+inline void accumulateRow(const GreyImageView& image, int y, int x0, int n, int sign,
+                          std::int32_t* cxx, std::int32_t* cyy, std::int32_t* cxy) {
+  const std::uint8_t* up = image.row(y - 1);
+  const std::uint8_t* mid = image.row(y);
+  const std::uint8_t* down = image.row(y + 1);
+  for (int i = 0; i < n; ++i) {
+    const int x = x0 + i;
+    const std::int32_t gx = std::int32_t(mid[x + 1]) - std::int32_t(mid[x - 1]);
+    const std::int32_t gy = std::int32_t(down[x]) - std::int32_t(up[x]);
+    cxx[i] += sign * gx * gx;
+    cyy[i] += sign * gy * gy;
+    cxy[i] += sign * gx * gy;
+  }
+}
+
+// Scores row y of the response region [rx0, rx0 + n) into resp[0 .. n).
+inline void scoreRow(const std::int32_t* cxx, const std::int32_t* cyy, const std::int32_t* cxy,
+                     int n, float* resp) {
+  std::int32_t a = 0, c = 0, b = 0;
+  for (int k = 0; k < 2 * kR; ++k) {
+    a += cxx[k];
+    c += cyy[k];
+    b += cxy[k];
+  }
+  for (int i = 0; i < n; ++i) {
+    a += cxx[i + 2 * kR];
+    c += cyy[i + 2 * kR];
+    b += cxy[i + 2 * kR];
+    const float fa = float(a);
+    const float fc = float(c);
+    const float fb = float(b);
+    const float d = fa - fc;
+    resp[i] = 0.5f * (fa + fc - std::sqrt(d * d + 4.0f * fb * fb)) * kScoreScale;
+    a -= cxx[i];
+    c -= cyy[i];
+    b -= cxy[i];
+  }
+}
+
+// The strongest local maximum of the score in the pixel rectangle
+// [px0, px1] x [py0, py1] (already inside the border). False when none
+// reaches minScore.
+bool bestInCell(const GreyImageView& image, int px0, int px1, int py0, int py1, float minScore,
+                Corner& best, int& pixelsScored) {
+  const int rx0 = px0 - 1;
+  const int ry0 = py0 - 1;
+  const int ry1 = py1 + 1;
+  const int nResp = px1 - px0 + 3;
+  const int nProd = nResp + 2 * kR;
+  const int cx0 = rx0 - kR;  // first product column
+
+  std::int32_t cxx[kProdCols] = {};
+  std::int32_t cyy[kProdCols] = {};
+  std::int32_t cxy[kProdCols] = {};
+  float ring[3][kRespCols];
+
+  for (int y = ry0 - kR; y <= ry0 + kR; ++y) accumulateRow(image, y, cx0, nProd, +1, cxx, cyy, cxy);
+
+  bool found = false;
+  for (int y = ry0; y <= ry1; ++y) {
+    const int yi = y - ry0;
+    if (yi > 0) {
+      // Slide the window down one row.
+      accumulateRow(image, y + kR, cx0, nProd, +1, cxx, cyy, cxy);
+      accumulateRow(image, y - kR - 1, cx0, nProd, -1, cxx, cyy, cxy);
+    }
+    scoreRow(cxx, cyy, cxy, nResp, ring[yi % 3]);
+    pixelsScored += nResp;
+    if (yi < 2) continue;
+    // Non-maximum suppression of row y − 1: strictly above the neighbours
+    // that come before it in raster order, at least equal to those after,
+    // so a plateau yields exactly one maximum.
+    const float* prev = ring[(yi - 2) % 3];
+    const float* cur = ring[(yi - 1) % 3];
+    const float* next = ring[yi % 3];
+    for (int i = 1; i <= nResp - 2; ++i) {
+      const float v = cur[i];
+      if (!(v >= minScore) || !(v > 0.0f)) continue;
+      if (found && !(v > best.score)) continue;
+      if (!(v > prev[i - 1] && v > prev[i] && v > prev[i + 1] && v > cur[i - 1])) continue;
+      if (!(v >= cur[i + 1] && v >= next[i - 1] && v >= next[i] && v >= next[i + 1])) continue;
+      best.x_px = rx0 + i;
+      best.y_px = y - 1;
+      best.score = v;
+      found = true;
+    }
+  }
+  return found;
+}
+
+int chebyshev(int ax, int ay, int bx, int by) {
+  const int dx = ax > bx ? ax - bx : bx - ax;
+  const int dy = ay > by ? ay - by : by - ay;
+  return dx > dy ? dx : dy;
+}
+
+}  // namespace
+
+Status CornerDetector::init(const CornerDetectorParams& params) {
+  if (params.cellSize_px < kMinCellSize_px || params.cellSize_px > kMaxCellSize_px ||
+      !std::isfinite(params.minScore) || params.minScore < 0.0f || params.maxCellsPerCall < 1 ||
+      params.maxCellsPerCall > kMaxCells)
+    return Status::kInvalidArgument;
+  params_ = params;
+  initialised_ = true;
+  return Status::kOk;
+}
+
+int CornerDetector::gridCols(int width_px) const {
+  return width_px <= 0 ? 0 : (width_px + params_.cellSize_px - 1) / params_.cellSize_px;
+}
+
+int CornerDetector::gridRows(int height_px) const {
+  return height_px <= 0 ? 0 : (height_px + params_.cellSize_px - 1) / params_.cellSize_px;
+}
+
+Status CornerDetector::detect(const GreyImageView& image, const std::uint8_t* occupied,
+                              int occupiedCount, const PixelCoord* avoid, int avoidCount,
+                              int startCell, Corner* out, int capacity, int& count,
+                              DetectionStats* stats) {
+  count = 0;
+  if (stats != nullptr) *stats = DetectionStats{};
+  if (!initialised_ || !image.valid() || image.width > ConfigF::kMaxImageWidth ||
+      image.height > ConfigF::kMaxImageHeight || occupied == nullptr || capacity < 0 ||
+      (capacity > 0 && out == nullptr) || avoidCount < 0 || (avoidCount > 0 && avoid == nullptr))
+    return Status::kInvalidArgument;
+  const int cols = gridCols(image.width);
+  const int rows = gridRows(image.height);
+  const int cells = cols * rows;
+  if (occupiedCount != cells) return Status::kInvalidArgument;
+
+  const int cell = params_.cellSize_px;
+  const int bx0 = kBorder_px;
+  const int bx1 = image.width - 1 - kBorder_px;
+  const int by0 = kBorder_px;
+  const int by1 = image.height - 1 - kBorder_px;
+  DetectionStats st;
+  int nFound = 0;
+  if (bx0 <= bx1 && by0 <= by1 && capacity > 0) {
+    const int start = ((startCell % cells) + cells) % cells;
+    for (int k = 0; k < cells && st.cellsScanned < params_.maxCellsPerCall; ++k) {
+      const int idx = (start + k) % cells;
+      if (occupied[idx] != 0) continue;
+      const int cxi = idx % cols;
+      const int cyi = idx / cols;
+      const int px0 = std::max(cxi * cell, bx0);
+      const int px1 = std::min((cxi + 1) * cell - 1, bx1);
+      const int py0 = std::max(cyi * cell, by0);
+      const int py1 = std::min((cyi + 1) * cell - 1, by1);
+      if (px0 > px1 || py0 > py1) continue;  // the cell lies in the border
+      ++st.cellsScanned;
+      Corner c;
+      if (bestInCell(image, px0, px1, py0, py1, params_.minScore, c, st.pixelsScored)) {
+        found_[nFound++] = CellCorner{c, idx};
+      }
+    }
+  }
+  st.cornersFound = nFound;
+
+  // Strongest first; the cell index makes the order total, so the result
+  // does not depend on the sort's algorithm.
+  std::sort(found_, found_ + nFound, [](const CellCorner& a, const CellCorner& b) {
+    if (a.corner.score != b.corner.score) return a.corner.score > b.corner.score;
+    return a.cell < b.cell;
+  });
+  for (int i = 0; i < nFound && count < capacity; ++i) {
+    const Corner& c = found_[i].corner;
+    bool spaced = true;
+    for (int j = 0; j < count && spaced; ++j)
+      spaced = chebyshev(c.x_px, c.y_px, out[j].x_px, out[j].y_px) >= Patch::kSize;
+    for (int j = 0; j < avoidCount && spaced; ++j)
+      spaced = chebyshev(c.x_px, c.y_px, avoid[j].x_px, avoid[j].y_px) >= Patch::kSize;
+    if (spaced) out[count++] = c;
+  }
+  st.cornersRejected = nFound - count;
+  if (stats != nullptr) *stats = st;
+  return Status::kOk;
+}
+
+}  // namespace didslam

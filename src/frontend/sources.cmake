@@ -1,0 +1,10 @@
+# Image front end (SPEC §4, §7): patches, ZNCC, active search, candidate
+# tracking, Shi–Tomasi corners over a grid. Included by src/CMakeLists.txt.
+target_sources(didslam_core PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/patch.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/zncc.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/peak_refinement.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/active_search.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/candidate_tracker.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/corner_detector.cpp
+)

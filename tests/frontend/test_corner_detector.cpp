@@ -1,0 +1,278 @@
+// Shi–Tomasi corners over a grid (SPEC §7 "Detection"): the corners of
+// rendered squares within 1 px, only in empty cells, strongest first, a
+// patch apart, none in the border, bounded work, bad input.
+#include <didslam/corner_detector.hpp>
+#include <doctest/doctest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "frontend/frontend_images.hpp"
+
+using namespace didslam;
+using namespace didslam::test;
+
+namespace {
+
+TestImage gImg;
+constexpr int W = 256;
+constexpr int H = 192;
+constexpr int kCell = 32;
+constexpr int kCols = W / kCell;  // 8
+constexpr int kRows = H / kCell;  // 6
+
+struct Square {
+  int x0, y0, side;
+  std::uint8_t grey;
+  int cellX, cellY;  // the cell that holds all four corners (-1: spans two)
+};
+// All four corners of most squares lie in one cell; the last pair straddles
+// the boundary between cells (0, 5) and (1, 5); the first sits in the border.
+const Square kSquares[] = {
+    {0, 0, 4, 255, -1, -1},                      // corner at (3.5, 3.5): inside the border
+    {1 * kCell + 8, 1 * kCell + 8, 16, 255, 1, 1},
+    {3 * kCell + 8, 1 * kCell + 8, 16, 200, 3, 1},  // its cell is marked occupied
+    {5 * kCell + 8, 2 * kCell + 8, 16, 160, 5, 2},
+    {2 * kCell + 8, 3 * kCell + 8, 16, 120, 2, 3},
+    {6 * kCell + 8, 4 * kCell + 8, 16, 90, 6, 4},
+    {4 * kCell + 8, 4 * kCell + 8, 16, 230, 4, 4},
+    {27, 5 * kCell + 10, 10, 100, -1, -1},        // corners at x 26.5 (cell 0) and 36.5 (cell 1)
+};
+
+void renderSquares() {
+  gImg.resize(W, H);
+  gImg.fill(0);
+  for (const Square& s : kSquares) drawSquare(gImg, s.x0, s.y0, s.side, s.grey);
+}
+
+// Chebyshev distance from pixel (x, y) to the nearest true corner (the
+// corners lie on pixel boundaries, e.g. x0 − 0.5).
+double distanceToTrueCorner(int x, int y) {
+  double best = 1e9;
+  for (const Square& s : kSquares) {
+    const double xs[] = {s.x0 - 0.5, s.x0 + s.side - 0.5};
+    const double ys[] = {s.y0 - 0.5, s.y0 + s.side - 0.5};
+    for (double cx : xs)
+      for (double cy : ys) best = std::fmin(best, std::fmax(std::fabs(x - cx), std::fabs(y - cy)));
+  }
+  return best;
+}
+
+int cellOf(const Corner& c) { return (c.y_px / kCell) * kCols + c.x_px / kCell; }
+
+CornerDetector gDetector;  // holds a workspace of kMaxCells entries: static, like the engine's
+std::uint8_t gOccupied[CornerDetector::kMaxCells];
+
+}  // namespace
+
+TEST_CASE("corners of rendered squares: within 1 px, empty cells only, strongest first") {
+  renderSquares();
+  CornerDetectorParams params;
+  params.cellSize_px = kCell;
+  params.maxCellsPerCall = kCols * kRows;
+  REQUIRE(gDetector.init(params) == Status::kOk);
+  REQUIRE(gDetector.gridCols(W) == kCols);
+  REQUIRE(gDetector.gridRows(H) == kRows);
+  std::memset(gOccupied, 0, sizeof gOccupied);
+  gOccupied[1 * kCols + 3] = 1;  // cell (3, 1) holds a feature
+
+  Corner out[64];
+  int count = -1;
+  DetectionStats stats;
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, out, 64, count,
+                           &stats) == Status::kOk);
+  CHECK(stats.cellsScanned == kCols * kRows - 1);
+  CHECK(stats.cornersRejected >= 1);  // the straddling pair is closer than a patch
+  REQUIRE(count >= 6);
+  bool cellHit[kCols * kRows] = {};
+  for (int i = 0; i < count; ++i) {
+    const Corner& c = out[i];
+    CAPTURE(c.x_px);
+    CAPTURE(c.y_px);
+    CHECK(distanceToTrueCorner(c.x_px, c.y_px) <= 1.0);
+    CHECK(gOccupied[cellOf(c)] == 0);
+    CHECK(c.x_px >= CornerDetector::kBorder_px);
+    CHECK(c.y_px >= CornerDetector::kBorder_px);
+    CHECK(c.x_px <= W - 1 - CornerDetector::kBorder_px);
+    CHECK(c.y_px <= H - 1 - CornerDetector::kBorder_px);
+    CHECK(c.score >= params.minScore);
+    if (i > 0) CHECK(out[i - 1].score >= c.score);
+    for (int j = 0; j < i; ++j) {
+      const int d = std::max(std::abs(c.x_px - out[j].x_px), std::abs(c.y_px - out[j].y_px));
+      CHECK(d >= Patch::kSize);
+    }
+    CHECK_FALSE(cellHit[cellOf(c)]);  // at most one per cell
+    cellHit[cellOf(c)] = true;
+  }
+  // Every empty cell holding a square found it; the occupied one did not;
+  // the border square's cell found nothing.
+  for (const Square& s : kSquares)
+    if (s.cellX >= 0) CHECK(cellHit[s.cellY * kCols + s.cellX] == (gOccupied[s.cellY * kCols + s.cellX] == 0));
+  CHECK_FALSE(cellHit[0]);
+  // Strongest first: the brightest square's cell comes first, the dimmest
+  // single square after the brighter ones.
+  CHECK(cellOf(out[0]) == 1 * kCols + 1);
+  CHECK(cellOf(out[1]) == 4 * kCols + 4);
+  CHECK(cellOf(out[2]) == 2 * kCols + 5);
+}
+
+TEST_CASE("the caller's capacity, avoid list, cell budget and start cell are honoured") {
+  renderSquares();
+  CornerDetectorParams params;
+  params.cellSize_px = kCell;
+  params.maxCellsPerCall = kCols * kRows;
+  REQUIRE(gDetector.init(params) == Status::kOk);
+  std::memset(gOccupied, 0, sizeof gOccupied);
+  Corner all[64];
+  int nAll = 0;
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, all, 64, nAll) ==
+          Status::kOk);
+  REQUIRE(nAll >= 4);
+
+  // K = 3: the three strongest.
+  Corner out[3];
+  int count = 0;
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, out, 3, count) ==
+          Status::kOk);
+  REQUIRE(count == 3);
+  for (int i = 0; i < 3; ++i) {
+    CHECK(out[i].x_px == all[i].x_px);
+    CHECK(out[i].y_px == all[i].y_px);
+  }
+  // Capacity 0: nothing, no error.
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, nullptr, 0,
+                           count) == Status::kOk);
+  CHECK(count == 0);
+
+  // An existing feature two pixels from the strongest corner suppresses it.
+  const PixelCoord avoid[] = {{all[0].x_px + 2, all[0].y_px - 1}};
+  Corner out2[64];
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, avoid, 1, 0, out2, 64, count) ==
+          Status::kOk);
+  CHECK(count == nAll - 1);
+  for (int i = 0; i < count; ++i)
+    CHECK(std::max(std::abs(out2[i].x_px - avoid[0].x_px), std::abs(out2[i].y_px - avoid[0].y_px)) >=
+          Patch::kSize);
+
+  // A budget of 5 cells from cell 9: only cells 9..13 are scanned.
+  params.maxCellsPerCall = 5;
+  REQUIRE(gDetector.init(params) == Status::kOk);
+  DetectionStats stats;
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 9, out2, 64, count,
+                           &stats) == Status::kOk);
+  CHECK(stats.cellsScanned == 5);
+  // Cells 9 = (1, 1) and 11 = (3, 1) hold squares (255 and 200).
+  REQUIRE(count == 2);
+  CHECK(cellOf(out2[0]) == 9);
+  CHECK(cellOf(out2[1]) == 11);
+  // Start past the end wraps (modulo the cell count), negative too.
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 9 + 2 * kCols * kRows,
+                           out2, 64, count, &stats) == Status::kOk);
+  CHECK(count == 2);
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 9 - kCols * kRows,
+                           out2, 64, count, &stats) == Status::kOk);
+  CHECK(count == 2);
+}
+
+TEST_CASE("flat and textured images; partial cells at the image edge") {
+  CornerDetectorParams params;
+  params.cellSize_px = 20;  // 256 / 20: a partial last column and row
+  params.maxCellsPerCall = 200;
+  REQUIRE(gDetector.init(params) == Status::kOk);
+  const int cols = gDetector.gridCols(W);
+  const int rows = gDetector.gridRows(H);
+  CHECK(cols == 13);
+  CHECK(rows == 10);
+  std::memset(gOccupied, 0, sizeof gOccupied);
+  gImg.resize(W, H);
+  gImg.fill(128);
+  Corner out[200];
+  int count = -1;
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, cols * rows, nullptr, 0, 0, out, 200, count) ==
+          Status::kOk);
+  CHECK(count == 0);
+
+  renderTexture(gImg, W, H, 12u);
+  DetectionStats stats;
+  const auto t0 = std::chrono::steady_clock::now();
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, cols * rows, nullptr, 0, 0, out, 200, count,
+                           &stats) == Status::kOk);
+  const auto t1 = std::chrono::steady_clock::now();
+  CHECK(count > cols * rows / 2);
+  for (int i = 0; i < count; ++i) {
+    CHECK(out[i].x_px >= CornerDetector::kBorder_px);
+    CHECK(out[i].x_px <= W - 1 - CornerDetector::kBorder_px);
+    CHECK(out[i].y_px >= CornerDetector::kBorder_px);
+    CHECK(out[i].y_px <= H - 1 - CornerDetector::kBorder_px);
+    for (int j = 0; j < i; ++j)
+      CHECK(std::max(std::abs(out[i].x_px - out[j].x_px), std::abs(out[i].y_px - out[j].y_px)) >=
+            Patch::kSize);
+  }
+  const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+  MESSAGE("textured " << W << "x" << H << ": " << count << " corners from " << stats.cellsScanned
+                      << " cells, " << stats.pixelsScored << " responses, " << us << " us ("
+                      << 1000.0 * us / stats.pixelsScored << " ns per response)");
+}
+
+TEST_CASE("corner detector bad input gives a status") {
+  CornerDetector fresh;
+  renderSquares();
+  std::memset(gOccupied, 0, sizeof gOccupied);
+  Corner out[8];
+  int count = 7;
+  CHECK(fresh.detect(gImg.view(), gOccupied, 48, nullptr, 0, 0, out, 8, count) ==
+        Status::kInvalidArgument);  // before init()
+  CHECK(count == 0);
+
+  CornerDetectorParams params;
+  params.cellSize_px = CornerDetector::kMinCellSize_px - 1;
+  CHECK(fresh.init(params) == Status::kInvalidArgument);
+  params.cellSize_px = CornerDetector::kMaxCellSize_px + 1;
+  CHECK(fresh.init(params) == Status::kInvalidArgument);
+  params = CornerDetectorParams{};
+  params.minScore = -1.0f;
+  CHECK(fresh.init(params) == Status::kInvalidArgument);
+  params.minScore = std::numeric_limits<float>::quiet_NaN();
+  CHECK(fresh.init(params) == Status::kInvalidArgument);
+  params = CornerDetectorParams{};
+  params.maxCellsPerCall = 0;
+  CHECK(fresh.init(params) == Status::kInvalidArgument);
+  CHECK_FALSE(fresh.initialised());
+
+  params = CornerDetectorParams{};
+  params.cellSize_px = kCell;
+  REQUIRE(fresh.init(params) == Status::kOk);
+  const int n = kCols * kRows;
+  GreyImageView bad = gImg.view();
+  bad.data = nullptr;
+  CHECK(fresh.detect(bad, gOccupied, n, nullptr, 0, 0, out, 8, count) == Status::kInvalidArgument);
+  bad = gImg.view();
+  bad.width = 0;
+  CHECK(fresh.detect(bad, gOccupied, 0, nullptr, 0, 0, out, 8, count) == Status::kInvalidArgument);
+  bad = gImg.view();
+  bad.stride = bad.width - 1;
+  CHECK(fresh.detect(bad, gOccupied, n, nullptr, 0, 0, out, 8, count) == Status::kInvalidArgument);
+  bad = gImg.view();
+  bad.width = ConfigF::kMaxImageWidth + 1;  // larger than the build allows (not read)
+  bad.stride = bad.width;
+  CHECK(fresh.detect(bad, gOccupied, fresh.gridCols(bad.width) * kRows, nullptr, 0, 0, out, 8,
+                     count) == Status::kInvalidArgument);
+  CHECK(fresh.detect(gImg.view(), nullptr, n, nullptr, 0, 0, out, 8, count) ==
+        Status::kInvalidArgument);
+  CHECK(fresh.detect(gImg.view(), gOccupied, n - 1, nullptr, 0, 0, out, 8, count) ==
+        Status::kInvalidArgument);
+  CHECK(fresh.detect(gImg.view(), gOccupied, n, nullptr, 2, 0, out, 8, count) ==
+        Status::kInvalidArgument);
+  CHECK(fresh.detect(gImg.view(), gOccupied, n, nullptr, 0, 0, nullptr, 8, count) ==
+        Status::kInvalidArgument);
+  CHECK(fresh.detect(gImg.view(), gOccupied, n, nullptr, 0, 0, out, -1, count) ==
+        Status::kInvalidArgument);
+  // An image smaller than the border: a valid call that finds nothing.
+  GreyImageView small = gImg.view();
+  small.width = 2 * CornerDetector::kBorder_px;
+  small.height = 2 * CornerDetector::kBorder_px;
+  CHECK(fresh.detect(small, gOccupied, 1, nullptr, 0, 0, out, 8, count) == Status::kOk);
+  CHECK(count == 0);
+}

@@ -1,0 +1,213 @@
+// Patch extraction bounds and ZNCC: identity, gain/offset invariance,
+// unrelated texture, flat patches and windows, bad input.
+#include <didslam/patch.hpp>
+#include <didslam/zncc.hpp>
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "frontend/frontend_images.hpp"
+#include "frontend/zncc_kernel.hpp"
+
+using namespace didslam;
+using namespace didslam::test;
+
+namespace {
+TestImage gA;
+TestImage gB;
+constexpr int H = Patch::kHalf;
+}  // namespace
+
+TEST_CASE("patch extraction copies the window and checks its bounds") {
+  renderTexture(gA, 64, 48, 7u);
+  const GreyImageView v = gA.view();
+  Patch p;
+  CHECK_FALSE(p.valid());
+  REQUIRE(p.extract(v, 20, 17) == Status::kOk);
+  CHECK(p.valid());
+  for (int r = 0; r < Patch::kSize; ++r)
+    for (int c = 0; c < Patch::kSize; ++c)
+      CHECK(p.pixels()[r * Patch::kSize + c] == gA.at(20 - H + c, 17 - H + r));
+
+  // The first and last centres at which a patch fits, and one beyond each.
+  CHECK(p.extract(v, H, H) == Status::kOk);
+  CHECK(p.extract(v, v.width - 1 - H, v.height - 1 - H) == Status::kOk);
+  const std::uint8_t before = p.pixels()[0];
+  CHECK(p.extract(v, H - 1, 20) == Status::kOutsideImage);
+  CHECK(p.extract(v, 20, H - 1) == Status::kOutsideImage);
+  CHECK(p.extract(v, v.width - H, 20) == Status::kOutsideImage);
+  CHECK(p.extract(v, 20, v.height - H) == Status::kOutsideImage);
+  CHECK(p.extract(v, -100000, 1 << 30) == Status::kOutsideImage);
+  CHECK(p.pixels()[0] == before);  // unchanged on failure
+  CHECK(patchFits(v, H, H));
+  CHECK_FALSE(patchFits(v, H - 1, H));
+}
+
+TEST_CASE("patch extraction rejects invalid views") {
+  renderTexture(gA, 64, 48, 7u);
+  Patch p;
+  GreyImageView bad = gA.view();
+  bad.data = nullptr;
+  CHECK(p.extract(bad, 20, 20) == Status::kInvalidArgument);
+  bad = gA.view();
+  bad.width = 0;
+  CHECK(p.extract(bad, 20, 20) == Status::kInvalidArgument);
+  bad = gA.view();
+  bad.height = -3;
+  CHECK(p.extract(bad, 20, 20) == Status::kInvalidArgument);
+  bad = gA.view();
+  bad.stride = bad.width - 1;
+  CHECK(p.extract(bad, 20, 20) == Status::kInvalidArgument);
+  CHECK_FALSE(p.valid());
+  CHECK(p.assign(nullptr) == Status::kInvalidArgument);
+  // A view too small to hold a patch: every centre is outside.
+  GreyImageView tiny = gA.view();
+  tiny.width = Patch::kSize - 1;
+  CHECK(p.extract(tiny, H, H) == Status::kOutsideImage);
+}
+
+TEST_CASE("ZNCC is 1 for identical texture and invariant to gain and offset") {
+  renderTexture(gA, 96, 64, 11u);
+  Patch p;
+  REQUIRE(p.extract(gA.view(), 40, 30) == Status::kOk);
+  float s = 0;
+  REQUIRE(zncc(p, gA.view(), 40, 30, s) == Status::kOk);
+  CHECK(s == doctest::Approx(1.0f).epsilon(1e-6));
+  Patch q;
+  REQUIRE(q.extract(gA.view(), 40, 30) == Status::kOk);
+  REQUIRE(zncc(p, q, s) == Status::kOk);
+  CHECK(s == doctest::Approx(1.0f).epsilon(1e-6));
+
+  // Exact affine change (values stay integers): score exactly 1 up to float.
+  gB.resize(gA.width, gA.height);
+  for (int y = 0; y < gA.height; ++y)
+    for (int x = 0; x < gA.width; ++x) gA.at(x, y) = std::uint8_t(gA.at(x, y) / 2);  // ≤ 127
+  REQUIRE(p.extract(gA.view(), 40, 30) == Status::kOk);
+  for (int y = 0; y < gA.height; ++y)
+    for (int x = 0; x < gA.width; ++x) gB.at(x, y) = std::uint8_t(2 * gA.at(x, y) + 1);
+  REQUIRE(zncc(p, gB.view(), 40, 30, s) == Status::kOk);
+  CHECK(s == doctest::Approx(1.0f).epsilon(1e-6));
+  for (int y = 0; y < gA.height; ++y)
+    for (int x = 0; x < gA.width; ++x) gB.at(x, y) = std::uint8_t(gA.at(x, y) + 100);
+  REQUIRE(zncc(p, gB.view(), 40, 30, s) == Status::kOk);
+  CHECK(s == doctest::Approx(1.0f).epsilon(1e-6));
+
+  // A rounded gain and offset change: still ≈ 1.
+  for (int y = 0; y < gA.height; ++y)
+    for (int x = 0; x < gA.width; ++x)
+      gB.at(x, y) = toGrey(0.7 * gA.at(x, y) + 60.3);
+  REQUIRE(zncc(p, gB.view(), 40, 30, s) == Status::kOk);
+  CHECK(s > 0.995f);
+  CHECK(s <= 1.0f);
+
+  // Inverted texture correlates to −1.
+  for (int y = 0; y < gA.height; ++y)
+    for (int x = 0; x < gA.width; ++x) gB.at(x, y) = std::uint8_t(255 - gA.at(x, y));
+  REQUIRE(zncc(p, gB.view(), 40, 30, s) == Status::kOk);
+  CHECK(s == doctest::Approx(-1.0f).epsilon(1e-6));
+}
+
+TEST_CASE("ZNCC of unrelated texture is near 0") {
+  renderWhiteNoise(gA, 128, 96, 1u);
+  renderWhiteNoise(gB, 128, 96, 2u);
+  double sumAbs = 0;
+  double sum = 0;
+  float worst = 0;
+  int n = 0;
+  for (int y = H; y < gA.height - H; y += 7) {
+    for (int x = H; x < gA.width - H; x += 7) {
+      Patch p;
+      REQUIRE(p.extract(gA.view(), x, y) == Status::kOk);
+      float s = 0;
+      REQUIRE(zncc(p, gB.view(), x, y, s) == Status::kOk);
+      sumAbs += std::fabs(s);
+      sum += s;
+      worst = std::fmax(worst, std::fabs(s));
+      ++n;
+    }
+  }
+  // Independent windows of n = P² pixels: sd ≈ 1/P ≈ 0.09.
+  MESSAGE("unrelated texture: mean |zncc| " << sumAbs / n << ", mean " << sum / n << ", worst "
+                                            << worst << " over " << n);
+  CHECK(sumAbs / n < 0.15);
+  CHECK(std::fabs(sum / n) < 0.05);
+  CHECK(worst < 0.5f);
+}
+
+TEST_CASE("a flat patch or a flat window scores as no match, never NaN") {
+  gA.resize(64, 48);
+  gA.fill(128);
+  Patch flat;
+  REQUIRE(flat.extract(gA.view(), 20, 20) == Status::kOk);
+  CHECK(flat.flat());
+  CHECK(flat.energy() == 0);
+  renderTexture(gB, 64, 48, 3u);
+  float s = 0;
+  REQUIRE(zncc(flat, gB.view(), 20, 20, s) == Status::kOk);
+  CHECK(s == kZnccNoScore);
+  CHECK_FALSE(std::isnan(s));
+
+  Patch textured;
+  REQUIRE(textured.extract(gB.view(), 20, 20) == Status::kOk);
+  CHECK_FALSE(textured.flat());
+  REQUIRE(zncc(textured, gA.view(), 20, 20, s) == Status::kOk);
+  CHECK(s == kZnccNoScore);
+  REQUIRE(zncc(flat, flat, s) == Status::kOk);
+  CHECK(s == kZnccNoScore);
+  // Saturated white and black are flat too.
+  gA.fill(255);
+  REQUIRE(zncc(textured, gA.view(), 20, 20, s) == Status::kOk);
+  CHECK(s == kZnccNoScore);
+}
+
+TEST_CASE("ZNCC bad input gives a status") {
+  renderTexture(gA, 64, 48, 5u);
+  Patch p;
+  float s = 0.5f;
+  CHECK(zncc(p, gA.view(), 20, 20, s) == Status::kInvalidArgument);  // never extracted
+  CHECK(s == kZnccNoScore);
+  REQUIRE(p.extract(gA.view(), 20, 20) == Status::kOk);
+  GreyImageView bad = gA.view();
+  bad.data = nullptr;
+  CHECK(zncc(p, bad, 20, 20, s) == Status::kInvalidArgument);
+  bad = gA.view();
+  bad.stride = 3;
+  CHECK(zncc(p, bad, 20, 20, s) == Status::kInvalidArgument);
+  CHECK(zncc(p, gA.view(), 2, 20, s) == Status::kOutsideImage);
+  CHECK(zncc(p, gA.view(), 20, 47, s) == Status::kOutsideImage);
+  Patch never;
+  CHECK(zncc(p, never, s) == Status::kInvalidArgument);
+}
+
+TEST_CASE("the blocked ZNCC kernel gives the scalar kernel's scores bit for bit") {
+  using frontend::detail::kZnccBlock;
+  renderTexture(gA, 96, 64, 13u);
+  renderTexture(gB, 96, 64, 13u, 0.4, 1.7);
+  Patch p;
+  REQUIRE(p.extract(gA.view(), 40, 30) == Status::kOk);
+  const GreyImageView v = gB.view();
+  int compared = 0;
+  // Every run length at every start, up to the last window that fits (the
+  // runs near the right edge come from a block shifted left).
+  for (int y = H; y < v.height - H; y += 3) {
+    for (int xs = H; xs < v.width - H; ++xs) {
+      for (int len = 1; len <= kZnccBlock && xs + len - 1 < v.width - H; len += 3) {
+        float run[kZnccBlock];
+        frontend::detail::scoreRun(p, v, y, xs, xs + len - 1, run);
+        for (int k = 0; k < len; ++k) {
+          const float one = frontend::detail::znccAt(p, v.row(y - H) + (xs + k - H), v.stride);
+          CHECK(run[k] == one);
+          ++compared;
+        }
+      }
+    }
+  }
+  CHECK(compared > 10000);
+  // An image narrower than a block: the one-window fallback.
+  GreyImageView narrow = v;
+  narrow.width = Patch::kSize + kZnccBlock - 2;
+  float run[kZnccBlock];
+  frontend::detail::scoreRun(p, narrow, 20, H, H + 2, run);
+  for (int k = 0; k < 3; ++k)
+    CHECK(run[k] == frontend::detail::znccAt(p, narrow.row(20 - H) + k, narrow.stride));
+}
