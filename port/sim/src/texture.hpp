@@ -19,6 +19,13 @@ inline std::uint32_t hash32(std::uint32_t x) {
   return x;
 }
 
+/// floor for |x| < 2^31 without a libm call (x86-64's baseline has no
+/// rounding instruction, and floorf was a third of the per-pixel cost).
+inline std::int32_t floorToInt(float x) {
+  const std::int32_t i = static_cast<std::int32_t>(x);  // truncates towards 0
+  return static_cast<float>(i) > x ? i - 1 : i;
+}
+
 /// Value in [0, 1) of lattice point (i, j) of the texture `key`.
 inline float latticeValue(std::uint32_t key, std::int32_t i, std::int32_t j) {
   const std::uint32_t h =
@@ -28,9 +35,8 @@ inline float latticeValue(std::uint32_t key, std::int32_t i, std::int32_t j) {
 
 /// Bilinear interpolation of the lattice at (u, v), in lattice units.
 inline float bilinearLattice(std::uint32_t key, float u, float v) {
-  const float fu = std::floor(u), fv = std::floor(v);
-  const std::int32_t i = static_cast<std::int32_t>(fu), j = static_cast<std::int32_t>(fv);
-  const float a = u - fu, b = v - fv;
+  const std::int32_t i = floorToInt(u), j = floorToInt(v);
+  const float a = u - static_cast<float>(i), b = v - static_cast<float>(j);
   const float v00 = latticeValue(key, i, j), v10 = latticeValue(key, i + 1, j);
   const float v01 = latticeValue(key, i, j + 1), v11 = latticeValue(key, i + 1, j + 1);
   const float top = v00 + a * (v10 - v00);
@@ -44,6 +50,7 @@ inline float bilinearLattice(std::uint32_t key, float u, float v) {
 constexpr int kNoiseOctaves = 4;
 constexpr float kNoiseTexel_m[kNoiseOctaves] = {0.24f, 0.10f, 0.045f, 0.02f};
 constexpr float kNoiseAmplitude[kNoiseOctaves] = {1.0f, 0.7f, 0.5f, 0.35f};
+constexpr float kNoiseInvTexel[kNoiseOctaves] = {1.0f / 0.24f, 1.0f / 0.10f, 1.0f / 0.045f, 1.0f / 0.02f};
 constexpr float kNoiseAmplitudeSum = 1.0f + 0.7f + 0.5f + 0.35f;
 
 /// Multi-octave value noise in [0, 1], mean 0.5. An octave whose texel is
@@ -53,15 +60,15 @@ constexpr float kNoiseAmplitudeSum = 1.0f + 0.7f + 0.5f + 0.35f;
 inline float valueNoise(std::uint32_t key, float s_m, float t_m, float footprint_m) {
   float sum = 0.0f;
   for (int k = 0; k < kNoiseOctaves; ++k) {
-    const float texel = kNoiseTexel_m[k];
-    float w = 2.0f - 3.0f * footprint_m / texel;
+    const float inv_texel = kNoiseInvTexel[k];
+    float w = 2.0f - 3.0f * footprint_m * inv_texel;
     w = w < 0.0f ? 0.0f : (w > 1.0f ? 1.0f : w);
     float value = 0.5f;
     if (w > 0.0f) {
       // A per-octave key and offset, so the octaves' lattices do not line up.
       const float offset = 0.37f * static_cast<float>(k + 1);
       const float n = bilinearLattice(key + 0x9E3779B9u * static_cast<std::uint32_t>(k + 1),
-                                      s_m / texel + offset, t_m / texel + offset);
+                                      s_m * inv_texel + offset, t_m * inv_texel + offset);
       value = 0.5f + w * (n - 0.5f);
     }
     sum += kNoiseAmplitude[k] * value;
@@ -74,9 +81,8 @@ inline float valueNoise(std::uint32_t key, float s_m, float t_m, float footprint
 template <typename F>
 inline float bilinearTexels(const F& f, float u, float v) {
   const float x = u - 0.5f, y = v - 0.5f;
-  const float fx = std::floor(x), fy = std::floor(y);
-  const int i = static_cast<int>(fx), j = static_cast<int>(fy);
-  const float a = x - fx, b = y - fy;
+  const int i = floorToInt(x), j = floorToInt(y);
+  const float a = x - static_cast<float>(i), b = y - static_cast<float>(j);
   const float v00 = f(i, j), v10 = f(i + 1, j), v01 = f(i, j + 1), v11 = f(i + 1, j + 1);
   const float top = v00 + a * (v10 - v00);
   const float bottom = v01 + a * (v11 - v01);
