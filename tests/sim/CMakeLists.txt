@@ -17,3 +17,10 @@ endif()
 add_test(NAME proof_port_sim_no_heap
   COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBRARY=$<TARGET_FILE:didslam_port_sim>
           -P ${PROJECT_SOURCE_DIR}/cmake/check_no_heap.cmake)
+
+# Stack budget of the port's functions, as the core's (-fstack-usage).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_test(NAME proof_port_sim_stack_budget
+    COMMAND ${CMAKE_COMMAND} "-DOBJECTS=$<TARGET_OBJECTS:didslam_port_sim>" -DLIMIT=16384
+            -P ${PROJECT_SOURCE_DIR}/cmake/check_stack_usage.cmake)
+endif()
