@@ -333,6 +333,27 @@ Status Filter<C>::addFeature(const Vec6<S>& y, const Mat<S, 6, 13>& J, const Mat
 }
 
 template <typename C>
+Status Filter<C>::resetVelocities(S sigma_v, S sigma_w) {
+  if (!initialised_) return Status::kInvalidArgument;
+  if (!(sigma_v > S(0)) || !(sigma_w > S(0)) || !std::isfinite(sigma_v) || !std::isfinite(sigma_w))
+    return Status::kInvalidArgument;
+  // Zeroing whole rows and columns keeps P symmetric positive semi-definite
+  // (what remains is a principal block), and the new diagonal makes the
+  // velocity block definite again.
+  const int d = dim();
+  for (int k = L::kV; k < L::kCameraDim; ++k) {
+    x_[k] = S(0);
+    for (int j = 0; j < d; ++j) {
+      Pat(k, j) = S(0);
+      Pat(j, k) = S(0);
+    }
+    Pat(k, k) = k < L::kW ? sigma_v * sigma_v : sigma_w * sigma_w;
+  }
+  rows_ = 0;
+  return Status::kOk;
+}
+
+template <typename C>
 Status Filter<C>::removeFeature(int i) {
   if (!initialised_ || i < 0 || i >= n_) return Status::kNotFound;
   const int d = dim();

@@ -120,6 +120,12 @@ class Filter {
   Status addFeature(const Vec6<S>& y_new, const Mat<S, 6, 13>& J_ynew_xv,
                     const Mat6<S>& P_extra, int* slot);
 
+  /// Zero v_W and w_C, drop their correlations, and give them the variances
+  /// sigma_v², sigma_w² — after a time gap or a reset, when the old velocity
+  /// no longer describes the motion. kInvalidArgument for a sigma not
+  /// positive and finite.
+  Status resetVelocities(S sigma_v, S sigma_w);
+
   /// Delete feature i's 6 rows and columns of x and P; features after it
   /// move down one slot, keeping their order and values. kNotFound for a slot
   /// not in 0..n-1.
