@@ -9,6 +9,14 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/didslam
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_BINARY_DIR}/include/didslam/build_config.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/didslam)
+# The synthetic camera (didslam::port_sim) and its headers.
+if(TARGET didslam_port_sim)
+  install(TARGETS didslam_port_sim EXPORT didslamTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/port/sim/include/didslam
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()
 install(EXPORT didslamTargets NAMESPACE didslam::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/didslam)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/didslamConfig.cmake.in
