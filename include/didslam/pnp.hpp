@@ -10,7 +10,9 @@
 namespace didslam {
 
 /// Bounds on the number of reference points. The scratch of solvePnP lives
-/// on its stack and grows with kPnPMaxPoints (about 2 KiB in double at 64).
+/// on its stack and grows with kPnPMaxPoints: at 64, in double, no frame of
+/// the solver exceeds ~5.5 KiB (-fstack-usage, GCC 12 -O3), and the deepest
+/// chain (solvePnP -> epnpPose -> its 12x12 SVD) is ~12 KiB.
 inline constexpr int kPnPMinPoints = 4;
 inline constexpr int kPnPMaxPoints = 64;
 
