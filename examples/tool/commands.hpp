@@ -8,3 +8,4 @@
 
 int validateCommand(int argc, char** argv);
 int demoCommand(int argc, char** argv);
+int runCommand(int argc, char** argv);

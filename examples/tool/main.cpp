@@ -17,6 +17,8 @@ struct Command {
 
 // The dispatch table: one row per subcommand (declared in commands.hpp).
 const Command kCommands[] = {
+    {"run", runCommand,
+     "the SLAM engine on the built-in synthetic sequence, with its error"},
     {"demo", demoCommand,
      "the EKF on the built-in measurement-level simulation, with its error"},
     {"validate", validateCommand,

@@ -1,0 +1,212 @@
+// didslam_bench_engine: the engine on the synthetic rail sequence (424x240,
+// N_max 32) — per-stage mean, sd and max time per frame, the mean number of
+// features, instructions per frame under callgrind, and the per-frame cost of
+// the first and last thousand of 20 000 frames (constant cost, SPEC §8).
+//
+//   didslam_bench_engine [--frames N]        times
+//   valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file=cg.out \
+//     didslam_bench_engine --callgrind cg.out  instructions per processFrame
+//
+// Rendering is not the engine's cost: only processFrame is measured. Under
+// callgrind, instrumentation is switched on around each processFrame and the
+// counters are dumped per frame and read back, so mean and worst frame are
+// exact instruction counts.
+//
+// The 20 000-frame run replays one rendered period of the rail (10 s = 150
+// frames: the rail is periodic, which the program checks against the ground
+// truth) with ever-increasing time stamps, so the engine sees an endless back-
+// and-forth without 20 000 renders.
+#include <didslam/engine.hpp>
+#include <didslam/sim/synthetic_camera.hpp>
+#include <valgrind/callgrind.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+using namespace didslam;
+
+namespace {
+
+using Cfg = ConfigF;
+using S = Cfg::Scalar;
+
+const char* g_callgrind_out = nullptr;
+int g_dump = 0;
+
+std::int64_t steadyNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+long long readDumpTotal(int n) {
+  const std::string name = std::string(g_callgrind_out) + "." + std::to_string(n);
+  FILE* f = std::fopen(name.c_str(), "r");
+  if (!f) return -1;
+  char line[512];
+  long long total = -1;
+  while (std::fgets(line, sizeof line, f))
+    if (std::strncmp(line, "totals:", 7) == 0) total = std::atoll(line + 7);
+  std::fclose(f);
+  std::remove(name.c_str());
+  return total;
+}
+
+struct Stat {
+  double sum = 0, sum2 = 0, max = 0;
+  long n = 0;
+  void add(double v) {
+    sum += v;
+    sum2 += v * v;
+    max = std::max(max, v);
+    ++n;
+  }
+  double mean() const { return n ? sum / n : 0; }
+  double sd() const { return n ? std::sqrt(std::max(0.0, sum2 / n - mean() * mean())) : 0; }
+};
+
+constexpr int kPeriod = 150;  // frames in one 10 s rail period at 15 fps
+constexpr int kW = 424, kH = 240;
+std::uint8_t g_frames[kPeriod + 1][kW * kH];
+std::int64_t g_times[kPeriod + 1];
+std::uint8_t g_buffer[kW * kH];
+Engine<Cfg> g_engine;
+
+CameraIntrinsics<S> toScalar(const CameraIntrinsics<double>& kd) {
+  CameraIntrinsics<S> k;
+  k.width = kd.width;
+  k.height = kd.height;
+  k.fx = S(kd.fx); k.fy = S(kd.fy); k.cx = S(kd.cx); k.cy = S(kd.cy);
+  k.k1 = S(kd.k1); k.k2 = S(kd.k2); k.p1 = S(kd.p1); k.p2 = S(kd.p2); k.k3 = S(kd.k3);
+  return k;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  long frames = 300;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--callgrind") == 0 && i + 1 < argc) {
+      g_callgrind_out = argv[++i];
+    } else if (std::strcmp(argv[i], "--frames") == 0 && i + 1 < argc) {
+      frames = std::strtol(argv[++i], nullptr, 10);
+      if (frames < 2 || frames > 100000) frames = 300;
+    } else {
+      std::fprintf(stderr, "usage: didslam_bench_engine [--frames N] [--callgrind FILE]\n");
+      return 2;
+    }
+  }
+  if (g_callgrind_out && !RUNNING_ON_VALGRIND) {
+    std::fprintf(stderr, "--callgrind: run me under valgrind --tool=callgrind --instr-atstart=no "
+                         "--callgrind-out-file=%s\n", g_callgrind_out);
+    return 2;
+  }
+  sim::SyntheticCameraConfig sc;
+  sc.frame_count = kPeriod + 1;
+  sc.noise_sigma = 0.0;  // exact images, so one period replays exactly
+  static sim::SyntheticCamera cam(sc, g_buffer, sizeof g_buffer);
+  CameraFormat fmt;
+  if (cam.open() != Status::kOk || cam.configure(CameraRequest{}, &fmt) != Status::kOk ||
+      cam.start() != Status::kOk)
+    return 1;
+  for (int k = 0; k <= kPeriod; ++k) {
+    Frame f;
+    if (cam.acquire(0, &f) != Status::kOk) return 1;
+    std::memcpy(g_frames[k], f.image.data, sizeof g_frames[k]);
+    g_times[k] = f.timestamp_ns;
+    if (cam.release() != Status::kOk) return 1;
+  }
+  Pose<double> p0, pT;
+  static_cast<void>(cam.groundTruth(0, &p0));
+  static_cast<void>(cam.groundTruth(kPeriod, &pT));
+  const bool periodic = (p0.r_WC - pT.r_WC).norm() < 1e-9 && (p0.q_WC - pT.q_WC).norm() < 1e-9 &&
+                        std::memcmp(g_frames[0], g_frames[kPeriod], sizeof g_frames[0]) == 0;
+  ReferencePoint<double> rd[4];
+  ReferencePoint<S> refs[4];
+  const int n = cam.referencePoints(rd, 4);
+  for (int j = 0; j < n; ++j) {
+    refs[j].X_W = rd[j].X_W.cast<S>();
+    refs[j].uv = rd[j].uv.cast<S>();
+  }
+  EngineParams<S> params;
+  params.b_min = S(0.05);  // the room is a few metres across (see didslam run)
+  params.clock_ns = g_callgrind_out ? nullptr : steadyNs;
+  auto frameAt = [&](long k) {
+    // Frame k of the endless rail: image k mod period, time continued.
+    Frame f;
+    f.image = GreyImageView{g_frames[k % kPeriod], kW, kH, kW};
+    f.timestamp_ns = g_times[k % kPeriod] + (k / kPeriod) * (g_times[kPeriod] - g_times[0]);
+    f.sequence = std::uint32_t(k);
+    return f;
+  };
+  if (g_engine.init(toScalar(cam.intrinsics()), params, frameAt(0), refs, n) != Status::kOk) {
+    std::fprintf(stderr, "bench: engine init failed\n");
+    return 1;
+  }
+  std::printf("didslam engine, synthetic rail %dx%d, N_max %d, validator %s, sizeof Engine<float> = %zu B%s\n",
+              kW, kH, Cfg::kMaxFeatures, toString(params.validator), sizeof(Engine<Cfg>),
+              periodic ? "" : " (WARNING: the rail is not exactly periodic here)");
+
+  if (g_callgrind_out) {
+    Stat ir;
+    for (long k = 1; k < frames; ++k) {
+      const Frame f = frameAt(k);
+      CALLGRIND_ZERO_STATS;
+      CALLGRIND_START_INSTRUMENTATION;
+      const FrameResult<S> r = g_engine.processFrame(f);
+      CALLGRIND_STOP_INSTRUMENTATION;
+      CALLGRIND_DUMP_STATS_AT("frame");
+      const long long t = readDumpTotal(++g_dump);
+      if (r.status != Status::kOk || t < 0) return 1;
+      ir.add(double(t));
+    }
+    std::printf("instructions per processFrame over %ld frames: mean %.0f, sd %.0f, max %.0f\n", ir.n,
+                ir.mean(), ir.sd(), ir.max);
+    return 0;
+  }
+
+  Stat st[8], feat;
+  const char* names[8] = {"prediction", "measurement prediction", "active search", "validation",
+                          "update", "detection + tracking", "DI-D promotion", "total"};
+  for (long k = 1; k < frames; ++k) {
+    const FrameResult<S> r = g_engine.processFrame(frameAt(k));
+    if (r.status != Status::kOk) return 1;
+    const double v[8] = {r.times.prediction_us, r.times.measurement_us, r.times.search_us,
+                         r.times.validation_us, r.times.update_us, r.times.detection_us,
+                         r.times.promotion_us, r.times.total_us};
+    for (int i = 0; i < 8; ++i) st[i].add(v[i]);
+    feat.add(r.features);
+  }
+  std::printf("per-stage time per frame over %ld frames (us; this shared machine is noisy):\n", st[7].n);
+  std::printf("%-24s %9s %9s %9s\n", "stage", "mean", "sd", "max");
+  for (int i = 0; i < 8; ++i)
+    std::printf("%-24s %9.1f %9.1f %9.1f\n", names[i], st[i].mean(), st[i].sd(), st[i].max);
+  std::printf("mean features in the state: %.1f\n", feat.mean());
+
+  // Constant cost: 20 000 frames, first and last thousand.
+  if (g_engine.init(toScalar(cam.intrinsics()), params, frameAt(0), refs, n) != Status::kOk) return 1;
+  Stat first, last, first_f, last_f;
+  const long kLong = 20000;
+  for (long k = 1; k <= kLong; ++k) {
+    const FrameResult<S> r = g_engine.processFrame(frameAt(k));
+    if (r.status != Status::kOk) return 1;
+    if (k <= 1000) {
+      first.add(r.times.total_us);
+      first_f.add(r.features);
+    } else if (k > kLong - 1000) {
+      last.add(r.times.total_us);
+      last_f.add(r.features);
+    }
+  }
+  std::printf("20000 frames: first 1000 %.1f +- %.1f us/frame (%.1f features), last 1000 %.1f +- %.1f "
+              "us/frame (%.1f features), ratio last/first %.3f\n",
+              first.mean(), first.sd(), first_f.mean(), last.mean(), last.sd(), last_f.mean(),
+              last.mean() / first.mean());
+  return 0;
+}
