@@ -40,7 +40,10 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 if(DIDSLAM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # UBSan's vptr check needs RTTI, which the core and ports are built without
+  # (-fno-rtti): a test that uses a polymorphic port type then fails to link.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
