@@ -18,7 +18,6 @@
 // and-forth without 20 000 renders.
 #include <didslam/engine.hpp>
 #include <didslam/sim/synthetic_camera.hpp>
-#include <valgrind/callgrind.h>
 
 #include <algorithm>
 #include <chrono>
@@ -29,6 +28,8 @@
 #include <string>
 #include <vector>
 
+#include "callgrind_counter.hpp"
+
 using namespace didslam;
 
 namespace {
@@ -37,25 +38,11 @@ using Cfg = ConfigF;
 using S = Cfg::Scalar;
 
 const char* g_callgrind_out = nullptr;
-int g_dump = 0;
 
 std::int64_t steadyNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::steady_clock::now().time_since_epoch())
       .count();
-}
-
-long long readDumpTotal(int n) {
-  const std::string name = std::string(g_callgrind_out) + "." + std::to_string(n);
-  FILE* f = std::fopen(name.c_str(), "r");
-  if (!f) return -1;
-  char line[512];
-  long long total = -1;
-  while (std::fgets(line, sizeof line, f))
-    if (std::strncmp(line, "totals:", 7) == 0) total = std::atoll(line + 7);
-  std::fclose(f);
-  std::remove(name.c_str());
-  return total;
 }
 
 struct Stat {
@@ -78,15 +65,6 @@ std::int64_t g_times[kPeriod + 1];
 std::uint8_t g_buffer[kW * kH];
 Engine<Cfg> g_engine;
 
-CameraIntrinsics<S> toScalar(const CameraIntrinsics<double>& kd) {
-  CameraIntrinsics<S> k;
-  k.width = kd.width;
-  k.height = kd.height;
-  k.fx = S(kd.fx); k.fy = S(kd.fy); k.cx = S(kd.cx); k.cy = S(kd.cy);
-  k.k1 = S(kd.k1); k.k2 = S(kd.k2); k.p1 = S(kd.p1); k.p2 = S(kd.p2); k.k3 = S(kd.k3);
-  return k;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -102,7 +80,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (g_callgrind_out && !RUNNING_ON_VALGRIND) {
+  bench::CallgrindCounter counter(g_callgrind_out);
+  if (g_callgrind_out && !counter.active()) {
     std::fprintf(stderr, "--callgrind: run me under valgrind --tool=callgrind --instr-atstart=no "
                          "--callgrind-out-file=%s\n", g_callgrind_out);
     return 2;
@@ -145,7 +124,7 @@ int main(int argc, char** argv) {
     f.sequence = std::uint32_t(k);
     return f;
   };
-  if (g_engine.init(toScalar(cam.intrinsics()), params, frameAt(0), refs, n) != Status::kOk) {
+  if (g_engine.init(castIntrinsics<S>(cam.intrinsics()), params, frameAt(0), refs, n) != Status::kOk) {
     std::fprintf(stderr, "bench: engine init failed\n");
     return 1;
   }
@@ -157,12 +136,8 @@ int main(int argc, char** argv) {
     Stat ir;
     for (long k = 1; k < frames; ++k) {
       const Frame f = frameAt(k);
-      CALLGRIND_ZERO_STATS;
-      CALLGRIND_START_INSTRUMENTATION;
-      const FrameResult<S> r = g_engine.processFrame(f);
-      CALLGRIND_STOP_INSTRUMENTATION;
-      CALLGRIND_DUMP_STATS_AT("frame");
-      const long long t = readDumpTotal(++g_dump);
+      FrameResult<S> r;
+      const long long t = counter.count([&] { r = g_engine.processFrame(f); }, true);
       if (r.status != Status::kOk || t < 0) return 1;
       ir.add(double(t));
     }
@@ -190,7 +165,7 @@ int main(int argc, char** argv) {
   std::printf("mean features in the state: %.1f\n", feat.mean());
 
   // Constant cost: 20 000 frames, first and last thousand.
-  if (g_engine.init(toScalar(cam.intrinsics()), params, frameAt(0), refs, n) != Status::kOk) return 1;
+  if (g_engine.init(castIntrinsics<S>(cam.intrinsics()), params, frameAt(0), refs, n) != Status::kOk) return 1;
   Stat first, last, first_f, last_f;
   const long kLong = 20000;
   for (long k = 1; k <= kLong; ++k) {

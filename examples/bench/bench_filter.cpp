@@ -13,7 +13,6 @@
 // the printed instruction counts cover exactly the measured calls.
 #include <didslam/filter.hpp>
 #include <didslam/sim/measurement_sim.hpp>
-#include <valgrind/callgrind.h>
 
 #include <algorithm>
 #include <chrono>
@@ -24,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include "callgrind_counter.hpp"
+
 using namespace didslam;
 
 namespace {
@@ -31,30 +32,14 @@ namespace {
 using Sim = sim::MeasurementSim<64>;
 
 const char* g_callgrind_out = nullptr;  // --callgrind FILE
-int g_dump = 0;
-
-/// Reads the "totals:" line of callgrind's n-th dump of FILE.
-long long readDumpTotal(int n) {
-  const std::string name = std::string(g_callgrind_out) + "." + std::to_string(n);
-  FILE* f = std::fopen(name.c_str(), "r");
-  if (!f) return -1;
-  char line[512];
-  long long total = -1;
-  while (std::fgets(line, sizeof line, f))
-    if (std::strncmp(line, "totals:", 7) == 0) total = std::atoll(line + 7);
-  std::fclose(f);
-  std::remove(name.c_str());
-  return total;
-}
+bench::CallgrindCounter* g_counter = nullptr;
 
 /// Instructions of `reps` calls of op, per call; -1 when not under callgrind.
 template <typename Op>
 double instructionsPerCall(Op&& op, int reps) {
-  if (!g_callgrind_out || !RUNNING_ON_VALGRIND) return -1;
-  CALLGRIND_ZERO_STATS;
-  for (int i = 0; i < reps; ++i) op();
-  CALLGRIND_DUMP_STATS_AT("measured");
-  const long long total = readDumpTotal(++g_dump);
+  const long long total = g_counter->count([&] {
+    for (int i = 0; i < reps; ++i) op();
+  });
   return total < 0 ? -1 : double(total) / reps;
 }
 
@@ -175,7 +160,9 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (g_callgrind_out && !RUNNING_ON_VALGRIND) {
+  static bench::CallgrindCounter counter(g_callgrind_out);
+  g_counter = &counter;
+  if (g_callgrind_out && !counter.active()) {
     std::fprintf(stderr, "--callgrind: run me under valgrind --tool=callgrind "
                          "--callgrind-out-file=%s\n", g_callgrind_out);
     return 2;

@@ -123,12 +123,7 @@ int runCommand(int argc, char** argv) {
     std::fprintf(stderr, "didslam run: synthetic camera: %s\n", toString(st));
     return 1;
   }
-  const CameraIntrinsics<double>& kd = camera.intrinsics();
-  CameraIntrinsics<S> k;
-  k.width = kd.width;
-  k.height = kd.height;
-  k.fx = S(kd.fx); k.fy = S(kd.fy); k.cx = S(kd.cx); k.cy = S(kd.cy);
-  k.k1 = S(kd.k1); k.k2 = S(kd.k2); k.p1 = S(kd.p1); k.p2 = S(kd.p2); k.k3 = S(kd.k3);
+  const CameraIntrinsics<S> k = castIntrinsics<S>(camera.intrinsics());
   ReferencePoint<double> refs_d[8];
   const int n_refs = camera.referencePoints(refs_d, 8);
   ReferencePoint<S> refs[8];

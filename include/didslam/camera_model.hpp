@@ -17,6 +17,25 @@ struct CameraIntrinsics {
   S k1 = S(0), k2 = S(0), p1 = S(0), p2 = S(0), k3 = S(0);
 };
 
+/// The same intrinsics in another scalar type (e.g. a double calibration
+/// for a float engine).
+template <typename To, typename From>
+CameraIntrinsics<To> castIntrinsics(const CameraIntrinsics<From>& k) {
+  CameraIntrinsics<To> out;
+  out.width = k.width;
+  out.height = k.height;
+  out.fx = To(k.fx);
+  out.fy = To(k.fy);
+  out.cx = To(k.cx);
+  out.cy = To(k.cy);
+  out.k1 = To(k.k1);
+  out.k2 = To(k.k2);
+  out.p1 = To(k.p1);
+  out.p2 = To(k.p2);
+  out.k3 = To(k.k3);
+  return out;
+}
+
 /// Invariant after a successful init(): finite parameters, f_x, f_y > 0,
 /// positive image size. A default-constructed model is invalid and every
 /// call on it returns kInvalidArgument.

@@ -43,13 +43,7 @@ struct EngineRun {
   static Engine<Cfg> engine;
 
   static CameraIntrinsics<S> intrinsicsOf(const sim::SyntheticCamera& cam) {
-    const CameraIntrinsics<double>& kd = cam.intrinsics();
-    CameraIntrinsics<S> k;
-    k.width = kd.width;
-    k.height = kd.height;
-    k.fx = S(kd.fx); k.fy = S(kd.fy); k.cx = S(kd.cx); k.cy = S(kd.cy);
-    k.k1 = S(kd.k1); k.k2 = S(kd.k2); k.p1 = S(kd.p1); k.p2 = S(kd.p2); k.k3 = S(kd.k3);
-    return k;
+    return castIntrinsics<S>(cam.intrinsics());
   }
 
   static int referencesOf(const sim::SyntheticCamera& cam, ReferencePoint<S>* refs) {

@@ -81,14 +81,8 @@ class MeasurementSim {
   }
   template <typename S>
   CameraModel<S> camera() const {
-    const CameraIntrinsics<double>& k = camera_.intrinsics();
-    CameraIntrinsics<S> out;
-    out.width = k.width;
-    out.height = k.height;
-    out.fx = S(k.fx); out.fy = S(k.fy); out.cx = S(k.cx); out.cy = S(k.cy);
-    out.k1 = S(k.k1); out.k2 = S(k.k2); out.p1 = S(k.p1); out.p2 = S(k.p2); out.k3 = S(k.k3);
     CameraModel<S> cam;
-    static_cast<void>(cam.init(out));  // the same valid intrinsics as camera_
+    static_cast<void>(cam.init(castIntrinsics<S>(camera_.intrinsics())));  // valid, as camera_'s
     return cam;
   }
 
