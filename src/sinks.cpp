@@ -1,8 +1,7 @@
 // Default assert and log sinks. Weak, so an application (firmware above all)
-// replaces them by defining the same functions.
+// replaces them by defining the same functions. The default assert sink
+// stops the program with a trap instruction.
 #include <didslam/sinks.hpp>
-
-#include <cstdlib>
 
 namespace didslam {
 
@@ -10,7 +9,9 @@ __attribute__((weak)) void assertSink(const char* file, int line, const char* co
   static_cast<void>(file);
   static_cast<void>(line);
   static_cast<void>(condition);
-  std::abort();
+  // Not std::abort(): newlib's abort raises a signal whose handler table is
+  // heap-allocated (_malloc_r), which the bare-metal poison link rejects.
+  __builtin_trap();
 }
 
 __attribute__((weak)) void logSink(LogLevel level, const char* message, double value) {

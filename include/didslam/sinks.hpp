@@ -4,7 +4,7 @@
 namespace didslam {
 
 /// Called when an internal invariant is broken (a bug, not bad input).
-/// Default: writes nothing and aborts. Firmware overrides it (blink an LED,
+/// Default: writes nothing and executes a trap instruction. Firmware overrides it (blink an LED,
 /// print over a UART); it must not return.
 [[noreturn]] void assertSink(const char* file, int line, const char* condition);
 
