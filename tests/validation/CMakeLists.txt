@@ -22,6 +22,7 @@ if(DIDSLAM_BUILD_EXAMPLES)
   add_test(NAME test_validate_command
     COMMAND ${CMAKE_COMMAND}
       -DTOOL=$<TARGET_FILE:didslam>
+      "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}"
       -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/mixed_problems.txt
       -DEXPECTED_STDOUT=${CMAKE_CURRENT_SOURCE_DIR}/data/mixed_problems.expected_stdout
       -DEXPECTED_STDERR=${CMAKE_CURRENT_SOURCE_DIR}/data/mixed_problems.expected_stderr

@@ -3,7 +3,9 @@
 # file path masked, and the exit status.
 #   cmake -DTOOL=... -DINPUT=... -DEXPECTED_STDOUT=... -DEXPECTED_STDERR=...
 #         -DEXPECTED_STATUS=2 -P run_validate_golden.cmake
-execute_process(COMMAND ${TOOL} validate --method all ${INPUT}
+# EMULATOR: the cross build's CMAKE_CROSSCOMPILING_EMULATOR (qemu), empty on
+# the host; a script test is not run through it by ctest, so it is named here.
+execute_process(COMMAND ${EMULATOR} ${TOOL} validate --method all ${INPUT}
   RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
 string(REGEX REPLACE "time_us=[0-9.]+" "time_us=T" out "${out}")
 string(REPLACE "${INPUT}" "FILE" err "${err}")
