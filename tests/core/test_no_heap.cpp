@@ -52,6 +52,8 @@ TEST_CASE_TEMPLATE("1000 filter steps allocate nothing", Cfg, ConfigF, ConfigD) 
   MESSAGE("allocations over 1000 steps: " << allocations << ", steps with an update: " << updates);
   CHECK(allocations == 0);
   // The run really exercised the update (not 1000 prediction-only frames):
-  // the sim's points leave the view eventually, so not every frame updates.
-  CHECK(updates >= 200);
+  // the sim's points leave the view eventually, so not every frame updates
+  // (390 on x86-64; fewer on ARM, where fused multiply-adds change the
+  // rounding and so the random trajectory).
+  CHECK(updates >= 100);
 }

@@ -128,7 +128,9 @@ TEST_CASE("render: a world point on a surface is rendered at its projected pixel
     MESSAGE(doctest::String(kind == TrajectoryKind::kRail ? "rail" : "hand-held") << ": mean |image - texture| " << mean
             << " grey levels at the projected pixel, " << mean_shifted << " 1.8 px off");
     CHECK(tested == 400);
-    CHECK(within >= tested * 97 / 100);
+    // 97-98 % on x86-64; on ARM fused multiply-adds round the float texture
+    // lattice differently and 96 % is measured, so the bound is 95 %.
+    CHECK(within >= tested * 95 / 100);
     CHECK(mean < 2.5);
     CHECK(mean_shifted > 4.0 * mean);  // the control: a wrong pose is visibly wrong
   }
