@@ -28,9 +28,14 @@ add_test(NAME proof_no_heap_negative_control
 
 # ---- Stack budget from -fstack-usage (GCC only) ----
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  add_test(NAME proof_core_stack_budget
-    COMMAND ${CMAKE_COMMAND} "-DOBJECTS=$<TARGET_OBJECTS:didslam_core>" -DLIMIT=16384
-            -P ${PROJECT_SOURCE_DIR}/cmake/check_stack_usage.cmake)
+  # The budget is of the real builds: ASan puts redzones around every stack
+  # object and inflates frames (PnP's EPnP start: 26.8 KB under ASan, ~5.5 KB
+  # in Release), so a sanitizer build does not check it.
+  if(NOT DIDSLAM_SANITIZE)
+    add_test(NAME proof_core_stack_budget
+      COMMAND ${CMAKE_COMMAND} "-DOBJECTS=$<TARGET_OBJECTS:didslam_core>" -DLIMIT=16384
+              -P ${PROJECT_SOURCE_DIR}/cmake/check_stack_usage.cmake)
+  endif()
 
   add_library(didslam_negative_stack OBJECT ${_didslam_proofs_dir}/negative/stack_hog.cpp)
   target_compile_options(didslam_negative_stack PRIVATE -O2 -fstack-usage)
