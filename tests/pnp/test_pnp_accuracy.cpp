@@ -70,7 +70,11 @@ TEST_CASE_TEMPLATE("noise-free pixels give the exact pose", S, float, double) {
       // planar, the refinement's conditioning test at 10 eps; non-planar,
       // no start in the basin). A refusal is allowed there, never a wrong
       // kOk: every pose returned meets the bounds below.
-      CHECK(ok_count >= (n == 4 ? kTrials * 3 / 4 : kTrials));
+      // In float, refusals by the same conditioning test also occur beyond
+      // n = 4 on ARM (fused multiply-adds round differently: 1 of 20 at
+      // planar n = 6 on armhf), so float allows one there.
+      const int min_ok = n == 4 ? kTrials * 3 / 4 : (sizeof(S) == 4 ? kTrials - 1 : kTrials);
+      CHECK(ok_count >= min_ok);
       CHECK(planar_flag == (layout == Layout::kPlanar ? ok_count : 0));
       CHECK(max_pos <= ExactBound<S>::kPos);
       CHECK(max_rot <= ExactBound<S>::kRot);
