@@ -5,8 +5,7 @@
 
 #include <cmath>
 
-#include "frontend/peak_refinement.hpp"
-#include "frontend/zncc_kernel.hpp"
+#include "frontend/scan_result.hpp"
 
 namespace didslam {
 
@@ -56,26 +55,9 @@ Status trackPatch(const Patch& patch, const GreyImageView& image, const Vec2<S>&
       evaluated += x1 - x0 + 1;
     }
   }
-  const int bestX = best.x;
-  const int bestY = best.y;
-  result.evaluated = evaluated;
   result.regionPixels = evaluated;
-  result.score = best.score;
-  result.peakX_px = bestX;
-  result.peakY_px = bestY;
-  result.z = Vec2<S>(S(bestX), S(bestY));
-  if (evaluated == 0 || best.score < params.tauNcc) {
-    result.outcome = MatchOutcome::kNoMatch;
-    return Status::kOk;
-  }
-  if (params.subpixel) {
-    float dx = 0.0f;
-    float dy = 0.0f;
-    frontend::detail::refinePeakAt(patch, image, bestX, bestY, best.score, dx, dy);
-    result.z = Vec2<S>(S(bestX) + S(dx), S(bestY) + S(dy));
-  }
-  result.outcome = MatchOutcome::kMatched;
-  return Status::kOk;
+  return frontend::detail::concludeScan<S>(patch, image, best, evaluated, params.tauNcc,
+                                          params.subpixel, result);
 }
 
 template Status trackPatch<float>(const Patch&, const GreyImageView&, const Vec2<float>&,
