@@ -33,7 +33,7 @@ endif()
 
 add_subdirectory(core)
 # One folder per area of src/ (plus proofs/); each has its own CMakeLists.txt.
-foreach(area validation proofs frontend pnp sim engine ports tool)
+foreach(area validation proofs frontend pnp sim engine port_file port_v4l2 tool)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
