@@ -33,7 +33,11 @@ endif()
 
 add_subdirectory(core)
 # One folder per area of src/ (plus proofs/); each has its own CMakeLists.txt.
+# A port's tests exist only where the port was built (port/CMakeLists.txt).
 foreach(area validation proofs frontend pnp sim engine port_file port_v4l2 tool)
+  if(area MATCHES "^port_(file|v4l2)$" AND NOT TARGET didslam_${area})
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

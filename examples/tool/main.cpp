@@ -18,7 +18,13 @@ struct Command {
 // The dispatch table: one row per subcommand (declared in commands.hpp).
 const Command kCommands[] = {
     {"run", runCommand,
-     "the SLAM engine on the built-in synthetic sequence, with its error"},
+     "the SLAM engine on the synthetic sequence, a dataset or a camera"},
+#if DIDSLAM_TOOL_HAS_FILE
+    {"eval", evalCommand, "ATE (SE(3), Sim(3)) and RPE of a trajectory against ground truth"},
+#endif
+#if DIDSLAM_TOOL_HAS_V4L2
+    {"record", recordCommand, "save a live camera's frames and time stamps for replay"},
+#endif
     {"demo", demoCommand,
      "the EKF on the built-in measurement-level simulation, with its error"},
     {"validate", validateCommand,

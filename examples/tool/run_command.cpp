@@ -1,24 +1,41 @@
-// `didslam run`: the engine on the built-in synthetic sequence (the
-// synthetic camera of port_sim: a textured room, a marker whose corners are
-// the reference points, exact ground truth), printing the trajectory error,
-// the r histogram (paper Table 1) and the time per frame.
+// `didslam run`: the engine (Algorithm 1) on the built-in synthetic
+// sequence, a recorded dataset or a live V4L2 camera, writing the trajectory,
+// per-frame rows, a summary and a plot into --out (run_outputs.hpp), and
+// printing frames, time per frame, the r histogram (paper Table 1) and, with
+// ground truth, ATE and RPE (SPEC §13).
 #include <didslam/engine.hpp>
+#include <didslam/inverse_depth.hpp>
 #include <didslam/sim/synthetic_camera.hpp>
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
+#include <string>
+#include <thread>
+#include <unistd.h>
 
+#include "association_problem.hpp"
 #include "commands.hpp"
+#include "engine_config.hpp"
+#include "run_outputs.hpp"
+#include "run_sources.hpp"
+#include "trajectory_metrics.hpp"
+#include "trajectory_svg.hpp"
 
 using namespace didslam;
+using namespace didslam::tool;
 
 namespace {
 
 using Cfg = ConfigF;
 using S = Cfg::Scalar;
+
+volatile std::sig_atomic_t g_interrupted = 0;
+void onSignal(int) { g_interrupted = 1; }
 
 std::int64_t steadyNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -27,182 +44,503 @@ std::int64_t steadyNs() {
 }
 
 void runHelp(std::FILE* out) {
-  std::fprintf(out,
-               "usage: didslam run [--validator hohct|jcbb|ic|none] [--max-frames N]\n"
-               "                   [--trajectory rail|handheld] [--moving-object]\n"
-               "                   [--repeated-pattern] [--flicker] [--seed N] [--quiet]\n"
-               "Runs the engine on the built-in synthetic sequence (424x240 at 15 fps) and\n"
-               "prints the position error against its exact ground truth, the r histogram\n"
-               "and the time per frame.\n");
+  std::fprintf(
+      out,
+      "usage: didslam run [--dataset DIR | --camera /dev/videoN] [--calib FILE] [--refs FILE]\n"
+      "                   [--validator hohct|jcbb|ic|none] [--config FILE] [--max-frames N]\n"
+      "                   [--fps F] [--out DIR] [--dump-problems FILE] [--quiet]\n"
+      "       synthetic sequence only: [--trajectory rail|handheld] [--moving-object]\n"
+      "                   [--repeated-pattern] [--flicker] [--seed N]\n"
+      "       didslam run --help-config   (every --config key with its default)\n"
+      "\n"
+      "Without --dataset or --camera: the built-in synthetic sequence (424x240 at 15 fps,\n"
+      "a textured room along a rail, started from a marker's four corners).\n"
+      "  --dataset DIR   TUM (rgb.txt), EuRoC (mav0/cam0) or a folder of numbered frames\n"
+      "  --camera DEV    a live V4L2 camera (needs --calib and --refs)\n"
+      "  --calib FILE    'width height fx fy cx cy k1 k2 p1 p2 k3' (else the dataset's)\n"
+      "  --refs FILE     reference points 'X Y Z u v' in the first frame (SPEC §9; else\n"
+      "                  DIR/reference_points.txt)\n"
+      "  --config FILE   engine parameters as 'key = value' lines\n"
+      "  --fps F         frame rate: times of a plain folder without time stamps; the\n"
+      "                  rate asked of a camera\n"
+      "  --out DIR       where trajectory.tum, frames.csv, summary.txt, trajectory.svg\n"
+      "                  go (default ./didslam-out)\n"
+      "  --dump-problems FILE  each frame's association problem (didslam validate format)\n"
+      "Ctrl-C stops cleanly: the files hold every frame done.\n");
 }
+
+struct RunOptions {
+  std::string dataset, camera, calib, refs, config, out = "didslam-out", dump_problems;
+  const char* validator = nullptr;
+  long max_frames = -1;
+  double fps = 0;
+  bool quiet = false;
+  bool help_config = false;
+  sim::SyntheticCameraConfig synthetic;
+  bool synthetic_switch = false;  // a synthetic-only option was given
+};
 
 bool parseLong(const char* s, long lo, long hi, long* out) {
   char* end = nullptr;
+  errno = 0;
   const long v = std::strtol(s, &end, 10);
-  if (end == s || *end != '\0' || v < lo || v > hi) return false;
+  if (end == s || *end != '\0' || errno != 0 || v < lo || v > hi) return false;
   *out = v;
   return true;
+}
+
+bool parseDouble(const char* s, double lo, double hi, double* out) {
+  char* end = nullptr;
+  const double v = std::strtod(s, &end);
+  if (end == s || *end != '\0' || !std::isfinite(v) || v < lo || v > hi) return false;
+  *out = v;
+  return true;
+}
+
+// 0: parsed; 1: --help done; 2: bad usage (reason printed).
+int parseRunOptions(int argc, char** argv, RunOptions* o) {
+  o->synthetic.frame_count = 300;
+  auto bad = [](const std::string& why) {
+    std::fprintf(stderr, "didslam run: %s (try --help)\n", why.c_str());
+    return 2;
+  };
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const char* value = i + 1 < argc ? argv[i + 1] : nullptr;
+    auto takeString = [&](std::string* dst) {
+      if (!value) return false;
+      *dst = value;
+      ++i;
+      return true;
+    };
+    long v = 0;
+    if (a == "--help" || a == "-h") {
+      runHelp(stdout);
+      return 1;
+    } else if (a == "--help-config") {
+      o->help_config = true;
+    } else if (a == "--dataset" || a == "--camera" || a == "--calib" || a == "--refs" ||
+               a == "--config" || a == "--out" || a == "--dump-problems") {
+      std::string* dst = a == "--dataset" ? &o->dataset
+                         : a == "--camera" ? &o->camera
+                         : a == "--calib"  ? &o->calib
+                         : a == "--refs"   ? &o->refs
+                         : a == "--config" ? &o->config
+                         : a == "--out"    ? &o->out
+                                           : &o->dump_problems;
+      if (!takeString(dst) || dst->empty()) return bad(a + " needs a path");
+    } else if (a == "--validator") {
+      if (!value) return bad("--validator needs hohct, jcbb, ic or none");
+      o->validator = argv[++i];
+    } else if (a == "--max-frames") {
+      if (!value || !parseLong(argv[++i], 2, 100000000L, &o->max_frames))
+        return bad("--max-frames takes a whole number from 2 to 100000000");
+      o->synthetic.frame_count = int(std::min(o->max_frames, 1000000L));
+    } else if (a == "--fps") {
+      if (!value || !parseDouble(argv[++i], 0.1, 1000.0, &o->fps))
+        return bad("--fps takes a number from 0.1 to 1000");
+    } else if (a == "--trajectory") {
+      const std::string t = value ? argv[++i] : "";
+      if (t == "rail") o->synthetic.trajectory = sim::TrajectoryKind::kRail;
+      else if (t == "handheld") o->synthetic.trajectory = sim::TrajectoryKind::kHandHeld;
+      else return bad("--trajectory takes rail or handheld");
+      o->synthetic_switch = true;
+    } else if (a == "--seed") {
+      if (!value || !parseLong(argv[++i], 0, 2147483647L, &v))
+        return bad("--seed takes a whole number from 0 to 2147483647");
+      o->synthetic.seed = std::uint64_t(v);
+      o->synthetic_switch = true;
+    } else if (a == "--moving-object") {
+      o->synthetic.switches.moving_object = o->synthetic_switch = true;
+    } else if (a == "--repeated-pattern") {
+      o->synthetic.switches.repeated_pattern = o->synthetic_switch = true;
+    } else if (a == "--flicker") {
+      o->synthetic.switches.specular_flicker = o->synthetic_switch = true;
+    } else if (a == "--quiet") {
+      o->quiet = true;
+    } else {
+      return bad("unknown option '" + a + "'");
+    }
+  }
+  if (!o->dataset.empty() && !o->camera.empty()) return bad("--dataset and --camera exclude each other");
+  if ((!o->dataset.empty() || !o->camera.empty()) && o->synthetic_switch)
+    return bad("--trajectory, --seed, --moving-object, --repeated-pattern and --flicker are for the synthetic sequence");
+  if (o->dataset.empty() && o->camera.empty() && (!o->calib.empty() || !o->refs.empty()))
+    return bad("--calib and --refs need --dataset or --camera");
+  return 0;
+}
+
+// Defaults, then the source's own defaults, then --config, then --validator.
+bool buildParams(const RunOptions& o, EngineParams<S>* params, std::string* error) {
+  if (o.dataset.empty() && o.camera.empty()) {
+    // The synthetic room is a few metres across and the rail 1 m long: a
+    // baseline of 5 cm gives the 5° parallax the paper asks for at ~0.6 m.
+    params->b_min = S(0.05);
+  }
+  if (!o.config.empty() && !readEngineConfig(o.config, params, error)) return false;
+  if (o.validator) {
+    const std::string m = o.validator;
+    if (m == "hohct") params->validator = ValidationMethod::kHohct;
+    else if (m == "jcbb") params->validator = ValidationMethod::kJcbb;
+    else if (m == "ic") params->validator = ValidationMethod::kIndividual;
+    else if (m == "none") params->validator = ValidationMethod::kNone;
+    else {
+      *error = "--validator takes hohct, jcbb, ic or none, not '" + m + "'";
+      return false;
+    }
+  }
+  params->clock_ns = steadyNs;
+  return true;
+}
+
+
+// --dump-problems: each frame's association problem in the validate format.
+struct ProblemDump {
+  std::FILE* file = nullptr;
+  long written = 0;
+  std::vector<double> g, S_joint;
+  static void sink(void* context, const AssociationProblemView<S>& p) {
+    auto* self = static_cast<ProblemDump*>(context);
+    const int rows = 2 * p.m;
+    self->g.assign(p.g, p.g + rows);
+    self->S_joint.resize(std::size_t(rows) * rows);
+    for (int c = 0; c < rows; ++c)
+      for (int r = 0; r < rows; ++r) self->S_joint[std::size_t(c) * rows + r] = p.S_joint(r, c);
+    std::fprintf(self->file, "# frame %u\n%s", unsigned(p.frame_index),
+                 formatAssociationProblem(p.m, self->g.data(), self->S_joint.data()).c_str());
+    std::fflush(self->file);
+    ++self->written;
+  }
+};
+
+// What the run accumulates for the report.
+struct RunTally {
+  long acquired = 0, processed = 0, refused = 0, skipped = 0, timeouts = 0, reopened = 0;
+  long r_hist[4] = {0, 0, 0, 0};
+  long matched = 0, features = 0;
+  double sum_t = 0, sum_t2 = 0, max_t = 0;
+  std::vector<StampedPose> estimate;
+  std::map<std::uint32_t, Eigen::Vector3d> map_points;  // last estimate per feature id
+  bool interrupted = false;
+  std::string stop_reason;  // non-empty: the source failed
+};
+
+void recordMapPoints(const Engine<Cfg>& engine, RunTally* tally) {
+  const Filter<Cfg>& f = engine.filter();
+  for (int i = 0; i < f.featureCount(); ++i) {
+    Vec3<S> p;
+    if (inverseDepthToEuclidean<S>(f.feature(i), p, nullptr) == Status::kOk)
+      tally->map_points[engine.featureId(i)] = p.cast<double>();
+  }
+}
+
+void showProgress(long done, long total, double mean_us) {
+  const int width = 30;
+  const int filled = total > 0 ? int(width * std::min(1.0, double(done) / double(total))) : 0;
+  char bar[width + 1];
+  for (int i = 0; i < width; ++i) bar[i] = i < filled ? '#' : '.';
+  bar[width] = '\0';
+  if (total > 0)
+    std::fprintf(stderr, "\r[%s] %ld/%ld frames  %.2f ms/frame ", bar, done, total, mean_us * 1e-3);
+  else
+    std::fprintf(stderr, "\r%ld frames  %.2f ms/frame ", done, mean_us * 1e-3);
+  std::fflush(stderr);
+}
+
+// One acquire with the live camera's recovery policy (STYLE 3: the port is
+// mechanism, this is the application's policy). kOk: *frame is held.
+Status acquireFrame(RunSource& src, Frame* frame, RunTally* tally) {
+  const int kTimeoutMs = 1000;
+  const int kMaxTimeouts = 10;     // a camera silent for 10 s is given up
+  const int kMaxReopenTries = 30;  // one a second
+  int timeouts = 0;
+  for (;;) {
+    if (g_interrupted) return Status::kEndOfStream;
+    const Status st = src.port->acquire(kTimeoutMs, frame);
+    if (st == Status::kTimeout && src.live && ++timeouts < kMaxTimeouts) {
+      ++tally->timeouts;
+      continue;
+    }
+    if (st == Status::kDeviceLost && src.reopen) {
+      std::fprintf(stderr, "\ndidslam run: camera lost (%s); waiting for it to come back\n",
+                   src.last_error ? src.last_error().c_str() : "");
+      for (int k = 0; k < kMaxReopenTries && !g_interrupted; ++k) {
+        std::this_thread::sleep_for(std::chrono::seconds(1));
+        if (src.reopen() == Status::kOk) {
+          ++tally->reopened;
+          std::fprintf(stderr, "didslam run: camera back\n");
+          break;
+        }
+      }
+      if (tally->reopened > 0 && !g_interrupted) continue;
+    }
+    return st;
+  }
+}
+
+std::string percent(long n, long of) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f %%", of > 0 ? 100.0 * double(n) / double(of) : 0.0);
+  return b;
+}
+
+std::string summarise(const RunOptions& o, const RunSource& src, const EngineParams<S>& params,
+                      const RunTally& t, const TrajectoryErrors* errors,
+                      const std::string& eval_error) {
+  std::string s;
+  char line[512];
+  auto add = [&](const char* fmt, auto... args) {
+    std::snprintf(line, sizeof line, fmt, args...);
+    s += line;
+  };
+  add("source      %s\n", src.description.c_str());
+  add("validator   %s\n", toString(params.validator));
+  if (!o.config.empty()) add("config      %s\n", o.config.c_str());
+  add("frames      %ld acquired, %ld processed, %ld refused by the engine, %ld bad frames skipped%s\n",
+      t.acquired, t.processed, t.refused, t.skipped, t.interrupted ? " (interrupted)" : "");
+  if (t.timeouts || t.reopened) add("camera      %ld timeouts, %ld reopenings\n", t.timeouts, t.reopened);
+  if (!t.stop_reason.empty()) add("stopped     %s\n", t.stop_reason.c_str());
+  if (t.processed > 0) {
+    const double mean = t.sum_t / double(t.processed);
+    const double sd = std::sqrt(std::fmax(0.0, t.sum_t2 / double(t.processed) - mean * mean));
+    add("time        %.3f +- %.3f ms per frame (max %.3f ms)\n", mean * 1e-3, sd * 1e-3, t.max_t * 1e-3);
+    add("per frame   %.1f matches, %.1f features\n", double(t.matched) / double(t.processed),
+        double(t.features) / double(t.processed));
+  }
+  const long with_m = t.r_hist[0] + t.r_hist[1] + t.r_hist[2] + t.r_hist[3];
+  add("r histogram over %ld frames with matches: r=0 %s, r=1 %s, r=2 %s, r>=3 %s\n", with_m,
+      percent(t.r_hist[0], with_m).c_str(), percent(t.r_hist[1], with_m).c_str(),
+      percent(t.r_hist[2], with_m).c_str(), percent(t.r_hist[3], with_m).c_str());
+  add("map points  %zu features over the run\n", t.map_points.size());
+  if (errors) {
+    const TrajectoryErrors& e = *errors;
+    const double pct = e.path_length_m > 0 ? 100.0 / e.path_length_m : 0.0;
+    add("ground truth %d poses associated, path %.3f m\n", e.associated, e.path_length_m);
+    add("ATE raw     %.4f m (%.2f %% of path; metric start alone, no alignment)\n",
+        e.ate_raw_rmse_m, e.ate_raw_rmse_m * pct);
+    add("ATE SE(3)   %.4f m RMSE (%.2f %% of path), max %.4f m\n", e.ate_se3_rmse_m,
+        e.ate_se3_rmse_m * pct, e.ate_se3_max_m);
+    add("ATE Sim(3)  %.4f m RMSE, scale %.4f (scale error %+.2f %%)\n", e.ate_sim3_rmse_m,
+        e.sim3_scale, 100.0 * (e.sim3_scale - 1.0));
+    add("RPE %.1f s   %d pairs, %.4f m RMSE, %.3f deg RMSE\n", e.rpe_delta_s, e.rpe_pairs,
+        e.rpe_trans_rmse_m, e.rpe_rot_rmse_deg);
+  } else if (!eval_error.empty()) {
+    add("ground truth not evaluated: %s\n", eval_error.c_str());
+  }
+  return s;
 }
 
 }  // namespace
 
 int runCommand(int argc, char** argv) {
-  sim::SyntheticCameraConfig sc;
-  sc.frame_count = 300;
+  RunOptions o;
+  if (const int st = parseRunOptions(argc, argv, &o); st != 0) return st == 1 ? 0 : 2;
+  std::string error;
   EngineParams<S> params;
-  bool quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const char* a = argv[i];
-    const bool has_value = i + 1 < argc;
-    long v = 0;
-    if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0) {
-      runHelp(stdout);
-      return 0;
-    } else if (std::strcmp(a, "--validator") == 0 && has_value) {
-      const char* m = argv[++i];
-      if (std::strcmp(m, "hohct") == 0) params.validator = ValidationMethod::kHohct;
-      else if (std::strcmp(m, "jcbb") == 0) params.validator = ValidationMethod::kJcbb;
-      else if (std::strcmp(m, "ic") == 0) params.validator = ValidationMethod::kIndividual;
-      else if (std::strcmp(m, "none") == 0) params.validator = ValidationMethod::kNone;
-      else {
-        std::fprintf(stderr, "didslam run: --validator takes hohct, jcbb, ic or none\n");
-        return 2;
-      }
-    } else if (std::strcmp(a, "--max-frames") == 0 && has_value) {
-      if (!parseLong(argv[++i], 2, 1000000, &v)) {
-        std::fprintf(stderr, "didslam run: --max-frames takes a whole number from 2 to 1000000\n");
-        return 2;
-      }
-      sc.frame_count = int(v);
-    } else if (std::strcmp(a, "--trajectory") == 0 && has_value) {
-      const char* t = argv[++i];
-      if (std::strcmp(t, "rail") == 0) sc.trajectory = sim::TrajectoryKind::kRail;
-      else if (std::strcmp(t, "handheld") == 0) sc.trajectory = sim::TrajectoryKind::kHandHeld;
-      else {
-        std::fprintf(stderr, "didslam run: --trajectory takes rail or handheld\n");
-        return 2;
-      }
-    } else if (std::strcmp(a, "--seed") == 0 && has_value) {
-      if (!parseLong(argv[++i], 0, 2147483647L, &v)) {
-        std::fprintf(stderr, "didslam run: --seed takes a whole number from 0 to 2147483647\n");
-        return 2;
-      }
-      sc.seed = std::uint64_t(v);
-    } else if (std::strcmp(a, "--moving-object") == 0) {
-      sc.switches.moving_object = true;
-    } else if (std::strcmp(a, "--repeated-pattern") == 0) {
-      sc.switches.repeated_pattern = true;
-    } else if (std::strcmp(a, "--flicker") == 0) {
-      sc.switches.specular_flicker = true;
-    } else if (std::strcmp(a, "--quiet") == 0) {
-      quiet = true;
-    } else {
-      std::fprintf(stderr, "didslam run: unknown or incomplete option '%s' (try --help)\n", a);
-      return 2;
+  if (!buildParams(o, &params, &error)) {
+    std::fprintf(stderr, "didslam run: %s\n", error.c_str());
+    return 2;
+  }
+  if (o.help_config) {
+    writeEngineConfig(stdout, params);
+    return 0;
+  }
+
+  RunSource src;
+  bool opened = false;
+  if (!o.dataset.empty()) {
+    opened = openDatasetSource(o.dataset, o.calib, o.refs, o.fps > 0 ? o.fps : 30.0, &src, &error);
+  } else if (!o.camera.empty()) {
+    CameraRequest req;
+    req.fps = o.fps;
+    opened = openCameraSource(o.camera, o.calib, o.refs, req, &src, &error);
+  } else {
+    opened = openSyntheticSource(o.synthetic, &src, &error);
+    if (opened) {
+      const sim::SyntheticCameraConfig& c = o.synthetic;
+      src.description = std::string("built-in synthetic sequence, ") +
+                        (c.trajectory == sim::TrajectoryKind::kRail ? "rail" : "hand-held") +
+                        ", " + std::to_string(c.width) + "x" + std::to_string(c.height) + ", " +
+                        std::to_string(c.frame_count) + " frames" +
+                        (c.switches.moving_object ? ", moving object" : "") +
+                        (c.switches.repeated_pattern ? ", repeated pattern" : "") +
+                        (c.switches.specular_flicker ? ", flicker" : "");
     }
   }
-  params.clock_ns = steadyNs;
-  // The synthetic room is a few metres across and the rail 1 m long: a
-  // baseline of 5 cm gives the 5° parallax the paper asks for at ~0.6 m.
-  params.b_min = S(0.05);
-
-  static std::uint8_t buffer[Cfg::kMaxImageWidth * Cfg::kMaxImageHeight];
-  static sim::SyntheticCamera camera(sc, buffer, sizeof buffer);
-  static Engine<Cfg> engine;
-  Status st = camera.open();
-  if (st == Status::kOk) {
-    CameraRequest req;
-    req.width = sc.width;
-    req.height = sc.height;
-    req.fps = sc.fps;
-    CameraFormat fmt;
-    st = camera.configure(req, &fmt);
-  }
-  if (st == Status::kOk) st = camera.start();
-  if (st != Status::kOk) {
-    std::fprintf(stderr, "didslam run: synthetic camera: %s\n", toString(st));
+  if (!opened) {
+    std::fprintf(stderr, "didslam run: %s\n", error.c_str());
     return 1;
   }
-  const CameraIntrinsics<S> k = castIntrinsics<S>(camera.intrinsics());
-  ReferencePoint<double> refs_d[8];
-  const int n_refs = camera.referencePoints(refs_d, 8);
-  ReferencePoint<S> refs[8];
-  for (int j = 0; j < n_refs; ++j) {
-    refs[j].X_W = refs_d[j].X_W.cast<S>();
-    refs[j].uv = refs_d[j].uv.cast<S>();
-  }
 
-  Frame frame;
-  st = camera.acquire(1000, &frame);
-  if (st != Status::kOk) {
-    std::fprintf(stderr, "didslam run: no first frame: %s\n", toString(st));
+  RunOutputs out;
+  if (!out.open(o.out, &error)) {
+    std::fprintf(stderr, "didslam run: %s\n", error.c_str());
     return 1;
   }
-  st = engine.init(k, params, frame, refs, n_refs);
-  static_cast<void>(camera.release());
-  if (st != Status::kOk) {
-    std::fprintf(stderr, "didslam run: metric start failed: %s\n", toString(st));
+  if (o.dataset.empty() && o.camera.empty() &&
+      !out.writeTum("groundtruth.tum", src.ground_truth, &error)) {
+    std::fprintf(stderr, "didslam run: %s\n", error.c_str());
     return 1;
   }
-  std::printf("didslam run: synthetic %s trajectory, %dx%d at %.0f fps, %d frames, validator %s%s%s%s\n",
-              sc.trajectory == sim::TrajectoryKind::kRail ? "rail" : "hand-held", sc.width,
-              sc.height, sc.fps, sc.frame_count, toString(params.validator),
-              sc.switches.moving_object ? ", moving object" : "",
-              sc.switches.repeated_pattern ? ", repeated pattern" : "",
-              sc.switches.specular_flicker ? ", flicker" : "");
-
-  long r_hist[4] = {0, 0, 0, 0};
-  double sum_err2 = 0, max_err = 0, sum_t = 0, sum_t2 = 0, path = 0;
-  long frames = 0, matched = 0, features = 0;
-  Pose<double> prev_gt;
-  static_cast<void>(camera.groundTruth(0, &prev_gt));
-  for (;;) {
-    st = camera.acquire(1000, &frame);
-    if (st == Status::kEndOfStream) break;
-    if (st != Status::kOk) {
-      std::fprintf(stderr, "didslam run: camera: %s\n", toString(st));
+  ProblemDump dump;
+  if (!o.dump_problems.empty()) {
+    dump.file = std::fopen(o.dump_problems.c_str(), "w");
+    if (!dump.file) {
+      std::fprintf(stderr, "didslam run: %s: cannot write: %s\n", o.dump_problems.c_str(),
+                   std::strerror(errno));
       return 1;
     }
-    const FrameResult<S> r = engine.processFrame(frame);
-    const int index = int(frame.sequence);
-    static_cast<void>(camera.release());
-    if (r.status != Status::kOk) {
-      std::fprintf(stderr, "didslam run: frame %d refused: %s\n", index, toString(r.status));
-      continue;
-    }
-    Pose<double> gt;
-    if (camera.groundTruth(index, &gt) != Status::kOk) continue;
-    const double err = (r.pose.r_WC.cast<double>() - gt.r_WC).norm();
-    path += (gt.r_WC - prev_gt.r_WC).norm();
-    prev_gt = gt;
-    sum_err2 += err * err;
-    if (err > max_err) max_err = err;
-    sum_t += r.times.total_us;
-    sum_t2 += r.times.total_us * r.times.total_us;
-    ++frames;
-    matched += r.matched;
-    features += r.features;
-    if (r.matched > 0) ++r_hist[r.rejected < 3 ? r.rejected : 3];
-    if (!quiet && (index % 50 == 0))
-      std::printf("frame %4d  %-8s features %2d candidates %2d matched %2d rejected %d  "
-                  "error %6.1f mm  %6.0f us\n",
-                  index, toString(r.state), r.features, r.candidates, r.matched, r.rejected,
-                  1e3 * err, r.times.total_us);
   }
-  if (frames == 0) {
-    std::fprintf(stderr, "didslam run: no frames processed\n");
+
+  std::vector<ReferencePoint<S>> refs;
+  for (const ReferencePoint<double>& r : src.references) {
+    ReferencePoint<S> p;
+    p.X_W = r.X_W.cast<S>();
+    p.uv = r.uv.cast<S>();
+    refs.push_back(p);
+  }
+  static Engine<Cfg> engine;  // about a megabyte: not on the stack
+  RunTally tally;
+  g_interrupted = 0;
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  const bool progress = !o.quiet && isatty(STDERR_FILENO);
+  const long total = o.max_frames > 0 && src.total_frames > 0
+                         ? std::min<long>(o.max_frames, src.total_frames)
+                         : (o.max_frames > 0 ? o.max_frames : src.total_frames);
+  std::printf("didslam run: %s; validator %s; output %s/\n", src.description.c_str(),
+              toString(params.validator), out.dir().c_str());
+
+  // The metric start (Algorithm 2) on the first good frame.
+  Frame frame;
+  Status st = Status::kOk;
+  for (;;) {
+    st = acquireFrame(src, &frame, &tally);
+    if (st != Status::kBadData) break;
+    ++tally.acquired;
+    ++tally.skipped;
+    std::fprintf(stderr, "didslam run: bad frame skipped: %s\n", src.last_error().c_str());
+  }
+  if (st != Status::kOk) {
+    std::fprintf(stderr, "didslam run: no first frame: %s%s%s\n", toString(st),
+                 src.last_error().empty() ? "" : ": ", src.last_error().c_str());
     return 1;
   }
-  const double mean_t = sum_t / frames;
-  const double sd_t = std::sqrt(std::fmax(0.0, sum_t2 / frames - mean_t * mean_t));
-  const long with_m = r_hist[0] + r_hist[1] + r_hist[2] + r_hist[3];
-  std::printf("frames %ld; position error RMS %.1f mm, max %.1f mm, path %.2f m (%.2f %% of path)\n",
-              frames, 1e3 * std::sqrt(sum_err2 / frames), 1e3 * max_err, path,
-              path > 0 ? 100.0 * std::sqrt(sum_err2 / frames) / path : 0.0);
-  std::printf("r histogram over %ld frames with matches: r=0 %.2f %%, r=1 %.2f %%, r=2 %.2f %%, r>=3 %.2f %%\n",
-              with_m, with_m ? 100.0 * r_hist[0] / with_m : 0.0, with_m ? 100.0 * r_hist[1] / with_m : 0.0,
-              with_m ? 100.0 * r_hist[2] / with_m : 0.0, with_m ? 100.0 * r_hist[3] / with_m : 0.0);
-  std::printf("time per frame %.0f +- %.0f us; %.1f matches and %.1f features per frame\n", mean_t,
-              sd_t, double(matched) / frames, double(features) / frames);
-  return 0;
+  ++tally.acquired;
+  st = engine.init(castIntrinsics<S>(src.calibration), params, frame, refs.data(), int(refs.size()));
+  const double t0 = double(frame.timestamp_ns) * 1e-9;
+  static_cast<void>(src.port->release());
+  if (st != Status::kOk) {
+    std::fprintf(stderr, "didslam run: metric start failed on the first frame: %s "
+                         "(check --refs and --calib)\n", toString(st));
+    return 1;
+  }
+  if (dump.file) engine.setProblemSink(&ProblemDump::sink, &dump);
+  tally.estimate.push_back(stampedPose<S>(t0, engine.filter().pose().template head<3>(),
+                                               engine.filter().pose().template tail<4>()));
+  out.writePose(tally.estimate.back());
+  FrameRow init_row;
+  init_row.t = t0;
+  init_row.status = toString(Status::kOk);
+  init_row.state = "init";
+  init_row.features = engine.filter().featureCount();
+  init_row.candidates = engine.candidateCount();
+  out.writeFrame(init_row);
+  recordMapPoints(engine, &tally);
+
+  while (!g_interrupted && (o.max_frames < 0 || tally.acquired < o.max_frames)) {
+    st = acquireFrame(src, &frame, &tally);
+    if (st == Status::kEndOfStream) break;
+    FrameRow row;
+    row.index = tally.acquired++;
+    if (st != Status::kOk) {
+      row.status = toString(st);
+      out.writeFrame(row);
+      if (st == Status::kBadData) {  // a corrupt file: skipped and counted
+        ++tally.skipped;
+        if (!o.quiet) std::fprintf(stderr, "\ndidslam run: bad frame skipped: %s\n", src.last_error().c_str());
+        continue;
+      }
+      tally.stop_reason = std::string("source: ") + toString(st) +
+                          (src.last_error().empty() ? "" : ": " + src.last_error());
+      break;
+    }
+    const FrameResult<S> r = engine.processFrame(frame);
+    static_cast<void>(src.port->release());
+    row.t = double(frame.timestamp_ns) * 1e-9;
+    row.status = toString(r.status);
+    if (r.status != Status::kOk) {  // refused (wrong size, time backwards): engine unchanged
+      ++tally.refused;
+      out.writeFrame(row);
+      continue;
+    }
+    row.state = toString(r.state);
+    row.predicted = r.predicted;
+    row.matched = r.matched;
+    row.rejected = r.rejected;
+    row.features = r.features;
+    row.candidates = r.candidates;
+    row.initialised = r.initialised;
+    row.removed = r.removed;
+    row.evaluated = r.validator_evaluated;
+    row.times = r.times;
+    out.writeFrame(row);
+    const StampedPose p = stampedPose<S>(row.t, r.pose.r_WC, r.pose.q_WC);
+    tally.estimate.push_back(p);
+    out.writePose(p);
+    recordMapPoints(engine, &tally);
+
+    ++tally.processed;
+    tally.sum_t += r.times.total_us;
+    tally.sum_t2 += r.times.total_us * r.times.total_us;
+    tally.max_t = std::max(tally.max_t, r.times.total_us);
+    tally.matched += r.matched;
+    tally.features += r.features;
+    if (r.matched > 0) ++tally.r_hist[r.rejected < 3 ? r.rejected : 3];
+    if (progress) {
+      if (tally.acquired % 5 == 0) showProgress(tally.acquired, total, tally.sum_t / double(tally.processed));
+    } else if (!o.quiet && row.index % 50 == 0) {
+      std::printf("frame %5ld  %-8s features %2d candidates %2d matched %2d rejected %d  %7.0f us\n",
+                  row.index, toString(r.state), r.features, r.candidates, r.matched, r.rejected,
+                  r.times.total_us);
+    }
+  }
+  tally.interrupted = g_interrupted != 0;
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (progress) std::fprintf(stderr, "\n");
+  if (dump.file) std::fclose(dump.file);
+
+  bool files_ok = out.close(&error);
+  if (!files_ok) std::fprintf(stderr, "didslam run: %s\n", error.c_str());
+
+  TrajectoryErrors errors;
+  std::string eval_error;
+  bool evaluated = false;
+  if (!src.ground_truth.empty())
+    evaluated = evaluateTrajectory(src.ground_truth, tally.estimate, 0.02, 1.0, &errors, &eval_error);
+  std::string summary = summarise(o, src, params, tally, evaluated ? &errors : nullptr, eval_error);
+  std::fputs(summary.c_str(), stdout);
+  if (!out.writeText("summary.txt", summary, &error)) {
+    std::fprintf(stderr, "didslam run: %s\n", error.c_str());
+    files_ok = false;
+  }
+  TrajectoryPlot plot;
+  plot.title = src.description + ", " + toString(params.validator);
+  for (const StampedPose& p : tally.estimate) plot.estimate.push_back(p.r_WC);
+  for (const StampedPose& p : src.ground_truth) plot.ground_truth.push_back(p.r_WC);
+  for (const auto& kv : tally.map_points) plot.map_points.push_back(kv.second);
+  if (!writeTrajectorySvg(out.path("trajectory.svg"), plot, &error)) {
+    std::fprintf(stderr, "didslam run: %s\n", error.c_str());
+    files_ok = false;
+  }
+  if (!tally.stop_reason.empty()) {
+    std::fprintf(stderr, "didslam run: stopped: %s\n", tally.stop_reason.c_str());
+    return 1;
+  }
+  if (tally.processed == 0) {
+    std::fprintf(stderr, "didslam run: no frame was processed after the first\n");
+    return 1;
+  }
+  return files_ok ? 0 : 1;
 }

@@ -1,0 +1,104 @@
+// `didslam eval --gt FILE --est FILE`: ATE after SE(3) and Sim(3) alignment
+// (Umeyama), RPE, associations by time stamp (SPEC §13), on TUM files read
+// by the file port.
+#include <didslam/file/tum_trajectory.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "trajectory_metrics.hpp"
+
+using namespace didslam;
+using namespace didslam::tool;
+
+namespace {
+
+void evalHelp(std::FILE* out) {
+  std::fprintf(out,
+               "usage: didslam eval --gt FILE --est FILE [--max-dt S] [--delta S]\n"
+               "Compares an estimated trajectory with the ground truth, both TUM files\n"
+               "('t tx ty tz qx qy qz qw', camera-to-world):\n"
+               "  poses are associated by time stamp (each at most once, |dt| <= --max-dt,\n"
+               "  default 0.02 s); ATE is the position RMSE without alignment, after the best\n"
+               "  SE(3) alignment and after the best Sim(3) alignment (with its scale);\n"
+               "  RPE compares relative motions over --delta seconds (default 1).\n");
+}
+
+bool parsePositive(const char* s, double* out) {
+  char* end = nullptr;
+  const double v = std::strtod(s, &end);
+  if (end == s || *end != '\0' || !std::isfinite(v) || v <= 0) return false;
+  *out = v;
+  return true;
+}
+
+bool readTrajectory(const std::string& path, std::vector<StampedPose>* out, std::string* error) {
+  std::vector<file::TimedPose> poses;
+  if (file::readTumTrajectory(path, &poses, error) != Status::kOk) return false;
+  for (const file::TimedPose& p : poses) out->push_back(stampedPose<double>(p.t, p.T_WC.r_WC, p.T_WC.q_WC));
+  for (std::size_t i = 1; i < out->size(); ++i) {
+    if (!((*out)[i].t > (*out)[i - 1].t)) {
+      *error = path + ": time stamps must increase (pose " + std::to_string(i + 1) + ")";
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+int evalCommand(int argc, char** argv) {
+  std::string gt_path, est_path;
+  double max_dt = 0.02, delta = 1.0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const char* value = i + 1 < argc ? argv[i + 1] : nullptr;
+    if (a == "--help" || a == "-h") {
+      evalHelp(stdout);
+      return 0;
+    } else if ((a == "--gt" || a == "--est") && value && *value) {
+      (a == "--gt" ? gt_path : est_path) = argv[++i];
+    } else if ((a == "--max-dt" || a == "--delta") && value) {
+      if (!parsePositive(argv[++i], a == "--max-dt" ? &max_dt : &delta)) {
+        std::fprintf(stderr, "didslam eval: %s takes a positive number of seconds\n", a.c_str());
+        return 2;
+      }
+    } else {
+      std::fprintf(stderr, "didslam eval: unknown or incomplete option '%s' (try --help)\n", a.c_str());
+      return 2;
+    }
+  }
+  if (gt_path.empty() || est_path.empty()) {
+    std::fprintf(stderr, "didslam eval: --gt FILE and --est FILE are both required (try --help)\n");
+    return 2;
+  }
+  std::vector<StampedPose> gt, est;
+  std::string error;
+  if (!readTrajectory(gt_path, &gt, &error) || !readTrajectory(est_path, &est, &error)) {
+    std::fprintf(stderr, "didslam eval: %s\n", error.c_str());
+    return 2;
+  }
+  TrajectoryErrors e;
+  if (!evaluateTrajectory(gt, est, max_dt, delta, &e, &error)) {
+    std::fprintf(stderr, "didslam eval: %s\n", error.c_str());
+    return 1;
+  }
+  const double pct = e.path_length_m > 0 ? 100.0 / e.path_length_m : 0.0;
+  std::printf("associated  %d of %zu estimated poses with %zu ground-truth poses (|dt| <= %g s)\n",
+              e.associated, est.size(), gt.size(), max_dt);
+  std::printf("path        %.4f m (ground truth over the associated poses)\n", e.path_length_m);
+  std::printf("ATE raw     %.6f m RMSE (%.3f %% of path), no alignment\n", e.ate_raw_rmse_m,
+              e.ate_raw_rmse_m * pct);
+  std::printf("ATE SE(3)   %.6f m RMSE (%.3f %% of path), max %.6f m\n", e.ate_se3_rmse_m,
+              e.ate_se3_rmse_m * pct, e.ate_se3_max_m);
+  std::printf("ATE Sim(3)  %.6f m RMSE, scale %.6f (scale error %+.3f %%)\n", e.ate_sim3_rmse_m,
+              e.sim3_scale, 100.0 * (e.sim3_scale - 1.0));
+  std::printf("RPE %.3g s   %d pairs, %.6f m RMSE, %.4f deg RMSE\n", e.rpe_delta_s, e.rpe_pairs,
+              e.rpe_trans_rmse_m, e.rpe_rot_rmse_deg);
+  return 0;
+}
