@@ -72,6 +72,11 @@ if(DIDSLAM_V4L2_LIBDIR)
   # libv4l2.so needs libv4lconvert.so.0 and libjpeg.so.62 from the same
   # folder; the linker must be told where to look for them.
   target_link_options(didslam_port_v4l2 INTERFACE "LINKER:-rpath-link,${DIDSLAM_V4L2_LIBDIR}")
+  # At run time (under qemu-user, whose -L names only the cross libc) every
+  # binary that links the port finds them through its RPATH. DT_RPATH, not
+  # DT_RUNPATH: only RPATH also serves libv4l2's own dependencies.
+  target_link_options(didslam_port_v4l2 INTERFACE
+    "LINKER:-rpath,${DIDSLAM_V4L2_LIBDIR}" "LINKER:--disable-new-dtags")
   set(DIDSLAM_V4L2_RUNTIME_LIBDIR "${DIDSLAM_V4L2_LIBDIR}" CACHE INTERNAL
       "where the target's libv4l2 lives at run time (tests under qemu)")
 else()
