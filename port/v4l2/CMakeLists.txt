@@ -77,8 +77,4 @@ if(DIDSLAM_V4L2_LIBDIR)
   # DT_RUNPATH: only RPATH also serves libv4l2's own dependencies.
   target_link_options(didslam_port_v4l2 INTERFACE
     "LINKER:-rpath,${DIDSLAM_V4L2_LIBDIR}" "LINKER:--disable-new-dtags")
-  set(DIDSLAM_V4L2_RUNTIME_LIBDIR "${DIDSLAM_V4L2_LIBDIR}" CACHE INTERNAL
-      "where the target's libv4l2 lives at run time (tests under qemu)")
-else()
-  set(DIDSLAM_V4L2_RUNTIME_LIBDIR "" CACHE INTERNAL "")
 endif()

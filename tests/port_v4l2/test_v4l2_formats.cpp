@@ -279,7 +279,9 @@ TEST_CASE("a file that is not a V4L2 node, and a node that cannot capture: kUnsu
   V4l2Camera null_device(o);
   CHECK(null_device.open() == Status::kUnsupportedFormat);
   CHECK(contains(null_device.lastError(), "/dev/null: open:"));
-  CHECK(contains(null_device.lastError(), "(ENOTTY): not a V4L2 device"));
+  // ENOTTY from the kernel; qemu-user answers ENOSYS for an ioctl it does not know.
+  CHECK((contains(null_device.lastError(), "(ENOTTY): not a V4L2 device") ||
+         contains(null_device.lastError(), "(ENOSYS): not a V4L2 device")));
 
   FakeCameraSpec spec = cameraWith(V4L2_PIX_FMT_GREY);
   spec.capabilities = V4L2_CAP_VIDEO_OUTPUT | V4L2_CAP_STREAMING;

@@ -24,6 +24,7 @@ Status statusOfErrno(int err, ErrnoContext context) {
         return Status::kNotFound;
       case ENOTTY:
       case EINVAL:
+      case ENOSYS:  // qemu-user answers an ioctl it does not know this way
         return Status::kUnsupportedFormat;
       default:
         return Status::kDeviceLost;
@@ -47,7 +48,8 @@ const char* hintFor(int err, ErrnoContext context) {
     case EPERM: return "no permission (is the user in group 'video'?)";
     case ENODEV:
     case ENXIO: return context == ErrnoContext::kOpen ? nullptr : "the camera was unplugged";
-    case ENOTTY: return context == ErrnoContext::kOpen ? "not a V4L2 device" : nullptr;
+    case ENOTTY:
+    case ENOSYS: return context == ErrnoContext::kOpen ? "not a V4L2 device" : nullptr;
     default: return nullptr;
   }
 }

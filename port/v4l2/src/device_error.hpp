@@ -14,7 +14,7 @@ enum class ErrnoContext : std::uint8_t { kOpen, kDevice };
 
 /// The status a failed call reports (see V4l2Camera's contract):
 /// - kOpen: no such file/device or no permission -> kNotFound; not a V4L2
-///   node (ENOTTY, EINVAL) -> kUnsupportedFormat; anything else (EBUSY, EIO,
+///   node (ENOTTY, EINVAL; ENOSYS under qemu-user) -> kUnsupportedFormat; anything else (EBUSY, EIO,
 ///   …) -> kDeviceLost.
 /// - kDevice: the driver refused a request (EINVAL, ENOTTY) ->
 ///   kUnsupportedFormat; anything else (ENODEV, ENXIO, EIO, EBUSY, ENOMEM, …)
