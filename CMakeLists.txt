@@ -63,5 +63,9 @@ endif()
 if(DIDSLAM_TOP_LEVEL AND DIDSLAM_BUILD_EXAMPLES AND NOT DIDSLAM_BARE_METAL)
   add_subdirectory(examples)
 endif()
+# On bare metal the only example is the firmware (its tests run it in qemu).
+if(DIDSLAM_TOP_LEVEL AND DIDSLAM_BUILD_EXAMPLES AND DIDSLAM_BARE_METAL)
+  add_subdirectory(examples/firmware)
+endif()
 
 include(cmake/install.cmake)

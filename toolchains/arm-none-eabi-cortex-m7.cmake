@@ -1,5 +1,6 @@
 # Bare-metal Cortex-M7 with the double-precision FPU, newlib-nano.
-# Builds the core and the link-level proofs; nothing runs on the target.
+# Builds the core and the link-level proofs; the firmware example
+# (examples/firmware) runs under qemu-system-arm on the MPS2 AN500 board.
 set(CMAKE_SYSTEM_NAME Generic)
 set(CMAKE_SYSTEM_PROCESSOR arm)
 
@@ -21,3 +22,9 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
 
 # Header-only dependency outside the sysroot.
 set(Eigen3_DIR /usr/share/eigen3/cmake CACHE PATH "Eigen3 config")
+
+# A whole-board emulator: the ELF is loaded as the board's image, printing
+# goes over semihosting to stdout and the program's exit status becomes
+# qemu's. `-kernel` must stay the last word (ctest appends the ELF).
+set(CMAKE_CROSSCOMPILING_EMULATOR
+  "qemu-system-arm;-M;mps2-an500;-nographic;-monitor;none;-serial;none;-chardev;stdio,id=sh0;-semihosting-config;enable=on,target=native,chardev=sh0;-kernel")

@@ -1,0 +1,125 @@
+# The bare-metal firmware example (issue 6): the real engine on a Cortex-M7
+# (mps2-an500) or Cortex-M4 (mps2-an386) under qemu-system-arm, in the
+# microcontroller configuration of mcu_capacities.cmake. Tests:
+#   firmware_run                     runs the image in qemu: exit status 0 AND the pass line
+#   firmware_footprint               sizes from the ELF against the 256 KiB RAM / flash budget
+#   firmware_heap_stub_negative_control  a program that allocates must fail to link
+#   firmware_no_soft_double          (Cortex-M4 only) engine code calls no __aeabi_d* helper
+
+# The firmware's figures and budget are of one configuration; in a build with
+# other capacities it is not built (and says so) rather than run out of RAM.
+set(_fw_expected DIDSLAM_MAX_FEATURES=16 DIDSLAM_MAX_PAIRS=16 DIDSLAM_MAX_IMAGE_WIDTH=320
+                 DIDSLAM_MAX_IMAGE_HEIGHT=240)
+foreach(pair IN LISTS _fw_expected)
+  string(REPLACE "=" ";" kv "${pair}")
+  list(GET kv 0 key)
+  list(GET kv 1 value)
+  if(NOT "${${key}}" STREQUAL "${value}")
+    message(STATUS "didslam firmware: NOT BUILT — ${key} is ${${key}}, the firmware needs ${value}; "
+                   "configure with -C examples/firmware/mcu_capacities.cmake")
+    return()
+  endif()
+endforeach()
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/heap_stub.cmake)
+
+# Bytes of stack the linker script reserves (mps2.ld). The high-water mark
+# measured over the whole M7 run is 5.6 KB (rendering, engine, printing);
+# 16 KiB leaves margin for another compiler's frames.
+set(DIDSLAM_FIRMWARE_STACK_SIZE 16384 CACHE STRING "firmware stack, bytes")
+
+# The board support: startup, console, stack watermark. Shared by the
+# firmware and the heap stub's negative control so both link the same way.
+add_library(didslam_firmware_board OBJECT
+  startup.cpp
+  semihosting.cpp
+  console_line.cpp
+  stack_watermark.cpp)
+
+set(_fw_compile_options
+  -Wall -Wextra -Wpedantic -Wshadow -Wdouble-promotion
+  -fno-exceptions -fno-rtti -ffunction-sections -fdata-sections
+  $<$<CXX_COMPILER_ID:GNU>:-fstack-usage>)
+target_compile_options(didslam_firmware_board PRIVATE ${_fw_compile_options})
+
+function(didslam_firmware_link target)
+  target_link_options(${target} PRIVATE
+    # Own start-up code (startup.cpp) and semihosting (semihosting.cpp):
+    # no crt0, no librdimon, no system-call stubs — a libc function that
+    # needs a system call fails to link.
+    -nostartfiles
+    -T ${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld
+    "LINKER:--defsym=FIRMWARE_STACK_SIZE=${DIDSLAM_FIRMWARE_STACK_SIZE}"
+    "LINKER:--gc-sections"
+    "LINKER:-Map=${CMAKE_CURRENT_BINARY_DIR}/${target}.map")
+  set_target_properties(${target} PROPERTIES SUFFIX ".elf"
+    LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld)
+  didslam_firmware_heap_stub(${target})
+endfunction()
+
+add_executable(didslam_firmware
+  main.cpp
+  sinks.cpp
+  frame_buffer_camera.cpp
+  simulated_camera_dma.cpp
+  $<TARGET_OBJECTS:didslam_firmware_board>)
+target_compile_options(didslam_firmware PRIVATE ${_fw_compile_options})
+target_link_libraries(didslam_firmware PRIVATE didslam::core didslam::port_sim)
+didslam_firmware_link(didslam_firmware)
+
+find_program(DIDSLAM_SIZE NAMES arm-none-eabi-size REQUIRED)
+find_program(DIDSLAM_FW_NM NAMES arm-none-eabi-nm REQUIRED)
+find_program(DIDSLAM_FW_OBJDUMP NAMES arm-none-eabi-objdump REQUIRED)
+# Printed on every build: the image's sections as arm-none-eabi-size has them.
+add_custom_command(TARGET didslam_firmware POST_BUILD
+  COMMAND ${DIDSLAM_SIZE} $<TARGET_FILE:didslam_firmware>
+  VERBATIM)
+
+# ---- Tests ----
+if(NOT DIDSLAM_BUILD_TESTS)
+  return()
+endif()
+if(NOT CMAKE_CROSSCOMPILING_EMULATOR)
+  message(STATUS "didslam firmware: no CMAKE_CROSSCOMPILING_EMULATOR (qemu-system-arm): the run test is not registered")
+else()
+  # ctest's PASS_REGULAR_EXPRESSION ignores the exit status: the wrapper
+  # checks both, and prints the whole console either way.
+  add_test(NAME firmware_run
+    COMMAND ${CMAKE_COMMAND} "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}"
+            -DELF=$<TARGET_FILE:didslam_firmware> -DTIMEOUT=1500
+            "-DPASS_LINE=didslam firmware: PASS"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_firmware.cmake)
+  # Measured: ~3 min on the M7 and ~N min on the M4 (soft-double renderer)
+  # on an idle core; the limits allow a loaded CI machine several times that.
+  set_tests_properties(firmware_run PROPERTIES TIMEOUT 1600)
+endif()
+
+add_test(NAME firmware_footprint
+  COMMAND ${CMAKE_COMMAND} -DSIZE=${DIDSLAM_SIZE} -DNM=${DIDSLAM_FW_NM}
+          -DELF=$<TARGET_FILE:didslam_firmware> -DRAM_BUDGET=262144 -DFLASH_BUDGET=262144
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_footprint.cmake)
+
+# Negative control of the heap stub: not part of `all`; the test builds it
+# and passes only if the link fails naming every allocation entry point.
+add_executable(didslam_firmware_heap_negative heap_negative_main.cpp $<TARGET_OBJECTS:didslam_firmware_board>)
+target_compile_options(didslam_firmware_heap_negative PRIVATE -fno-exceptions -fno-rtti)
+didslam_firmware_link(didslam_firmware_heap_negative)
+set_target_properties(didslam_firmware_heap_negative PROPERTIES EXCLUDE_FROM_ALL ON)
+add_test(NAME firmware_heap_stub_negative_control
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DTARGET=didslam_firmware_heap_negative
+          "-DEXPECT=__wrap_malloc;__wrap__malloc_r;__wrap__sbrk;__wrap__Znwj;__wrap__ZnwjRKSt9nothrow_t;__wrap__ZnajRKSt9nothrow_t"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_link_fails.cmake)
+# It drives the build tool in this tree, as the poison-link proofs do.
+set_tests_properties(firmware_heap_stub_negative_control PROPERTIES RESOURCE_LOCK didslam_build_tree)
+
+# On a single-precision FPU (Cortex-M4 fpv4-sp-d16) double is software: the
+# float engine must not call it per frame. Listed for the renderer and the
+# firmware's own reporting too, which use double on purpose (see the test's
+# output). Allowed in the engine: what runs only at init — the chi-square
+# threshold table (BatchValidator::configure) and the PnP metric start.
+if(CMAKE_CXX_FLAGS MATCHES "-mfpu=fpv[45]-sp")
+  add_test(NAME firmware_no_soft_double
+    COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${DIDSLAM_FW_OBJDUMP} -DELF=$<TARGET_FILE:didslam_firmware>
+            "-DALLOWED=chiSquareQuantile|regularizedGamma|fillThresholds|BatchValidator<.*>::configure"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_soft_double.cmake)
+endif()

@@ -1,0 +1,391 @@
+// The didslam firmware: the real engine (didslam::core, unchanged) running
+// bare metal on a Cortex-M with a fixed memory budget, fed by a camera port
+// over a DMA frame buffer, with the frames rendered on the target itself by
+// the synthetic camera. It prints every frame's pose and match counts and, at
+// the end, the position error against the exact ground truth and the
+// footprint, then exits 0 only if the run met every bound (README.md).
+//
+// The microcontroller configuration: float, N_max 16, 320x240 grey frames.
+// Everything large is a static object, so the linker places it and its size
+// is known before the program runs; nothing is allocated (heap_stub.cmake).
+#include <didslam/engine.hpp>
+#include <didslam/sim/synthetic_camera.hpp>
+#include <didslam/sinks.hpp>
+
+#include <cmath>
+#include <cstdint>
+
+#include "console_line.hpp"
+#include "frame_buffer_camera.hpp"
+#include "semihosting.hpp"
+#include "simulated_camera_dma.hpp"
+#include "stack_watermark.hpp"
+
+using namespace didslam;
+using namespace didslam::firmware;
+
+extern "C" {
+// From mps2.ld, for the image size the firmware reports about itself.
+extern std::uint32_t __data_start[];
+extern std::uint32_t __data_end[];
+extern std::uint32_t __data_load[];
+extern std::uint32_t __bss_start__[];
+extern std::uint32_t __bss_end__[];
+}
+
+namespace {
+
+using Cfg = ConfigF;
+using S = Cfg::Scalar;
+
+// ---- The run ----
+constexpr int kWidth = 320;
+constexpr int kHeight = 240;
+constexpr double kFps = 15.0;
+/// Frames the sensor delivers, the engine's first (init) frame included:
+/// ten seconds, one full back-and-forth of the 1 m rail.
+constexpr int kFrames = 151;
+/// The bad input, mid-run (issue 6 "Bad input"): a short DMA transfer
+/// (half the rows: the wrong size) and an all-black frame.
+constexpr std::uint32_t kShortTransferFrame = 50;
+constexpr std::uint32_t kBlackFrame = 90;
+constexpr double kNoiseSigma = 2.0;  ///< grey levels, as the engine's own tests
+
+// ---- The bounds ----
+/// Frames the engine must process besides the init frame.
+constexpr int kMinProcessedFrames = 100;
+/// Position error RMS and maximum as fractions of the ground-truth path.
+/// Measured first, then set with margin. The host's rail run (424x240,
+/// N_max 32, 300 frames) keeps 20.5 mm RMS; this configuration does not:
+/// for the first ~16 frames only the marker's four corners are in the state
+/// (no candidate has the 5 degree parallax of DI-D yet) and the error grows
+/// to ~120 mm there, and 16 features on a 320 px image hold it near 0.1 m
+/// after. Measured on the Cortex-M7: RMS 98.8 mm (4.9 % of the 2.0 m path),
+/// max 194 mm (9.7 %), with or without the two bad frames. The bounds are
+/// ~1.5 times that: a diverging or lost filter is off by metres.
+constexpr double kRmsFractionOfPath = 0.075;
+constexpr double kMaxFractionOfPath = 0.15;
+/// Frames after the black frame by which tracking must have recovered
+/// (a frame with accepted matches).
+constexpr std::uint32_t kRecoveryFrames = 5;
+/// RAM budget of engine + frame buffer + stack, and flash budget of the image.
+constexpr std::uint32_t kRamBudgetBytes = 256u * 1024u;
+constexpr std::uint32_t kFlashBudgetBytes = 256u * 1024u;
+
+static_assert(kWidth <= Cfg::kMaxImageWidth && kHeight <= Cfg::kMaxImageHeight,
+              "the frame does not fit the build's maximum image");
+
+sim::SyntheticCameraConfig sensorConfig() {
+  sim::SyntheticCameraConfig c;
+  c.width = kWidth;
+  c.height = kHeight;
+  c.fps = kFps;
+  c.frame_count = kFrames;
+  c.trajectory = sim::TrajectoryKind::kRail;
+  c.noise_sigma = kNoiseSigma;
+  c.seed = 1;
+  return c;
+}
+
+// The statically allocated objects: the DMA frame buffer, the engine, the
+// camera port and the simulated sensor that fills the buffer.
+std::uint8_t g_frame_buffer[kWidth * kHeight];
+Engine<Cfg> g_engine;
+FrameBufferCamera g_camera(g_frame_buffer, kWidth, kHeight, kFps);
+SimulatedCameraDma g_dma(sensorConfig(), g_frame_buffer, sizeof g_frame_buffer);
+
+std::uintptr_t address(const void* p) { return reinterpret_cast<std::uintptr_t>(p); }
+
+EngineParams<S> engineParams() {
+  EngineParams<S> p;
+  // As the host's synthetic run: the room is a few metres across, so a 5 cm
+  // baseline gives the paper's 5° parallax at ~0.6 m.
+  p.b_min = S(0.05);
+  return p;
+}
+
+// Ground truth of a frame from its time stamp (the port numbers transfers,
+// the sensor numbers frames: the time stamp is what both agree on).
+int sensorIndex(std::int64_t timestamp_ns) {
+  return static_cast<int>(std::llround(double(timestamp_ns) * kFps * 1e-9));
+}
+
+void printFrame(const Frame& frame, const FrameResult<S>& r, double error_m) {
+  ConsoleLine line;
+  line.text("frame ").integer(static_cast<long>(frame.sequence)).text(" ");
+  if (r.status != Status::kOk) {
+    line.text("refused: ")
+        .text(toString(r.status))
+        .text(" (")
+        .integer(frame.image.width)
+        .text("x")
+        .integer(frame.image.height)
+        .text(" frame)")
+        .print();
+    return;
+  }
+  line.text(toString(r.state))
+      .text(" r_WC ")
+      .fixed(double(r.pose.r_WC.x()), 4)
+      .text(" ")
+      .fixed(double(r.pose.r_WC.y()), 4)
+      .text(" ")
+      .fixed(double(r.pose.r_WC.z()), 4)
+      .text(" q_WC ")
+      .fixed(double(r.pose.q_WC(0)), 4)
+      .text(" ")
+      .fixed(double(r.pose.q_WC(1)), 4)
+      .text(" ")
+      .fixed(double(r.pose.q_WC(2)), 4)
+      .text(" ")
+      .fixed(double(r.pose.q_WC(3)), 4)
+      .text(" matched ")
+      .integer(r.matched)
+      .text(" rejected ")
+      .integer(r.rejected)
+      .text(" features ")
+      .integer(r.features)
+      .text(" candidates ")
+      .integer(r.candidates)
+      .text(" error_mm ")
+      .fixed(1e3 * error_m, 1)
+      .print();
+}
+
+struct RunStats {
+  int processed = 0;           ///< frames processed after the init frame
+  int refused = 0;
+  int lost_or_reset = 0;
+  double sum_err2 = 0, max_err = 0, final_err = 0;
+  Status short_transfer_status = Status::kOk;  ///< the engine's answer to it
+  bool short_transfer_seen = false;
+  bool black_seen = false;
+  int black_matched = -1;
+  TrackingState black_state = TrackingState::kOk;
+  std::int64_t recovered_at = -1;  ///< first frame after the black one with accepted matches
+};
+
+// One failed bound: print why, remember that the run failed.
+bool g_failed = false;
+void fail(const char* what, double value, double bound) {
+  g_failed = true;
+  ConsoleLine().text("bound missed: ").text(what).text(" ").fixed(value, 4).text(" (bound ").fixed(bound, 4).text(")").print();
+}
+
+}  // namespace
+
+int main() {
+  ConsoleLine()
+      .text("didslam firmware: ")
+#if defined(__ARM_FP) && (__ARM_FP & 8)
+      .text("FPU with double precision")
+#elif defined(__ARM_FP)
+      .text("FPU single precision only (double in software)")
+#else
+      .text("no FPU")
+#endif
+      .text("; engine float, N_max ")
+      .integer(Cfg::kMaxFeatures)
+      .text(", M_max ")
+      .integer(Cfg::kMaxPairs)
+      .text(", candidates ")
+      .integer(Cfg::kMaxCandidates)
+      .text(", frame ")
+      .integer(kWidth)
+      .text("x")
+      .integer(kHeight)
+      .text(" at ")
+      .fixed(kFps, 0)
+      .text(" fps, ")
+      .integer(kFrames)
+      .text(" frames")
+      .print();
+
+  Status st = g_dma.open();
+  if (st == Status::kOk) st = g_camera.open();
+  CameraFormat format;
+  if (st == Status::kOk) st = g_camera.configure(CameraRequest{kWidth, kHeight, kFps}, &format);
+  if (st == Status::kOk) st = g_camera.start();
+  if (st != Status::kOk) {
+    ConsoleLine().text("didslam firmware: FAIL: camera setup: ").text(toString(st)).print();
+    return static_cast<int>(ExitStatus::kSetupFailed);
+  }
+
+  // Frame 0: the metric start from the marker's four corners.
+  Frame frame;
+  st = g_dma.deliver(g_camera, DmaFault::kNone);
+  if (st == Status::kOk) st = g_camera.acquire(0, &frame);
+  ReferencePoint<double> refs_d[4];
+  ReferencePoint<S> refs[4];
+  const int n_refs = g_dma.sensor().referencePoints(refs_d, 4);
+  for (int j = 0; j < n_refs; ++j) {
+    refs[j].X_W = refs_d[j].X_W.cast<S>();
+    refs[j].uv = refs_d[j].uv.cast<S>();
+  }
+  if (st == Status::kOk)
+    st = g_engine.init(castIntrinsics<S>(g_dma.sensor().intrinsics()), engineParams(), frame, refs, n_refs);
+  static_cast<void>(g_camera.release());
+  if (st != Status::kOk) {
+    ConsoleLine().text("didslam firmware: FAIL: metric start: ").text(toString(st)).print();
+    return static_cast<int>(ExitStatus::kSetupFailed);
+  }
+  ConsoleLine().text("frame 0 init: metric start from ").integer(n_refs).text(" reference points").print();
+
+  RunStats s;
+  for (;;) {
+    const std::uint32_t next = frame.sequence + 1;
+    const DmaFault fault = next == kShortTransferFrame ? DmaFault::kShortTransfer
+                           : next == kBlackFrame       ? DmaFault::kBlackFrame
+                                                       : DmaFault::kNone;
+    st = g_dma.deliver(g_camera, fault);
+    if (st == Status::kEndOfStream) break;
+    if (st == Status::kOk) st = g_camera.acquire(0, &frame);
+    if (st != Status::kOk) {
+      ConsoleLine().text("didslam firmware: FAIL: camera: ").text(toString(st)).print();
+      return static_cast<int>(ExitStatus::kSetupFailed);
+    }
+    const FrameResult<S> r = g_engine.processFrame(frame);
+    static_cast<void>(g_camera.release());
+
+    double error_m = 0;
+    if (r.status == Status::kOk) {
+      Pose<double> gt;
+      if (g_dma.sensor().groundTruth(sensorIndex(frame.timestamp_ns), &gt) == Status::kOk) {
+        error_m = (r.pose.r_WC.cast<double>() - gt.r_WC).norm();
+        s.sum_err2 += error_m * error_m;
+        if (error_m > s.max_err) s.max_err = error_m;
+        s.final_err = error_m;
+        ++s.processed;
+      }
+      if (r.state == TrackingState::kLost || r.state == TrackingState::kReset) ++s.lost_or_reset;
+    } else {
+      ++s.refused;
+      // The application's own warnings go through the same replaceable sink.
+      logSink(LogLevel::kWarning, "engine refused a frame; sequence", double(frame.sequence));
+    }
+    printFrame(frame, r, error_m);
+
+    if (frame.sequence == kShortTransferFrame) {
+      s.short_transfer_seen = true;
+      s.short_transfer_status = r.status;
+    }
+    if (frame.sequence == kBlackFrame) {
+      s.black_seen = true;
+      s.black_matched = r.status == Status::kOk ? r.matched - r.rejected : -1;
+      s.black_state = r.state;
+      logSink(LogLevel::kWarning, "black frame: matches accepted", double(s.black_matched));
+    }
+    if (s.black_seen && s.recovered_at < 0 && frame.sequence > kBlackFrame && r.status == Status::kOk &&
+        r.matched - r.rejected > 0)
+      s.recovered_at = frame.sequence;
+  }
+
+  // ---- Scores ----
+  double path_m = 0;
+  Pose<double> prev, gt;
+  static_cast<void>(g_dma.sensor().groundTruth(0, &prev));
+  for (int i = 1; i < kFrames; ++i) {
+    if (g_dma.sensor().groundTruth(i, &gt) != Status::kOk) continue;
+    path_m += (gt.r_WC - prev.r_WC).norm();
+    prev = gt;
+  }
+  const double rms_m = s.processed > 0 ? std::sqrt(s.sum_err2 / s.processed) : 0.0;
+  ConsoleLine()
+      .text("frames ")
+      .integer(s.processed)
+      .text(" processed after the init frame, ")
+      .integer(s.refused)
+      .text(" refused, ")
+      .integer(s.lost_or_reset)
+      .text(" lost or reset")
+      .print();
+  ConsoleLine()
+      .text("short transfer (frame ")
+      .integer(kShortTransferFrame)
+      .text("): ")
+      .text(s.short_transfer_seen ? toString(s.short_transfer_status) : "not delivered")
+      .text("; black frame (frame ")
+      .integer(kBlackFrame)
+      .text("): state ")
+      .text(toString(s.black_state))
+      .text(", accepted matches ")
+      .integer(s.black_matched)
+      .text("; tracking again at frame ")
+      .integer(static_cast<long>(s.recovered_at))
+      .print();
+  ConsoleLine()
+      .text("position error RMS ")
+      .fixed(1e3 * rms_m, 1)
+      .text(" mm, max ")
+      .fixed(1e3 * s.max_err, 1)
+      .text(" mm, final ")
+      .fixed(1e3 * s.final_err, 1)
+      .text(" mm; path ")
+      .fixed(path_m, 3)
+      .text(" m; bounds RMS ")
+      .fixed(1e3 * kRmsFractionOfPath * path_m, 1)
+      .text(" mm, max ")
+      .fixed(1e3 * kMaxFractionOfPath * path_m, 1)
+      .text(" mm")
+      .print();
+
+  // ---- Footprint ----
+  const std::uint32_t engine_bytes = sizeof g_engine;
+  const std::uint32_t frame_bytes = sizeof g_frame_buffer;
+  const std::uint32_t stack_bytes = static_cast<std::uint32_t>(stackSizeBytes());
+  const std::uint32_t stack_used = static_cast<std::uint32_t>(stackHighWaterBytes());
+  const std::uint32_t ram_total = engine_bytes + frame_bytes + stack_bytes;
+  const std::uint32_t data_bytes = static_cast<std::uint32_t>(address(__data_end) - address(__data_start));
+  const std::uint32_t bss_bytes = static_cast<std::uint32_t>(address(__bss_end__) - address(__bss_start__));
+  // The image in flash: everything up to .data's load address, then .data.
+  const std::uint32_t flash_bytes = static_cast<std::uint32_t>(address(__data_load)) + data_bytes;
+  ConsoleLine()
+      .text("footprint: sizeof(Engine<ConfigF>) ")
+      .integer(static_cast<long>(engine_bytes))
+      .text(" B (Filter ")
+      .integer(static_cast<long>(sizeof(Filter<Cfg>)))
+      .text(" B), frame buffer ")
+      .integer(static_cast<long>(frame_bytes))
+      .text(" B, stack ")
+      .integer(static_cast<long>(stack_bytes))
+      .text(" B reserved, high-water ")
+      .integer(static_cast<long>(stack_used))
+      .text(" B; engine+frame+stack ")
+      .integer(static_cast<long>(ram_total))
+      .text(" B of ")
+      .integer(static_cast<long>(kRamBudgetBytes))
+      .print();
+  ConsoleLine()
+      .text("image: flash ")
+      .integer(static_cast<long>(flash_bytes))
+      .text(" B of ")
+      .integer(static_cast<long>(kFlashBudgetBytes))
+      .text(", .data ")
+      .integer(static_cast<long>(data_bytes))
+      .text(" B, .bss ")
+      .integer(static_cast<long>(bss_bytes))
+      .text(" B")
+      .print();
+
+  // ---- Verdict ----
+  if (s.processed < kMinProcessedFrames) fail("frames processed", s.processed, kMinProcessedFrames);
+  if (!s.short_transfer_seen || s.short_transfer_status != Status::kBadData || s.refused != 1)
+    fail("short transfer refused as bad data, the only refusal (refusals)", s.refused, 1);
+  if (!s.black_seen || s.black_matched != 0 || s.black_state != TrackingState::kDegraded)
+    fail("black frame reported degraded with no accepted match (accepted)", s.black_matched, 0);
+  if (s.recovered_at < 0 || std::uint32_t(s.recovered_at) > kBlackFrame + kRecoveryFrames)
+    fail("tracking again after the black frame (frame)", double(s.recovered_at), kBlackFrame + kRecoveryFrames);
+  if (s.lost_or_reset != 0) fail("lost or reset frames", s.lost_or_reset, 0);
+  if (!(rms_m < kRmsFractionOfPath * path_m)) fail("position error RMS, m", rms_m, kRmsFractionOfPath * path_m);
+  if (!(s.max_err < kMaxFractionOfPath * path_m)) fail("position error max, m", s.max_err, kMaxFractionOfPath * path_m);
+  if (ram_total >= kRamBudgetBytes) fail("engine+frame+stack RAM, B", ram_total, kRamBudgetBytes);
+  if (flash_bytes >= kFlashBudgetBytes) fail("flash image, B", flash_bytes, kFlashBudgetBytes);
+  if (stack_used >= stack_bytes) fail("stack high-water (stack exhausted), B", stack_used, stack_bytes);
+
+  if (g_failed) {
+    ConsoleLine().text("didslam firmware: FAIL").print();
+    return static_cast<int>(ExitStatus::kBoundMissed);
+  }
+  ConsoleLine().text("didslam firmware: PASS").print();
+  return static_cast<int>(ExitStatus::kPass);
+}

@@ -1,0 +1,19 @@
+# The microcontroller configuration of the firmware (examples/firmware), as an
+# initial cache: cmake -C examples/firmware/mcu_capacities.cmake ...
+#
+# Capacities are the library's (they reach the code only through the
+# generated <didslam/build_config.hpp>), so the firmware cannot pick its own:
+# the whole build is configured for it. Chosen for 256 KiB of RAM:
+# - N_max 16: P is (13 + 6*16)^2 floats = 46.5 KiB; at the default 32 the
+#   engine alone is ~370 KB.
+# - M_max 16: a frame yields at most one pair per feature, so more pairs
+#   than N_max only size scratch that is never used.
+# - 32 DI-D candidates, as the default: N_max 16 < min_features_on_screen
+#   (20), so candidates keep the detector's quota filled.
+# - 320x240 frames (QVGA, what a DCMI sensor on an M7 board typically streams).
+set(DIDSLAM_MAX_FEATURES 16 CACHE STRING "N_max: features in the EKF state")
+set(DIDSLAM_MAX_PAIRS 16 CACHE STRING "M_max: matched pairs one validation call takes")
+set(DIDSLAM_MAX_CANDIDATES 32 CACHE STRING "DI-D candidates tracked at once")
+set(DIDSLAM_MAX_IMAGE_WIDTH 320 CACHE STRING "largest frame width, pixels")
+set(DIDSLAM_MAX_IMAGE_HEIGHT 240 CACHE STRING "largest frame height, pixels")
+set(DIDSLAM_DEFAULT_SCALAR float CACHE STRING "scalar of didslam::Config: float or double")
