@@ -8,3 +8,21 @@ didslam_add_test(test_engine_config test_engine_config.cpp
 foreach(t test_trajectory_metrics test_engine_config)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/examples/tool)
 endforeach()
+
+if(DIDSLAM_BUILD_EXAMPLES)
+  find_program(DIDSLAM_BASH bash REQUIRED)
+  add_test(NAME test_run_command
+    COMMAND ${DIDSLAM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_command_test.sh
+      $<TARGET_FILE:didslam> "${CMAKE_CROSSCOMPILING_EMULATOR}")
+  set_tests_properties(test_run_command PROPERTIES TIMEOUT 900)
+
+  # The real sequence (not in the repository; skipped when absent).
+  set(DIDSLAM_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+      "folder holding the real test data (vamr_checkerboard/)")
+  add_test(NAME test_run_vamr_checkerboard
+    COMMAND ${DIDSLAM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_vamr_test.sh
+      $<TARGET_FILE:didslam> ${DIDSLAM_DATA_DIR}/vamr_checkerboard
+      ${PROJECT_SOURCE_DIR}/examples/configs/vamr_checkerboard.conf
+      "${CMAKE_CROSSCOMPILING_EMULATOR}")
+  set_tests_properties(test_run_vamr_checkerboard PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+endif()
