@@ -38,6 +38,10 @@ target_include_directories(didslam_port_file
     ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(didslam_port_file PUBLIC didslam_core)
 target_compile_options(didslam_port_file PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+# 64-bit inode numbers and sizes on 32-bit targets too: without it readdir()
+# and stat() fail with EOVERFLOW on armhf (seen under qemu on this host's
+# file system). Private: no public header exposes off_t or struct stat.
+target_compile_definitions(didslam_port_file PRIVATE _FILE_OFFSET_BITS=64)
 
 set(DIDSLAM_FILE_CODECS "PGM")
 if(PNG_FOUND)

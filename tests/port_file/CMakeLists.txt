@@ -14,6 +14,8 @@ if(TARGET didslam_port_file)
     didslam_add_test(port_file_${t} ${t}.cpp)
     target_link_libraries(port_file_${t} PRIVATE didslam::port_file)
     target_include_directories(port_file_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    # The fixtures list and remove folders: readdir/stat on 32-bit ARM need it.
+    target_compile_definitions(port_file_${t} PRIVATE _FILE_OFFSET_BITS=64)
     if(DIDSLAM_FILE_HAS_PNG)
       target_link_libraries(port_file_${t} PRIVATE PNG::PNG)
       target_compile_definitions(port_file_${t} PRIVATE DIDSLAM_TEST_HAS_PNG=1)
@@ -31,6 +33,7 @@ if(TARGET didslam_port_file)
     didslam_add_test(port_file_test_no_heap test_file_sequence_no_heap.cpp)
     target_link_libraries(port_file_test_no_heap PRIVATE didslam::port_file didslam_alloc_counter)
     target_include_directories(port_file_test_no_heap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(port_file_test_no_heap PRIVATE _FILE_OFFSET_BITS=64)
   endif()
 
   # Every public header of the port compiles on its own (STYLE 16): one

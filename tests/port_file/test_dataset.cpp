@@ -49,7 +49,7 @@ TEST_CASE("plain folder: natural order, times from fps or times.txt, calibration
   std::string error;
   CHECK(openDataset(dir.path(), 0.0, &index, &error) == Status::kInvalidArgument);
   CHECK(error.find("a frame rate > 0 is needed") != std::string::npos);
-  REQUIRE(openDataset(dir.path() + "/", 20.0, &index, &error) == Status::kOk);
+  REQUIRE_MESSAGE(openDataset(dir.path() + "/", 20.0, &index, &error) == Status::kOk, error);
   CHECK(index.layout == DatasetLayout::kPlain);
   CHECK(std::string(toString(index.layout)) == "plain");
   REQUIRE(index.frame_paths.size() == 4);

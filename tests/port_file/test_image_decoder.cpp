@@ -18,7 +18,7 @@ using didslam::test::TempDir;
 namespace {
 
 // The worst absolute difference between two grey images of one size.
-int maxDifference(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+[[maybe_unused]] int maxDifference(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
   int worst = 0;
   for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) worst = std::max(worst, std::abs(int(a[i]) - int(b[i])));
   return worst;
