@@ -60,7 +60,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       std::vector<std::int64_t> ns;
       const std::size_t count = std::size_t(data[0] / 6);  // 0..42 frames
       s = parseTimesFile(text, "times.txt", count, &t, &ns, &error);
-      if (s == Status::kOk && (t.size() != count || ns.size() != count)) std::abort();
+      if (s == Status::kOk && (t.empty() || t.size() > count || ns.size() != t.size())) std::abort();
       break;
     }
     case 3: {

@@ -70,7 +70,7 @@ TEST_CASE("plain folder: natural order, times from fps or times.txt, calibration
   REQUIRE(index.frame_paths.size() == 3);
   CHECK(index.frame_paths[2] == dir / "frame10.pgm");
   CHECK(index.dropped_out_of_order == 1);
-  CHECK(index.first_dropped.find(dir / "times.txt:3: time of frame9.pgm is not after") == 0);
+  CHECK(index.first_dropped.find(dir / "times.txt: time 3 (of frame9.pgm) is not after") == 0);
 
   // A bad calibration.txt is an error, not silently ignored.
   REQUIRE(test::writeText(dir / "calibration.txt", "8 6 5 5 4 3 0 0 0 0\n"));
@@ -79,11 +79,20 @@ TEST_CASE("plain folder: natural order, times from fps or times.txt, calibration
   CHECK(openDataset(dir.path(), 0.0, &keep, &error) == Status::kBadData);
   CHECK(error.find(dir / "calibration.txt:1:") == 0);
   CHECK(keep.root == "unchanged");
-  // times.txt with the wrong count.
+  // times.txt with more times than frames is an error.
   REQUIRE(test::writeText(dir / "calibration.txt", "8 6 5 5 4 3 0 0 0 0 0\n"));
-  REQUIRE(test::writeText(dir / "times.txt", "0.5\n0.6\n"));
+  REQUIRE(test::writeText(dir / "times.txt", "0.5\n0.6\n0.7\n0.8\n0.9\n"));
   CHECK(openDataset(dir.path(), 0.0, &keep, &error) == Status::kBadData);
-  CHECK(error.find(dir / "times.txt: 2 times for 4 frames") == 0);
+  CHECK(error.find(dir / "times.txt:5: more times than the 4 frames") == 0);
+  CHECK(keep.root == "unchanged");
+  // Fewer (a recording cut before its last time): the frames without a time
+  // are left out, counted and noted.
+  REQUIRE(test::writeText(dir / "times.txt", "0.5\n0.6\n"));
+  REQUIRE(openDataset(dir.path(), 0.0, &index, &error) == Status::kOk);
+  CHECK(index.frame_paths == std::vector<std::string>{dir / "frame1.pgm", dir / "frame2.pgm"});
+  CHECK(index.frames_without_time == 2);
+  REQUIRE(index.notes.size() == 1);
+  CHECK(index.notes[0] == dir / "times.txt: 2 times for 4 frames: the last 2 left out (no time)");
 }
 
 TEST_CASE("missing folders and empty folders") {

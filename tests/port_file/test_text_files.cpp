@@ -180,13 +180,15 @@ TEST_CASE("frame lists: TUM rgb.txt, EuRoC data.csv, times.txt; out-of-order fra
   std::vector<std::int64_t> ns;
   REQUIRE(parseTimesFile("# seconds\n0\n0.05\n0.1\n", "times.txt", 3, &t, &ns, &error) == Status::kOk);
   CHECK(ns == std::vector<std::int64_t>{0, 50000000, 100000000});
-  CHECK(parseTimesFile("0\n0.05\n", "times.txt", 3, &t, &ns, &error) == Status::kBadData);
-  CHECK(error.find("times.txt: 2 times for 3 frames") == 0);
+  REQUIRE(parseTimesFile("0\n0.05\n", "times.txt", 3, &t, &ns, &error) == Status::kOk);
+  CHECK(ns == std::vector<std::int64_t>{0, 50000000});  // fewer: openDataset leaves the rest out
+  CHECK(parseTimesFile("# none\n", "times.txt", 3, &t, &ns, &error) == Status::kBadData);
+  CHECK(error.find("times.txt: no times for the 3 frames") == 0);
   CHECK(parseTimesFile("0\n1\n2\n3\n", "times.txt", 3, &t, &ns, &error) == Status::kBadData);
   CHECK(error.find("times.txt:4: more times than the 3 frames") == 0);
   CHECK(parseTimesFile("0\n1 2\n3\n", "times.txt", 3, &t, &ns, &error) == Status::kBadData);
   CHECK(error.find("times.txt:2:") == 0);
-  CHECK(t.size() == 3);
+  CHECK(t.size() == 2);
 }
 
 TEST_CASE("EuRoC sensor.yaml and ground truth") {

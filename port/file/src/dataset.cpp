@@ -164,6 +164,15 @@ Status openPlain(const std::string& dir, double fps, DatasetIndex* index, std::s
     s = readText(times_path, &text, error);
     if (s == Status::kOk) s = parseTimesFile(text, times_path, names.size(), &times, &times_ns, error);
     if (s != Status::kOk) return s;
+    if (times.size() < names.size()) {
+      // A recording cut between a frame and its time: the frames past the
+      // last time have none, and are left out.
+      index->frames_without_time = int(names.size() - times.size());
+      index->notes.push_back(times_path + ": " + std::to_string(times.size()) + " times for " +
+                             std::to_string(names.size()) + " frames: the last " +
+                             std::to_string(index->frames_without_time) + " left out (no time)");
+      names.resize(times.size());
+    }
   } else {
     if (!(fps > 0) || !std::isfinite(fps)) {
       *error = detail::fileError(dir, "plain folder without times.txt: a frame rate > 0 is needed (--fps)");
@@ -181,8 +190,9 @@ Status openPlain(const std::string& dir, double fps, DatasetIndex* index, std::s
   for (std::size_t i = 0; i < names.size(); ++i) {
     if (!list.times_ns.empty() && times_ns[i] <= list.times_ns.back()) {
       if (list.dropped_out_of_order == 0)
-        list.first_dropped = detail::lineError(times_path, int(i + 1), "time of " + names[i] +
-                                                                           " is not after the previous frame's: frame dropped");
+        // The i-th time, not the i-th line: comments may sit between them.
+        list.first_dropped = detail::fileError(times_path, "time " + std::to_string(i + 1) + " (of " + names[i] +
+                                                               ") is not after the previous frame's: frame dropped");
       ++list.dropped_out_of_order;
       continue;
     }

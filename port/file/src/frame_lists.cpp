@@ -120,9 +120,9 @@ Status parseTimesFile(std::string_view text, const std::string& name, std::size_
     t_s.push_back(t);
     t_ns.push_back(ns);
   }
-  if (t_s.size() != frame_count) {
-    *err = detail::fileError(name, std::to_string(t_s.size()) + " times for " + std::to_string(frame_count) +
-                                       " frames: one time a frame is needed");
+  if (t_s.empty()) {
+    *err = detail::fileError(name, "no times for the " + std::to_string(frame_count) +
+                                       " frames: one time in seconds a line is needed");
     return Status::kBadData;
   }
   *times = std::move(t_s);

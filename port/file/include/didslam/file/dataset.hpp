@@ -20,7 +20,10 @@
 //   .jpeg, any case; hidden files ignored), in natural order (runs of digits
 //   compare as numbers: frame2 < frame10). Times from <dir>/times.txt when
 //   present — one time in seconds a line, '#' comments, the i-th time for
-//   the i-th frame, and exactly as many times as frames — else t_i = i / fps.
+//   the i-th frame — else t_i = i / fps. More times than frames is an error;
+//   fewer (a recording killed between writing a frame and its time) leaves
+//   the frames without a time out of the index, counted in
+//   frames_without_time, with a note. No time at all is an error.
 // For TUM and plain folders, <dir>/calibration.txt (calibration_file.hpp),
 // when present, gives the calibration.
 //
@@ -74,6 +77,7 @@ struct DatasetIndex {
   std::vector<TimedPose> ground_truth;    ///< camera-to-world, empty if none
   std::string ground_truth_source;        ///< the file it came from, or empty
   bool times_from_fps = false;            ///< plain folder without times.txt
+  int frames_without_time = 0;            ///< plain folder: frames past times.txt's last line
   int dropped_out_of_order = 0;           ///< see the file comment
   std::string first_dropped;
   std::vector<std::string> notes;         ///< one-line remarks (e.g. "no T_BS: identity")
@@ -97,8 +101,9 @@ Status parseTumFrameList(std::string_view text, const std::string& name, const s
 /// EuRoC cam0/data.csv: `timestamp_ns,filename` a line.
 Status parseEurocFrameList(std::string_view text, const std::string& name, const std::string& base,
                            FrameList* out, std::string* error);
-/// A plain folder's times.txt for `frame_count` frames: *times_ns gets one
-/// time a frame. Times out of order are not judged here (the frame list is).
+/// A plain folder's times.txt for at most `frame_count` frames: one time a
+/// line, in frame order. More times than frames, or none, is an error.
+/// Times out of order are not judged here (the frame list is).
 Status parseTimesFile(std::string_view text, const std::string& name, std::size_t frame_count,
                       std::vector<double>* times, std::vector<std::int64_t>* times_ns, std::string* error);
 
