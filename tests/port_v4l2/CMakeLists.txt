@@ -34,3 +34,8 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../tool_record/CMakeLists.txt)
   add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../tool_record ${CMAKE_CURRENT_BINARY_DIR}/../tool_record)
 endif()
+
+# The fake is never part of the port library (link-level check).
+add_test(NAME proof_port_v4l2_no_fake
+  COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBRARY=$<TARGET_FILE:didslam_port_v4l2>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_fake.cmake)

@@ -37,7 +37,7 @@ enum class GreySource : std::uint8_t {
 /// device is opened non-blocking; waits happen only in acquire(), in poll().
 ///
 /// Statuses (every call):
-/// - kBadState: the call is out of order; nothing changes.
+/// - kBadState: the call is out of order; nothing changes but lastError().
 /// - kDeviceLost: the device vanished (ENODEV, ENXIO, EIO, a hang-up), is held
 ///   by another program (EBUSY), or failed in a way the port cannot recover
 ///   from. It is sticky: every call but close() returns it until close();
