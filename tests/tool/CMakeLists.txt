@@ -26,3 +26,14 @@ if(DIDSLAM_BUILD_EXAMPLES)
       "${CMAKE_CROSSCOMPILING_EMULATOR}")
   set_tests_properties(test_run_vamr_checkerboard PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()
+
+# The dataset path of `didslam run` against the in-memory synthetic sequence,
+# and damaged frames in a dataset (needs the file port in the tool).
+if(DIDSLAM_BUILD_EXAMPLES AND TARGET didslam_port_file)
+  add_executable(make_synthetic_dataset make_synthetic_dataset.cpp)
+  target_link_libraries(make_synthetic_dataset PRIVATE didslam::port_sim)
+  add_test(NAME test_run_dataset
+    COMMAND ${DIDSLAM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_dataset_test.sh
+      $<TARGET_FILE:didslam> $<TARGET_FILE:make_synthetic_dataset> "${CMAKE_CROSSCOMPILING_EMULATOR}")
+  set_tests_properties(test_run_dataset PROPERTIES TIMEOUT 900)
+endif()
