@@ -11,9 +11,11 @@
 # - 32 DI-D candidates, as the default: N_max 16 < min_features_on_screen
 #   (20), so candidates keep the detector's quota filled.
 # - 320x240 frames (QVGA, what a DCMI sensor on an M7 board typically streams).
-set(DIDSLAM_MAX_FEATURES 16 CACHE STRING "N_max: features in the EKF state")
-set(DIDSLAM_MAX_PAIRS 16 CACHE STRING "M_max: matched pairs one validation call takes")
-set(DIDSLAM_MAX_CANDIDATES 32 CACHE STRING "DI-D candidates tracked at once")
-set(DIDSLAM_MAX_IMAGE_WIDTH 320 CACHE STRING "largest frame width, pixels")
-set(DIDSLAM_MAX_IMAGE_HEIGHT 240 CACHE STRING "largest frame height, pixels")
-set(DIDSLAM_DEFAULT_SCALAR float CACHE STRING "scalar of didslam::Config: float or double")
+# FORCE: a build directory configured before without this file switches to
+# it (an initial cache alone does not override entries already cached).
+set(DIDSLAM_MAX_FEATURES 16 CACHE STRING "N_max: features in the EKF state" FORCE)
+set(DIDSLAM_MAX_PAIRS 16 CACHE STRING "M_max: matched pairs one validation call takes" FORCE)
+set(DIDSLAM_MAX_CANDIDATES 32 CACHE STRING "DI-D candidates tracked at once" FORCE)
+set(DIDSLAM_MAX_IMAGE_WIDTH 320 CACHE STRING "largest frame width, pixels" FORCE)
+set(DIDSLAM_MAX_IMAGE_HEIGHT 240 CACHE STRING "largest frame height, pixels" FORCE)
+set(DIDSLAM_DEFAULT_SCALAR float CACHE STRING "scalar of didslam::Config: float or double" FORCE)
