@@ -5,9 +5,10 @@
  * 256 KiB each, which the footprint test checks instead (check_footprint.cmake).
  *
  * The stack comes first in RAM, below .data and .bss: a stack overflow runs
- * off the bottom of RAM, below 0x20000000, instead of silently overwriting
- * the engine (on a board that address faults; this was not provoked under
- * qemu). Its size is FIRMWARE_STACK_SIZE (--defsym).
+ * off the bottom of RAM, below 0x20000000, and faults instead of silently
+ * overwriting the engine. Tried with a 2 KiB stack: qemu stops with
+ * "Lockup" and status 134 (the fault handler's own stacking fails too),
+ * which run_firmware.cmake reports. Its size is FIRMWARE_STACK_SIZE (--defsym).
  */
 MEMORY
 {
