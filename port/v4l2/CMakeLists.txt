@@ -73,8 +73,9 @@ if(DIDSLAM_V4L2_LIBDIR)
   # folder; the linker must be told where to look for them.
   target_link_options(didslam_port_v4l2 INTERFACE "LINKER:-rpath-link,${DIDSLAM_V4L2_LIBDIR}")
   # At run time (under qemu-user, whose -L names only the cross libc) every
-  # binary that links the port finds them through its RPATH. DT_RPATH, not
-  # DT_RUNPATH: only RPATH also serves libv4l2's own dependencies.
-  target_link_options(didslam_port_v4l2 INTERFACE
-    "LINKER:-rpath,${DIDSLAM_V4L2_LIBDIR}" "LINKER:--disable-new-dtags")
+  # binary that links the port finds them through the build RPATH CMake
+  # gives it (the library's folder; rewritten on install). It must be
+  # DT_RPATH, not DT_RUNPATH: only RPATH also serves libv4l2's own
+  # dependencies (libv4lconvert, libjpeg).
+  target_link_options(didslam_port_v4l2 INTERFACE "LINKER:--disable-new-dtags")
 endif()
