@@ -5,6 +5,8 @@
 #include <doctest/doctest.h>
 
 #include <linux/videodev2.h>
+#include <pthread.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -255,4 +257,26 @@ TEST_CASE("record: bad usage is exit 2 with a one-line reason; --help is exit 0"
   // Each message is one line.
   CHECK(std::count(err.begin(), err.end(), '\n') == 1);
   CHECK_FALSE(fs::exists("/tmp/x"));  // nothing created on bad usage
+}
+
+TEST_CASE("record: Ctrl-C ends the recording cleanly, exit 0, the folder valid") {
+  FakeV4l2Device::reset(yuyvCamera());
+  FakeV4l2Device::pushFrames(3);
+  const std::string dir = freshDir("interrupt");
+  const pthread_t recorder = pthread_self();
+  std::thread user([recorder] {
+    // Three frames dequeued means the recording loop (and its handler) runs.
+    for (int i = 0; i < 400 && FakeV4l2Device::stats().dqbuf_calls < 3; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    pthread_kill(recorder, SIGINT);
+  });
+  std::string err;
+  const int status = record({"--camera", kFake, "--out", dir}, &err);  // no --frames: until Ctrl-C
+  user.join();
+  CHECK(status == 0);
+  CHECK(checkFrames(dir, 3, {0, 1, 2}) == 0);
+  CHECK(readTimes(dir + "/times.txt").size() == 3);
+  CHECK_FALSE(fs::exists(dir + "/frame_000004.pgm"));
+  fs::remove_all(dir);
 }
