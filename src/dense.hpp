@@ -30,6 +30,19 @@ void solveLowerTransposeInPlace(ConstMatrixView<S> L, S* b);
 template <typename S>
 void solveRightLowerTransposeInPlace(ConstMatrixView<S> L, MatrixView<S> X);
 
+/// y[r] -= sum_{k < kn} X(r, k) b_k for r in [begin, end), where column k
+/// of X starts at x + k ldx and b_k = b[k ldb] (a row of a column-major
+/// matrix when ldb is its stride). y must not overlap the kn columns of X.
+/// The kernel the updates, solves and factorisations here share.
+template <typename S>
+void subtractCombination(S* y, const S* x, int ldx, const S* b, int ldb, int kn, int begin,
+                         int end);
+
+/// A <- A - X X^T on the lower triangle of A (n x n; X is n x k); the strict upper triangle is not touched. A and X must
+/// not overlap.
+template <typename S>
+void subtractLowerOuterProduct(MatrixView<S> A, ConstMatrixView<S> X);
+
 /// Copy the lower triangle onto the upper one, making A exactly symmetric.
 template <typename S>
 void mirrorLowerToUpper(MatrixView<S> A);

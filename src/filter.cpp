@@ -192,19 +192,20 @@ Status Filter<C>::computeInnovation(const Measurement<S>* meas, int m) {
   for (int j = 0; j < m; ++j) {
     const Measurement<S>& mj = meas[j];
     const int off = L::feature(mj.feature);
+    // The weights negated (exactly) so the shared subtracting kernel adds.
+    S neg_pose[2 * L::kPoseDim];
+    S neg_y[2 * L::kFeatureDim];
+    for (int p = 0; p < L::kPoseDim; ++p)
+      for (int a = 0; a < 2; ++a) neg_pose[a + 2 * p] = -mj.J.J_h_pose(a, p);
+    for (int f = 0; f < L::kFeatureDim; ++f)
+      for (int a = 0; a < 2; ++a) neg_y[a + 2 * f] = -mj.J.J_h_yi(a, f);
     for (int a = 0; a < 2; ++a) {
       S* col = &PHt_[(2 * j + a) * kMaxDim];
       for (int r = 0; r < d; ++r) col[r] = S(0);
-      for (int p = 0; p < L::kPoseDim; ++p) {
-        const S h = mj.J.J_h_pose(a, p);
-        const S* Pc = &Pat(0, L::kR + p);
-        for (int r = 0; r < d; ++r) col[r] += Pc[r] * h;
-      }
-      for (int f = 0; f < L::kFeatureDim; ++f) {
-        const S h = mj.J.J_h_yi(a, f);
-        const S* Pc = &Pat(0, off + f);
-        for (int r = 0; r < d; ++r) col[r] += Pc[r] * h;
-      }
+      dense::subtractCombination<S>(col, &Pat(0, L::kR), kMaxDim, neg_pose + a, 2, L::kPoseDim,
+                                    0, d);
+      dense::subtractCombination<S>(col, &Pat(0, off), kMaxDim, neg_y + a, 2, L::kFeatureDim, 0,
+                                    d);
     }
   }
   // S = H (P H^T) + R (Eq. 10): row block i of H picks the pose rows and
@@ -277,14 +278,7 @@ Status Filter<C>::update(const std::uint8_t* accepted) {
 
   // Eq. 14: P -= X X^T on the lower triangle (the O(dim² · 2|A|) cost), then
   // mirrored so P is exactly symmetric.
-  for (int c = 0; c < d; ++c) {
-    S* Pc = &Pat(0, c);
-    for (int k = 0; k < ka; ++k) {
-      const S* xk = &X(0, k);
-      const S xck = xk[c];
-      for (int r = c; r < d; ++r) Pc[r] -= xk[r] * xck;
-    }
-  }
+  dense::subtractLowerOuterProduct<S>(Pview(), X);
   dense::mirrorLowerToUpper(Pview());
   normaliseQuaternion();
   return Status::kOk;
