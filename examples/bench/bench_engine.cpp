@@ -6,6 +6,9 @@
 //   didslam_bench_engine [--frames N]        times
 //   valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file=cg.out \
 //     didslam_bench_engine --callgrind cg.out  instructions per processFrame
+//   valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file=cg.prof \
+//     didslam_bench_engine --profile            one profile of all processFrame
+//                                               calls, for callgrind_annotate
 //
 // Rendering is not the engine's cost: only processFrame is measured. Under
 // callgrind, instrumentation is switched on around each processFrame and the
@@ -38,6 +41,7 @@ using Cfg = ConfigF;
 using S = Cfg::Scalar;
 
 const char* g_callgrind_out = nullptr;
+bool g_profile = false;
 
 std::int64_t steadyNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -72,11 +76,13 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--callgrind") == 0 && i + 1 < argc) {
       g_callgrind_out = argv[++i];
+    } else if (std::strcmp(argv[i], "--profile") == 0) {
+      g_profile = true;
     } else if (std::strcmp(argv[i], "--frames") == 0 && i + 1 < argc) {
       frames = std::strtol(argv[++i], nullptr, 10);
       if (frames < 2 || frames > 100000) frames = 300;
     } else {
-      std::fprintf(stderr, "usage: didslam_bench_engine [--frames N] [--callgrind FILE]\n");
+      std::fprintf(stderr, "usage: didslam_bench_engine [--frames N] [--callgrind FILE | --profile]\n");
       return 2;
     }
   }
@@ -115,7 +121,7 @@ int main(int argc, char** argv) {
   }
   EngineParams<S> params;
   params.b_min = S(0.05);  // the room is a few metres across (see didslam run)
-  params.clock_ns = g_callgrind_out ? nullptr : steadyNs;
+  params.clock_ns = g_callgrind_out || g_profile ? nullptr : steadyNs;
   auto frameAt = [&](long k) {
     // Frame k of the endless rail: image k mod period, time continued.
     Frame f;
@@ -132,6 +138,23 @@ int main(int argc, char** argv) {
               kW, kH, Cfg::kMaxFeatures, toString(params.validator), sizeof(Engine<Cfg>),
               periodic ? "" : " (WARNING: the rail is not exactly periodic here)");
 
+  if (g_profile) {
+    // Instrumentation on around processFrame only; callgrind writes one
+    // profile at exit (per-function costs: callgrind_annotate).
+    if (!RUNNING_ON_VALGRIND) {
+      std::fprintf(stderr, "--profile: run me under valgrind --tool=callgrind --instr-atstart=no\n");
+      return 2;
+    }
+    for (long k = 1; k < frames; ++k) {
+      const Frame f = frameAt(k);
+      CALLGRIND_START_INSTRUMENTATION;
+      const FrameResult<S> r = g_engine.processFrame(f);
+      CALLGRIND_STOP_INSTRUMENTATION;
+      if (r.status != Status::kOk) return 1;
+    }
+    std::printf("profiled %ld frames\n", frames - 1);
+    return 0;
+  }
   if (g_callgrind_out) {
     Stat ir;
     for (long k = 1; k < frames; ++k) {

@@ -48,7 +48,13 @@ struct EngineParams {
   // DI-D (SPEC §7).
   S alpha_min = S(0.0873);   ///< rad (paper: 5°)
   S b_min = S(0.15);         ///< m (paper: 0.15; scene-dependent)
-  int track_half_window_px = 10;   ///< candidate tracking window ±W
+  /// Candidate tracking window ±W around the last pixel: (2W + 1)² ZNCCs per
+  /// candidate and frame, the largest front-end cost after active search. W
+  /// must cover a candidate's image motion between frames; on the synthetic
+  /// rail and hand-held sequences at 15 fps W = 5 already gave output
+  /// identical to W = 10 (rail) or within 1 % RMS (hand-held), so 7 keeps a
+  /// 2 px margin. Faster motion or a lower frame rate needs more.
+  int track_half_window_px = 7;
   float tau_track = 0.85f;         ///< least ZNCC to keep tracking a candidate
   int candidate_max_age = 90;      ///< frames a candidate may wait for parallax
   int min_features_on_screen = 20; ///< detect when visible features + candidates fall below
