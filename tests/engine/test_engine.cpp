@@ -17,10 +17,11 @@ using Run = EngineRun<ConfigF>;
 void print(const char* label, const RunSummary& s) {
   std::printf("%s: %d frames, RMS %.1f mm, final %.1f mm, max %.1f mm, path %.2f m; "
               "matched %ld rejected %ld initialised %ld removed %ld; max features %d candidates %d; "
-              "r=0/1/2/3+: %ld/%ld/%ld/%ld; lost/reset frames %d\n",
+              "r=0/1/2/3+: %ld/%ld/%ld/%ld; lost/reset frames %d; digest %016llx\n",
               label, s.frames, 1e3 * s.rms_error_m, 1e3 * s.final_error_m, 1e3 * s.max_error_m,
               s.path_m, s.matched, s.rejected, s.initialised, s.removed, s.max_features,
-              s.max_candidates, s.r_hist[0], s.r_hist[1], s.r_hist[2], s.r_hist[3], s.lost_or_reset);
+              s.max_candidates, s.r_hist[0], s.r_hist[1], s.r_hist[2], s.r_hist[3], s.lost_or_reset,
+              static_cast<unsigned long long>(s.digest));
 }
 
 sim::SyntheticCameraConfig sequence(sim::TrajectoryKind kind, int frames) {
@@ -50,24 +51,45 @@ TEST_CASE("rail sequence: the trajectory error stays small and the map stays bou
 }
 
 TEST_CASE("moving object: HOHCT rejects pairs and keeps tracking") {
-  // Measured beside no validation. The issue's goal — HOHCT's error well
-  // below no validation's — is NOT met yet: features that DI-D initialises
-  // on the moving panel move together, stay jointly compatible, and pull
-  // both runs to ~0.3 m RMS (see the printed lines). Asserted here is what
-  // holds: HOHCT rejects pairs, no validation rejects none, neither loses
-  // track, and HOHCT is not worse than no validation by more than 20 %.
-  sim::SyntheticCameraConfig c = sequence(sim::TrajectoryKind::kRail, 300);
-  c.switches.moving_object = true;
-  const RunSummary hohct = Run::run(c, syntheticParams<float>(ValidationMethod::kHohct));
-  const RunSummary none = Run::run(c, syntheticParams<float>(ValidationMethod::kNone));
-  REQUIRE(hohct.init_status == Status::kOk);
-  REQUIRE(none.init_status == Status::kOk);
-  print("moving object, HOHCT", hohct);
-  print("moving object, none ", none);
-  CHECK(hohct.rejected > 0);
-  CHECK(none.rejected == 0);
-  CHECK(hohct.lost_or_reset == 0);
-  CHECK(hohct.rms_error_m < 1.2 * none.rms_error_m);
+  // The issue's goal — HOHCT's RMS error WELL below no validation's with the
+  // moving panel — is NOT met; both runs are measured and printed, and what
+  // holds is asserted: HOHCT rejects pairs, no validation rejects none,
+  // neither loses track, HOHCT is not worse than no validation by > 20 %.
+  //
+  // Two timings of the same panel (0.5 m square at 1.5 m, ~100 px wide in
+  // the 424 px image, sweeping 2.4 m in 5 s, up to ~6 px per frame):
+  // 1. From frame 0 it crosses the view — and the marker — in frames ~25-60,
+  //    exactly while DI-D promotes the first ~22 features at once (only the
+  //    4 marker features exist before). 5-8 of the ~26 features then
+  //    project onto the panel (occluded wall points or panel points) and 1-2
+  //    of the 4 marker corners are hidden: a quarter or more of the pairs are
+  //    wrong while the map's depths are still uncertain, so S is wide and the
+  //    wrong pairs stay jointly compatible with the rest. HOHCT assumes the
+  //    low spurious rate DI-D gives (paper, Section 5); here no validator
+  //    copes (measured: HOHCT 305 mm, none 298, JCBB 228, IC 337 mm RMS).
+  // 2. The panel waits until 4 s (frame 60, the map full and converged:
+  //    the rail error is then ~16 mm without the panel) — the paper's
+  //    situation, an object in front of an established map. Measured:
+  //    HOHCT 34.8 mm vs none 37.3 mm RMS (max 88 vs 156 mm); the clean rail
+  //    is 20.5 mm, so the panel costs little even unvalidated, and HOHCT
+  //    removes only part of that.
+  for (double start_s : {0.0, 4.0}) {
+    CAPTURE(start_s);
+    sim::SyntheticCameraConfig c = sequence(sim::TrajectoryKind::kRail, 300);
+    c.switches.moving_object = true;
+    c.switches.moving_object_start_s = start_s;
+    const RunSummary hohct = Run::run(c, syntheticParams<float>(ValidationMethod::kHohct));
+    const RunSummary none = Run::run(c, syntheticParams<float>(ValidationMethod::kNone));
+    REQUIRE(hohct.init_status == Status::kOk);
+    REQUIRE(none.init_status == Status::kOk);
+    std::printf("panel from %.0f s:\n", start_s);
+    print("moving object, HOHCT", hohct);
+    print("moving object, none ", none);
+    CHECK(hohct.rejected > 0);
+    CHECK(none.rejected == 0);
+    CHECK(hohct.lost_or_reset == 0);
+    CHECK(hohct.rms_error_m < 1.2 * none.rms_error_m);
+  }
 }
 
 TEST_CASE("the same input gives bit-identical output") {

@@ -75,8 +75,10 @@ Scene::Scene(std::uint64_t seed, SceneSwitches switches) : seed_(seed), switches
 SceneFrame Scene::frameState(std::uint32_t frame_index, double t_s) const {
   SceneFrame f;
   // The panel sweeps [kObjectMinX, kObjectMaxX] and back, starting at the
-  // left end, so frame 0 leaves the marker in view.
-  const double phase = 6.283185307179586 * t_s / L::kObjectPeriod_s;
+  // left end, so frame 0 leaves the marker in view; it may wait there until
+  // moving_object_start_s.
+  const double t_move = t_s > switches_.moving_object_start_s ? t_s - switches_.moving_object_start_s : 0.0;
+  const double phase = 6.283185307179586 * t_move / L::kObjectPeriod_s;
   const double half_range = 0.5 * double(L::kObjectMaxX - L::kObjectMinX);
   f.object_x_m = static_cast<float>(double(L::kObjectMinX) + half_range * (1.0 - std::cos(phase)));
   if (switches_.specular_flicker) {

@@ -37,6 +37,9 @@ constexpr int kSurfaceCount = 8;
 /// Each switch is off by default; all are seeded and deterministic.
 struct SceneSwitches {
   bool moving_object = false;     ///< a textured panel sliding through the view
+  /// s: the panel waits at its left end (out of view of both trajectories'
+  /// start) until this time, then sweeps. 0: it sweeps from the first frame.
+  double moving_object_start_s = 0.0;
   bool repeated_pattern = false;  ///< a checkerboard region on the front wall
   bool specular_flicker = false;  ///< a bright blob jumping about the front wall
 };
