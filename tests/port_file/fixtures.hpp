@@ -70,7 +70,8 @@ inline bool makeDir(const std::string& p) { return ::mkdir(p.c_str(), 0755) == 0
 inline bool writeBytes(const std::string& path, const std::vector<std::uint8_t>& bytes) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (f == nullptr) return false;
-  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  // fwrite's buffer must not be null, even for 0 bytes (an empty vector's data() may be).
+  const bool ok = bytes.empty() || std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
   return std::fclose(f) == 0 && ok;
 }
 
