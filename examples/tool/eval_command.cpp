@@ -40,13 +40,9 @@ bool parsePositive(const char* s, double* out) {
 bool readTrajectory(const std::string& path, std::vector<StampedPose>* out, std::string* error) {
   std::vector<file::TimedPose> poses;
   if (file::readTumTrajectory(path, &poses, error) != Status::kOk) return false;
+  // The reader refuses time stamps out of order (path:line), as
+  // associateByTime needs.
   for (const file::TimedPose& p : poses) out->push_back(stampedPose<double>(p.t, p.T_WC.r_WC, p.T_WC.q_WC));
-  for (std::size_t i = 1; i < out->size(); ++i) {
-    if (!((*out)[i].t > (*out)[i - 1].t)) {
-      *error = path + ": time stamps must increase (pose " + std::to_string(i + 1) + ")";
-      return false;
-    }
-  }
   return true;
 }
 

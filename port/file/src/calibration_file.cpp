@@ -84,16 +84,7 @@ Status parseCalibration(std::string_view text, const std::string& name, CameraIn
 }
 
 Status readCalibrationFile(const std::string& path, CameraIntrinsics<double>* out, std::string* error) {
-  std::string ignored;
-  std::string* err = error != nullptr ? error : &ignored;
-  if (out == nullptr) {
-    *err = detail::fileError(path, "no output given");
-    return Status::kInvalidArgument;
-  }
-  std::string text;
-  const Status s = detail::readTextFile(path, &text, err);
-  if (s != Status::kOk) return s;
-  return parseCalibration(text, path, out, err);
+  return detail::readThenParse(path, out, error, parseCalibration);
 }
 
 }  // namespace didslam::file

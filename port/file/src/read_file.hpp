@@ -4,6 +4,8 @@
 
 #include <didslam/status.hpp>
 
+#include "text_fields.hpp"
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -21,6 +23,23 @@ constexpr std::size_t kMaxFileBytes = std::size_t(1) << 30;
 Status readFileBytes(const std::string& path, std::vector<std::uint8_t>* bytes, std::string* error);
 /// The same for a text file.
 Status readTextFile(const std::string& path, std::string* text, std::string* error);
+
+/// The read* form of a memory parser: reads `path` whole and returns
+/// parse(text, path, out, err). A null `out` is kInvalidArgument; *error may
+/// be null (the message is then dropped).
+template <typename Out, typename Parse>
+Status readThenParse(const std::string& path, Out* out, std::string* error, Parse parse) {
+  std::string ignored;
+  std::string* err = error != nullptr ? error : &ignored;
+  if (out == nullptr) {
+    *err = fileError(path, "no output given");
+    return Status::kInvalidArgument;
+  }
+  std::string text;
+  const Status s = readTextFile(path, &text, err);
+  if (s != Status::kOk) return s;
+  return parse(text, path, out, err);
+}
 
 /// True when `path` names an existing regular file / folder.
 bool isRegularFile(const std::string& path);

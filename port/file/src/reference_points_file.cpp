@@ -59,16 +59,7 @@ Status parseReferencePoints(std::string_view text, const std::string& name,
 }
 
 Status readReferencePoints(const std::string& path, std::vector<ReferencePoint<double>>* out, std::string* error) {
-  std::string ignored;
-  std::string* err = error != nullptr ? error : &ignored;
-  if (out == nullptr) {
-    *err = detail::fileError(path, "no output given");
-    return Status::kInvalidArgument;
-  }
-  std::string text;
-  const Status s = detail::readTextFile(path, &text, err);
-  if (s != Status::kOk) return s;
-  return parseReferencePoints(text, path, out, err);
+  return detail::readThenParse(path, out, error, parseReferencePoints);
 }
 
 }  // namespace didslam::file

@@ -58,16 +58,7 @@ Status parseTumTrajectory(std::string_view text, const std::string& name, std::v
 }
 
 Status readTumTrajectory(const std::string& path, std::vector<TimedPose>* out, std::string* error) {
-  std::string ignored;
-  std::string* err = error != nullptr ? error : &ignored;
-  if (out == nullptr) {
-    *err = detail::fileError(path, "no output given");
-    return Status::kInvalidArgument;
-  }
-  std::string text;
-  const Status s = detail::readTextFile(path, &text, err);
-  if (s != Status::kOk) return s;
-  return parseTumTrajectory(text, path, out, err);
+  return detail::readThenParse(path, out, error, parseTumTrajectory);
 }
 
 }  // namespace didslam::file
