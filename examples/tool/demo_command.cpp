@@ -12,6 +12,7 @@
 #include <cstring>
 
 #include "commands.hpp"
+#include "option_values.hpp"
 
 using namespace didslam;
 
@@ -30,14 +31,6 @@ void demoHelp(std::FILE* out) {
                "  --points N   3-D points, all in the state (default 24, at most %d)\n"
                "  --seed N     scene and noise seed (default 1)\n",
                Config::kMaxFeatures < kMaxPoints ? Config::kMaxFeatures : kMaxPoints);
-}
-
-bool parseInt(const char* s, long lo, long hi, long* out) {
-  char* end = nullptr;
-  const long v = std::strtol(s, &end, 10);
-  if (end == s || *end != '\0' || v < lo || v > hi) return false;
-  *out = v;
-  return true;
 }
 
 template <typename Cfg>
@@ -133,17 +126,17 @@ int demoCommand(int argc, char** argv) {
     } else if (std::strcmp(a, "--double") == 0) {
       use_double = true;
     } else if (std::strcmp(a, "--frames") == 0 && i + 1 < argc) {
-      if (!parseInt(argv[++i], 1, 1000000, &frames)) {
+      if (!didslam::tool::parseWholeNumber(argv[++i], 1, 1000000, &frames)) {
         std::fprintf(stderr, "didslam demo: --frames takes a whole number from 1 to 1000000\n");
         return 2;
       }
     } else if (std::strcmp(a, "--points") == 0 && i + 1 < argc) {
-      if (!parseInt(argv[++i], 1, max_points, &points)) {
+      if (!didslam::tool::parseWholeNumber(argv[++i], 1, max_points, &points)) {
         std::fprintf(stderr, "didslam demo: --points takes a whole number from 1 to %ld\n", max_points);
         return 2;
       }
     } else if (std::strcmp(a, "--seed") == 0 && i + 1 < argc) {
-      if (!parseInt(argv[++i], 0, 2147483647L, &seed)) {
+      if (!didslam::tool::parseWholeNumber(argv[++i], 0, 2147483647L, &seed)) {
         std::fprintf(stderr, "didslam demo: --seed takes a whole number from 0 to 2147483647\n");
         return 2;
       }

@@ -7,10 +7,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
+#include "option_values.hpp"
 #include "trajectory_metrics.hpp"
 
 using namespace didslam;
@@ -27,14 +29,6 @@ void evalHelp(std::FILE* out) {
                "  default 0.02 s); ATE is the position RMSE without alignment, after the best\n"
                "  SE(3) alignment and after the best Sim(3) alignment (with its scale);\n"
                "  RPE compares relative motions over --delta seconds (default 1).\n");
-}
-
-bool parsePositive(const char* s, double* out) {
-  char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  if (end == s || *end != '\0' || !std::isfinite(v) || v <= 0) return false;
-  *out = v;
-  return true;
 }
 
 bool readTrajectory(const std::string& path, std::vector<StampedPose>* out, std::string* error) {
@@ -60,7 +54,8 @@ int evalCommand(int argc, char** argv) {
     } else if ((a == "--gt" || a == "--est") && value && *value) {
       (a == "--gt" ? gt_path : est_path) = argv[++i];
     } else if ((a == "--max-dt" || a == "--delta") && value) {
-      if (!parsePositive(argv[++i], a == "--max-dt" ? &max_dt : &delta)) {
+      if (!parseRealNumber(argv[++i], std::numeric_limits<double>::denorm_min(),
+                           std::numeric_limits<double>::max(), a == "--max-dt" ? &max_dt : &delta)) {
         std::fprintf(stderr, "didslam eval: %s takes a positive number of seconds\n", a.c_str());
         return 2;
       }

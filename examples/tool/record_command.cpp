@@ -23,11 +23,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <filesystem>
 #include <string>
 #include <system_error>
 
 #include "commands.hpp"
+#include "option_values.hpp"
 
 namespace {
 
@@ -67,26 +69,6 @@ int usageError(const char* reason, const char* arg = nullptr) {
   else
     std::fprintf(stderr, "didslam record: %s (try 'didslam record --help')\n", reason);
   return 2;
-}
-
-bool parseInt(const char* text, long min, long max, long* out) {
-  if (text == nullptr || *text == '\0') return false;
-  errno = 0;
-  char* end = nullptr;
-  const long v = std::strtol(text, &end, 10);
-  if (errno != 0 || *end != '\0' || v < min || v > max) return false;
-  *out = v;
-  return true;
-}
-
-bool parseSeconds(const char* text, double* out) {
-  if (text == nullptr || *text == '\0') return false;
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (errno != 0 || *end != '\0' || !std::isfinite(v) || v < 0.0) return false;
-  *out = v;
-  return true;
 }
 
 double monotonicSeconds() {
@@ -161,20 +143,20 @@ int recordCommand(int argc, char** argv) {
       if (!has_value || *v == '\0') return usageError("--out needs a folder");
       out_dir = v;
     } else if (std::strcmp(a, "--frames") == 0) {
-      if (!parseInt(v, 0, 100000000, &frames)) return usageError("--frames needs a count >= 0, got", v ? v : "");
+      if (!didslam::tool::parseWholeNumber(v, 0, 100000000, &frames)) return usageError("--frames needs a count >= 0, got", v ? v : "");
     } else if (std::strcmp(a, "--width") == 0) {
-      if (!parseInt(v, 1, 100000, &width)) return usageError("--width needs a positive number, got", v ? v : "");
+      if (!didslam::tool::parseWholeNumber(v, 1, 100000, &width)) return usageError("--width needs a positive number, got", v ? v : "");
     } else if (std::strcmp(a, "--height") == 0) {
-      if (!parseInt(v, 1, 100000, &height)) return usageError("--height needs a positive number, got", v ? v : "");
+      if (!didslam::tool::parseWholeNumber(v, 1, 100000, &height)) return usageError("--height needs a positive number, got", v ? v : "");
     } else if (std::strcmp(a, "--buffers") == 0) {
-      if (!parseInt(v, 2, didslam::v4l2::kMaxBuffers, &buffers))
+      if (!didslam::tool::parseWholeNumber(v, 2, didslam::v4l2::kMaxBuffers, &buffers))
         return usageError("--buffers needs a count in 2..16, got", v ? v : "");
     } else if (std::strcmp(a, "--fps") == 0) {
-      if (!parseSeconds(v, &fps) || !(fps > 0.0)) return usageError("--fps needs a rate > 0, got", v ? v : "");
+      if (!didslam::tool::parseRealNumber(v, 0.0, std::numeric_limits<double>::max(), &fps) || !(fps > 0.0)) return usageError("--fps needs a rate > 0, got", v ? v : "");
     } else if (std::strcmp(a, "--reconnect-s") == 0) {
-      if (!parseSeconds(v, &reconnect_s)) return usageError("--reconnect-s needs seconds >= 0, got", v ? v : "");
+      if (!didslam::tool::parseRealNumber(v, 0.0, std::numeric_limits<double>::max(), &reconnect_s)) return usageError("--reconnect-s needs seconds >= 0, got", v ? v : "");
     } else if (std::strcmp(a, "--stall-s") == 0) {
-      if (!parseSeconds(v, &stall_s) || !(stall_s > 0.0))
+      if (!didslam::tool::parseRealNumber(v, 0.0, std::numeric_limits<double>::max(), &stall_s) || !(stall_s > 0.0))
         return usageError("--stall-s needs seconds > 0, got", v ? v : "");
     } else {
       return usageError("unknown option", a);

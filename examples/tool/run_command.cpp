@@ -21,6 +21,7 @@
 #include "association_problem.hpp"
 #include "commands.hpp"
 #include "engine_config.hpp"
+#include "option_values.hpp"
 #include "run_outputs.hpp"
 #include "run_sources.hpp"
 #include "trajectory_metrics.hpp"
@@ -80,23 +81,6 @@ struct RunOptions {
   bool synthetic_switch = false;  // a synthetic-only option was given
 };
 
-bool parseLong(const char* s, long lo, long hi, long* out) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(s, &end, 10);
-  if (end == s || *end != '\0' || errno != 0 || v < lo || v > hi) return false;
-  *out = v;
-  return true;
-}
-
-bool parseDouble(const char* s, double lo, double hi, double* out) {
-  char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  if (end == s || *end != '\0' || !std::isfinite(v) || v < lo || v > hi) return false;
-  *out = v;
-  return true;
-}
-
 // 0: parsed; 1: --help done; 2: bad usage (reason printed).
 int parseRunOptions(int argc, char** argv, RunOptions* o) {
   o->synthetic.frame_count = 300;
@@ -133,11 +117,11 @@ int parseRunOptions(int argc, char** argv, RunOptions* o) {
       if (!value) return bad("--validator needs hohct, jcbb, ic or none");
       o->validator = argv[++i];
     } else if (a == "--max-frames") {
-      if (!value || !parseLong(argv[++i], 2, 100000000L, &o->max_frames))
+      if (!value || !parseWholeNumber(argv[++i], 2, 100000000L, &o->max_frames))
         return bad("--max-frames takes a whole number from 2 to 100000000");
       o->synthetic.frame_count = int(std::min(o->max_frames, 1000000L));
     } else if (a == "--fps") {
-      if (!value || !parseDouble(argv[++i], 0.1, 1000.0, &o->fps))
+      if (!value || !parseRealNumber(argv[++i], 0.1, 1000.0, &o->fps))
         return bad("--fps takes a number from 0.1 to 1000");
     } else if (a == "--trajectory") {
       const std::string t = value ? argv[++i] : "";
@@ -146,7 +130,7 @@ int parseRunOptions(int argc, char** argv, RunOptions* o) {
       else return bad("--trajectory takes rail or handheld");
       o->synthetic_switch = true;
     } else if (a == "--seed") {
-      if (!value || !parseLong(argv[++i], 0, 2147483647L, &v))
+      if (!value || !parseWholeNumber(argv[++i], 0, 2147483647L, &v))
         return bad("--seed takes a whole number from 0 to 2147483647");
       o->synthetic.seed = std::uint64_t(v);
       o->synthetic_switch = true;
