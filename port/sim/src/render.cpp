@@ -90,6 +90,7 @@ Status renderImage(const Scene& scene, const SceneFrame& frame, const CameraIntr
   const std::uint64_t frame_key = options.noise_seed ^ (0x9E3779B97F4A7C15ull * (std::uint64_t(options.frame_index) + 1u));
 
   bool all_converged = true;
+  TextureCache cache;  // lattice cells shared by neighbouring pixels
   for (int v = 0; v < out.height; ++v) {
     std::uint8_t* row = out.row(v);
     const float yd = (static_cast<float>(v) - cy) * inv_fy;
@@ -117,7 +118,7 @@ Status renderImage(const Scene& scene, const SceneFrame& frame, const CameraIntr
         // obliquity 1 / cos(incidence); |d_W|² = x_n² + y_n² + 1.
         const float d_normal = std::fabs(d_W(normalAxis(hit.surface)));
         const float footprint = hit.t * (xn * xn + yn * yn + 1.0f) / (fx * (d_normal > 1e-3f ? d_normal : 1e-3f));
-        g = scene.intensity(frame, hit.surface, hit.s_m, hit.t_m, footprint);
+        g = scene.intensity(frame, hit.surface, hit.s_m, hit.t_m, footprint, &cache);
       }
       if (noisy) {
         const std::uint64_t pixel = std::uint64_t(v) * std::uint64_t(out.width) + std::uint64_t(u);

@@ -161,6 +161,11 @@ void Scene::surfaceCoordinates(const SceneFrame& frame, Surface surface, const V
 
 float Scene::intensity(const SceneFrame& frame, Surface surface, float s, float t,
                        float footprint_m) const {
+  return intensity(frame, surface, s, t, footprint_m, nullptr);
+}
+
+float Scene::intensity(const SceneFrame& frame, Surface surface, float s, float t, float footprint_m,
+                       TextureCache* cache) const {
   const int k = static_cast<int>(surface);
   if (surface == Surface::kNone) return 0.0f;
   float g;
@@ -172,7 +177,8 @@ float Scene::intensity(const SceneFrame& frame, Surface surface, float s, float 
     g = detail::bilinearTexels(checkerTexel, (s - L::kPatternRect.s0) / kCheckerTexel_m,
                                (t - L::kPatternRect.t0) / kCheckerTexel_m);
   } else {
-    const float n = detail::valueNoise(texture_key_[k], s, t, footprint_m);
+    const float n =
+        detail::valueNoise(texture_key_[k], s, t, footprint_m, cache != nullptr ? cache->cell[k] : nullptr);
     g = 128.0f + brightness_offset_[k] + kNoiseGain * (n - 0.5f);
   }
   if (surface == Surface::kFrontWall && switches_.specular_flicker && frame.flicker_on) {

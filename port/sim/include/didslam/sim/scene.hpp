@@ -101,6 +101,27 @@ struct RayHit {
   float s_m = 0.0f, t_m = 0.0f;
 };
 
+/// Octaves of every surface's value noise (the texture's detail levels).
+constexpr int kTextureOctaves = 4;
+
+/// The four lattice values of the cell one octave of one texture sampled
+/// last. Neighbouring pixels mostly fall in the same cell (a 0.24 m texel
+/// spans tens of pixels at 2 m), so the renderer keeps these instead of
+/// hashing the same four lattice points again: the values and the arithmetic
+/// are the same, so the image is bit-identical with or without the cache.
+struct LatticeCell {
+  std::uint32_t key = 0;
+  std::int32_t i = 0, j = 0;
+  bool filled = false;
+  float v00 = 0.0f, v10 = 0.0f, v01 = 0.0f, v11 = 0.0f;
+};
+
+/// One renderer's cells, per surface and octave (a few hundred bytes, on
+/// the caller's stack). Start each image with a fresh one.
+struct TextureCache {
+  LatticeCell cell[kSurfaceCount][kTextureOctaves];
+};
+
 /// Invariant: immutable after construction; every query is a pure function
 /// of (seed, switches, arguments). Constructors cannot fail.
 class Scene {
@@ -127,6 +148,10 @@ class Scene {
   /// detail.
   float intensity(const SceneFrame& frame, Surface surface, float s_m, float t_m,
                   float footprint_m) const;
+  /// The same grey level, reusing and refreshing the lattice cells in
+  /// *cache (the renderer's per-pixel path; nullptr = no cache).
+  float intensity(const SceneFrame& frame, Surface surface, float s_m, float t_m, float footprint_m,
+                  TextureCache* cache) const;
 
   /// The (s, t) coordinates of a point of W on a surface (no bounds check).
   static void surfaceCoordinates(const SceneFrame& frame, Surface surface, const Vec3<float>& p_W,
