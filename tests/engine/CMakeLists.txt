@@ -1,16 +1,28 @@
 didslam_add_test(test_delayed_init test_delayed_init.cpp)
 target_link_libraries(test_delayed_init PRIVATE didslam::measurement_sim)
 if(TARGET didslam_port_sim)
-  didslam_add_test(test_engine test_engine.cpp)
-  target_link_libraries(test_engine PRIVATE didslam::port_sim)
-  # Eight 300-frame runs of the synthetic camera: about 1-2 min on the host,
-  # but under qemu-user (armhf) on the shared 2-core machine it passed the
-  # default 900 s (measured: killed at 900 s with the machine's load at 5).
-  set_tests_properties(test_engine PROPERTIES TIMEOUT 2400)
-  didslam_add_test(test_engine_input test_engine_input.cpp)
+  # One ctest entry per case: rendering the synthetic camera is ~90 % of
+  # their time, and under qemu-user a case takes minutes.
+  add_executable(test_engine test_engine.cpp)
+  target_link_libraries(test_engine PRIVATE didslam_test_main didslam::port_sim)
+  didslam_add_test_cases(test_engine
+    rail "rail sequence*"
+    moving_object_0s "moving object from 0 s*"
+    moving_object_4s "moving object from 4 s*"
+    deterministic "the same input*"
+    full_map "a full map*")
+  # The rail and the determinism cases run on every target; the other
+  # studies are long under qemu-user (didslam_add_test's LONG).
+  didslam_mark_long(test_engine_moving_object_0s test_engine_moving_object_4s test_engine_full_map)
+  # The moving-object study measures the validators, not the target: under
+  # qemu-user (~30x slower) it is left to the host builds (support/emulation.hpp).
+  if(CMAKE_CROSSCOMPILING_EMULATOR)
+    set_tests_properties(test_engine_moving_object_0s test_engine_moving_object_4s PROPERTIES DISABLED TRUE)
+  endif()
+  didslam_add_test(test_engine_input LONG test_engine_input.cpp)
   target_link_libraries(test_engine_input PRIVATE didslam::port_sim)
   if(TARGET didslam_alloc_counter)
-    didslam_add_test(test_engine_no_heap test_engine_no_heap.cpp)
+    didslam_add_test(test_engine_no_heap LONG test_engine_no_heap.cpp)
     target_link_libraries(test_engine_no_heap PRIVATE didslam::port_sim didslam_alloc_counter)
   endif()
 endif()

@@ -35,12 +35,40 @@ inline void hashBytes(std::uint64_t& h, const void* p, std::size_t n) {
   }
 }
 
+/// Scores one engine's output frame by frame against the ground truth.
+template <typename S>
+void score(const FrameResult<S>& r, const Pose<double>& gt, double* sum2, Pose<double>* prev,
+           RunSummary* out) {
+  const double e = (r.pose.r_WC.template cast<double>() - gt.r_WC).norm();
+  *sum2 += e * e;
+  out->final_error_m = e;
+  if (e > out->max_error_m) out->max_error_m = e;
+  out->path_m += (gt.r_WC - prev->r_WC).norm();
+  *prev = gt;
+  ++out->frames;
+  if (r.features > out->max_features) out->max_features = r.features;
+  if (r.candidates > out->max_candidates) out->max_candidates = r.candidates;
+  out->matched += r.matched;
+  out->rejected += r.rejected;
+  out->initialised += r.initialised;
+  out->removed += r.removed;
+  if (r.matched > 0) ++out->r_hist[r.rejected < 3 ? r.rejected : 3];
+  if (r.state == TrackingState::kLost || r.state == TrackingState::kReset) ++out->lost_or_reset;
+  hashBytes(out->digest, r.pose.r_WC.data(), sizeof(S) * 3);
+  hashBytes(out->digest, r.pose.q_WC.data(), sizeof(S) * 4);
+  hashBytes(out->digest, &r.matched, sizeof r.matched);
+  hashBytes(out->digest, &r.rejected, sizeof r.rejected);
+}
+
 template <typename Cfg>
 struct EngineRun {
   using S = typename Cfg::Scalar;
+  /// Engines run side by side on one rendering (runSideBySide).
+  static constexpr int kMaxEngines = 2;
   // Large objects are static members of the harness, never on the stack.
   static std::uint8_t buffer[Cfg::kMaxImageWidth * Cfg::kMaxImageHeight];
-  static Engine<Cfg> engine;
+  static Engine<Cfg> engines[kMaxEngines];
+  static Engine<Cfg>& engine;  ///< engines[0], for the tests that drive one by hand
 
   static CameraIntrinsics<S> intrinsicsOf(const sim::SyntheticCamera& cam) {
     return castIntrinsics<S>(cam.intrinsics());
@@ -60,6 +88,17 @@ struct EngineRun {
   /// rest. `params` as given (the caller sets b_min etc.).
   static RunSummary run(const sim::SyntheticCameraConfig& sc, const EngineParams<S>& params) {
     RunSummary out;
+    runSideBySide(sc, &params, 1, &out);
+    return out;
+  }
+
+  /// n (1..kMaxEngines) engines, engine k with params[k], each given every
+  /// frame of ONE rendering of the sequence: the synthetic camera costs ~90 %
+  /// of a run, and the engines share nothing but the frames, so each
+  /// out[k] equals what run(sc, params[k]) gives.
+  static void runSideBySide(const sim::SyntheticCameraConfig& sc, const EngineParams<S>* params, int n,
+                            RunSummary* out) {
+    for (int k = 0; k < n; ++k) out[k] = RunSummary{};
     // The camera holds its scene (textures included): constructed in static
     // storage, not on the stack.
     alignas(sim::SyntheticCamera) static unsigned char storage[sizeof(sim::SyntheticCamera)];
@@ -68,6 +107,10 @@ struct EngineRun {
       sim::SyntheticCamera& c;
       ~Destroy() { c.~SyntheticCamera(); }
     } destroy{cam};
+    if (n < 1 || n > kMaxEngines) {
+      for (int k = 0; k < n; ++k) out[k].init_status = Status::kInvalidArgument;
+      return;
+    }
     Status st = cam.open();
     CameraFormat fmt;
     CameraRequest req;
@@ -79,52 +122,44 @@ struct EngineRun {
     Frame frame;
     if (st == Status::kOk) st = cam.acquire(0, &frame);
     if (st != Status::kOk) {
-      out.init_status = st;
-      return out;
+      for (int k = 0; k < n; ++k) out[k].init_status = st;
+      return;
     }
     ReferencePoint<S> refs[8];
-    const int n = referencesOf(cam, refs);
-    out.init_status = engine.init(intrinsicsOf(cam), params, frame, refs, n);
-    static_cast<void>(cam.release());
-    if (out.init_status != Status::kOk) return out;
-    Pose<double> prev;
-    static_cast<void>(cam.groundTruth(0, &prev));
-    double sum2 = 0;
-    while (cam.acquire(0, &frame) == Status::kOk) {
-      const FrameResult<S> r = engine.processFrame(frame);
-      const int index = int(frame.sequence);
-      static_cast<void>(cam.release());
-      Pose<double> gt;
-      if (r.status != Status::kOk || cam.groundTruth(index, &gt) != Status::kOk) continue;
-      const double e = (r.pose.r_WC.template cast<double>() - gt.r_WC).norm();
-      sum2 += e * e;
-      out.final_error_m = e;
-      if (e > out.max_error_m) out.max_error_m = e;
-      out.path_m += (gt.r_WC - prev.r_WC).norm();
-      prev = gt;
-      ++out.frames;
-      if (r.features > out.max_features) out.max_features = r.features;
-      if (r.candidates > out.max_candidates) out.max_candidates = r.candidates;
-      out.matched += r.matched;
-      out.rejected += r.rejected;
-      out.initialised += r.initialised;
-      out.removed += r.removed;
-      if (r.matched > 0) ++out.r_hist[r.rejected < 3 ? r.rejected : 3];
-      if (r.state == TrackingState::kLost || r.state == TrackingState::kReset) ++out.lost_or_reset;
-      hashBytes(out.digest, r.pose.r_WC.data(), sizeof(S) * 3);
-      hashBytes(out.digest, r.pose.q_WC.data(), sizeof(S) * 4);
-      hashBytes(out.digest, &r.matched, sizeof r.matched);
-      hashBytes(out.digest, &r.rejected, sizeof r.rejected);
+    const int n_refs = referencesOf(cam, refs);
+    bool any = false;
+    for (int k = 0; k < n; ++k) {
+      out[k].init_status = engines[k].init(intrinsicsOf(cam), params[k], frame, refs, n_refs);
+      any = any || out[k].init_status == Status::kOk;
     }
-    out.rms_error_m = out.frames ? std::sqrt(sum2 / out.frames) : 0;
-    return out;
+    static_cast<void>(cam.release());
+    if (!any) return;
+    Pose<double> first;
+    static_cast<void>(cam.groundTruth(0, &first));
+    Pose<double> prev[kMaxEngines];
+    double sum2[kMaxEngines] = {};
+    for (int k = 0; k < n; ++k) prev[k] = first;
+    while (cam.acquire(0, &frame) == Status::kOk) {
+      const int index = int(frame.sequence);
+      Pose<double> gt;
+      const bool have_gt = cam.groundTruth(index, &gt) == Status::kOk;
+      for (int k = 0; k < n; ++k) {
+        if (out[k].init_status != Status::kOk) continue;
+        const FrameResult<S> r = engines[k].processFrame(frame);
+        if (r.status == Status::kOk && have_gt) score(r, gt, &sum2[k], &prev[k], &out[k]);
+      }
+      static_cast<void>(cam.release());
+    }
+    for (int k = 0; k < n; ++k) out[k].rms_error_m = out[k].frames ? std::sqrt(sum2[k] / out[k].frames) : 0;
   }
 };
 
 template <typename Cfg>
 std::uint8_t EngineRun<Cfg>::buffer[Cfg::kMaxImageWidth * Cfg::kMaxImageHeight];
 template <typename Cfg>
-Engine<Cfg> EngineRun<Cfg>::engine;
+Engine<Cfg> EngineRun<Cfg>::engines[EngineRun<Cfg>::kMaxEngines];
+template <typename Cfg>
+Engine<Cfg>& EngineRun<Cfg>::engine = EngineRun<Cfg>::engines[0];
 
 /// The parameters the synthetic room calls for: a few metres across, so a
 /// 5 cm baseline gives the paper's 5° parallax at ~0.6 m.

@@ -50,53 +50,75 @@ TEST_CASE("rail sequence: the trajectory error stays small and the map stays bou
   CHECK(s.lost_or_reset == 0);
 }
 
-TEST_CASE("moving object: HOHCT rejects pairs and keeps tracking") {
-  // The issue's goal — HOHCT's RMS error WELL below no validation's with the
-  // moving panel — is NOT met; both runs are measured and printed, and what
-  // holds is asserted: HOHCT rejects pairs, no validation rejects none,
-  // neither loses track, HOHCT is not worse than no validation by > 20 %.
-  //
-  // Two timings of the same panel (0.5 m square at 1.5 m, ~100 px wide in
-  // the 424 px image, sweeping 2.4 m in 5 s, up to ~6 px per frame):
-  // 1. From frame 0 it crosses the view — and the marker — in frames ~25-60,
-  //    exactly while DI-D promotes the first ~22 features at once (only the
-  //    4 marker features exist before). 5-8 of the ~26 features then
-  //    project onto the panel (occluded wall points or panel points) and 1-2
-  //    of the 4 marker corners are hidden: a quarter or more of the pairs are
-  //    wrong while the map's depths are still uncertain, so S is wide and the
-  //    wrong pairs stay jointly compatible with the rest. HOHCT assumes the
-  //    low spurious rate DI-D gives (paper, Section 5); here no validator
-  //    copes (measured: HOHCT 305 mm, none 298, JCBB 228, IC 337 mm RMS).
-  // 2. The panel waits until 4 s (frame 60, the map full and converged:
-  //    the rail error is then ~16 mm without the panel) — the paper's
-  //    situation, an object in front of an established map. Measured:
-  //    HOHCT 34.8 mm vs none 37.3 mm RMS (max 88 vs 156 mm); the clean rail
-  //    is 20.5 mm, so the panel costs little even unvalidated, and HOHCT
-  //    removes only part of that.
-  for (double start_s : {0.0, 4.0}) {
-    CAPTURE(start_s);
-    sim::SyntheticCameraConfig c = sequence(sim::TrajectoryKind::kRail, 300);
-    c.switches.moving_object = true;
-    c.switches.moving_object_start_s = start_s;
-    const RunSummary hohct = Run::run(c, syntheticParams<float>(ValidationMethod::kHohct));
-    const RunSummary none = Run::run(c, syntheticParams<float>(ValidationMethod::kNone));
-    REQUIRE(hohct.init_status == Status::kOk);
-    REQUIRE(none.init_status == Status::kOk);
-    std::printf("panel from %.0f s:\n", start_s);
-    print("moving object, HOHCT", hohct);
-    print("moving object, none ", none);
-    CHECK(hohct.rejected > 0);
-    CHECK(none.rejected == 0);
-    CHECK(hohct.lost_or_reset == 0);
-    CHECK(hohct.rms_error_m < 1.2 * none.rms_error_m);
-  }
+namespace {
+
+// The issue's goal — HOHCT's RMS error WELL below no validation's with the
+// moving panel — is NOT met; both runs are measured and printed, and what
+// holds is asserted: HOHCT rejects pairs, no validation rejects none,
+// HOHCT does not lose track and is not worse than no validation by > 20 %.
+//
+// Two timings of the same panel (0.5 m square at 1.5 m, ~100 px wide in the
+// 424 px image, sweeping 2.4 m in 5 s, up to ~6 px per frame):
+// 1. From frame 0 it crosses the view — and the marker — in frames ~25-60,
+//    exactly while DI-D promotes the first ~22 features at once (only the 4
+//    marker features exist before). 5-8 of the ~26 features then project
+//    onto the panel (occluded wall points or panel points) and 1-2 of the 4
+//    marker corners are hidden: a quarter or more of the pairs are wrong
+//    while the map's depths are still uncertain, so S is wide and the wrong
+//    pairs stay jointly compatible with the rest. HOHCT assumes the low
+//    spurious rate DI-D gives (paper, Section 5); here no validator copes
+//    (measured: HOHCT 305 mm, none 298, JCBB 228, IC 337 mm RMS).
+// 2. The panel waits until 4 s (frame 60, the map full and converged: the
+//    rail error is then ~16 mm without the panel) — the paper's situation,
+//    an object in front of an established map. Measured: HOHCT 34.8 mm vs
+//    none 37.3 mm RMS (max 88 vs 156 mm); the clean rail is 20.5 mm, so the
+//    panel costs little even unvalidated, and HOHCT removes only part of it.
+//
+// A study of the validators, not of the target: ctest runs it on the host
+// builds only (tests/engine/CMakeLists.txt); HOHCT and none see one
+// rendering side by side.
+void movingObjectStudy(double start_s) {
+  sim::SyntheticCameraConfig c = sequence(sim::TrajectoryKind::kRail, 300);
+  c.switches.moving_object = true;
+  c.switches.moving_object_start_s = start_s;
+  const EngineParams<float> params[2] = {syntheticParams<float>(ValidationMethod::kHohct),
+                                         syntheticParams<float>(ValidationMethod::kNone)};
+  RunSummary s[2];
+  Run::runSideBySide(c, params, 2, s);
+  const RunSummary& hohct = s[0];
+  const RunSummary& none = s[1];
+  REQUIRE(hohct.init_status == Status::kOk);
+  REQUIRE(none.init_status == Status::kOk);
+  std::printf("panel from %.0f s:\n", start_s);
+  print("moving object, HOHCT", hohct);
+  print("moving object, none ", none);
+  CHECK(hohct.rejected > 0);
+  CHECK(none.rejected == 0);
+  CHECK(hohct.lost_or_reset == 0);
+  CHECK(hohct.rms_error_m < 1.2 * none.rms_error_m);
+}
+
+}  // namespace
+
+TEST_CASE("moving object from 0 s: HOHCT rejects pairs and keeps tracking") {
+  movingObjectStudy(0.0);
+}
+
+TEST_CASE("moving object from 4 s: HOHCT rejects pairs and keeps tracking") {
+  movingObjectStudy(4.0);
 }
 
 TEST_CASE("the same input gives bit-identical output") {
   sim::SyntheticCameraConfig c = sequence(sim::TrajectoryKind::kRail, 120);
   c.switches.specular_flicker = true;
-  const RunSummary a = Run::run(c, syntheticParams<float>(ValidationMethod::kHohct));
-  const RunSummary b = Run::run(c, syntheticParams<float>(ValidationMethod::kHohct));
+  // Two engines given the same frames (one rendering; the camera's own
+  // determinism is test_port_sim's) must agree bit for bit.
+  const EngineParams<float> params[2] = {syntheticParams<float>(ValidationMethod::kHohct),
+                                         syntheticParams<float>(ValidationMethod::kHohct)};
+  RunSummary s[2];
+  Run::runSideBySide(c, params, 2, s);
+  const RunSummary& a = s[0];
+  const RunSummary& b = s[1];
   REQUIRE(a.init_status == Status::kOk);
   CHECK(a.frames == b.frames);
   CHECK(a.digest == b.digest);
