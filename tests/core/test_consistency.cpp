@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "support/emulation.hpp"
 #include "support/sim_run.hpp"
 
 using namespace didslam;
@@ -111,9 +112,13 @@ Consistency monteCarlo(int runs, int steps, double filter_sigma_px = 0) {
   return c;
 }
 
+constexpr int kRuns = kUnderEmulator ? 20 : 50;
+
 template <typename Cfg>
 void checkConsistent() {
-  const Consistency c = monteCarlo<Cfg>(50, 60);
+  // 50 runs (20 under an emulator: the band widens with fewer runs, the
+  // checks stay the same; support/emulation.hpp).
+  const Consistency c = monteCarlo<Cfg>(kRuns, 60);
   // A consistent filter's ANEES lies inside the band on ~95 % of frames
   // (frames are correlated, so allow 85 %), and its average sits in the band.
   CHECK(c.frac_inside >= 0.85);
@@ -138,7 +143,7 @@ TEST_CASE("NEES of the camera pose stays in the 95% chi-square band (float)") {
 TEST_CASE("the NEES test catches an overconfident filter") {
   // The filter is told 0.4 px while the pixels carry 1 px: its covariance is
   // too small and the ANEES must leave the band upwards.
-  const Consistency c = monteCarlo<ConfigD>(50, 60, 0.4);
+  const Consistency c = monteCarlo<ConfigD>(kRuns, 60, 0.4);
   CHECK(c.mean_anees > c.hi);
   CHECK(c.frac_inside < 0.5);
 }

@@ -1,6 +1,6 @@
 # Tests of the synthetic camera (didslam::port_sim): scene, renderer,
 # trajectories, the CameraPort contract, and its footprint proofs.
-didslam_add_test(test_port_sim
+didslam_add_test(test_port_sim LONG
   test_scene.cpp
   test_render.cpp
   test_trajectory.cpp
@@ -8,7 +8,7 @@ didslam_add_test(test_port_sim
 target_link_libraries(test_port_sim PRIVATE didslam::port_sim)
 
 if(TARGET didslam_alloc_counter)
-  didslam_add_test(test_port_sim_no_heap test_port_sim_no_heap.cpp)
+  didslam_add_test(test_port_sim_no_heap LONG test_port_sim_no_heap.cpp)
   target_link_libraries(test_port_sim_no_heap PRIVATE didslam::port_sim didslam_alloc_counter)
 endif()
 

@@ -15,6 +15,7 @@ if(DIDSLAM_BUILD_EXAMPLES)
     COMMAND ${DIDSLAM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_command_test.sh
       $<TARGET_FILE:didslam> "${CMAKE_CROSSCOMPILING_EMULATOR}")
   set_tests_properties(test_run_command PROPERTIES TIMEOUT 900)
+  didslam_mark_long(test_run_command)
 
   # The real sequence (not in the repository; skipped when absent).
   set(DIDSLAM_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
@@ -36,4 +37,5 @@ if(DIDSLAM_BUILD_EXAMPLES AND TARGET didslam_port_file)
     COMMAND ${DIDSLAM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_dataset_test.sh
       $<TARGET_FILE:didslam> $<TARGET_FILE:make_synthetic_dataset> "${CMAKE_CROSSCOMPILING_EMULATOR}")
   set_tests_properties(test_run_dataset PROPERTIES TIMEOUT 900)
+  didslam_mark_long(test_run_dataset)
 endif()

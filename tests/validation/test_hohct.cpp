@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "support/emulation.hpp"
 #include "validation/validation_test_util.hpp"
 
 using namespace didslam;
@@ -32,10 +33,11 @@ double binom(int n, int k) {
 
 }  // namespace
 
-TEST_CASE("HOHCT equals brute-force enumeration on 4200 seeded EKF-like problems (double)") {
+TEST_CASE("HOHCT equals brute-force enumeration on seeded EKF-like problems (double)") {
   BatchValidator<ConfigD>& v = exactValidatorD();
   ProblemRng rng(20130662);
-  const int kProblems = 4200;
+  // Every m in 1..14 300 times (100 under an emulator, support/emulation.hpp).
+  const int kProblems = kUnderEmulator ? 1400 : 4200;
   int identical = 0, ties = 0, eq16 = 0;
   int histogram[15] = {};
   for (int i = 0; i < kProblems; ++i) {
@@ -90,7 +92,7 @@ TEST_CASE("HOHCT in float agrees with double brute force on the rejected count")
   REQUIRE(ok(v.configure(o)));
   BatchValidator<ConfigD>& vd = exactValidatorD();
   ProblemRng rng(77);
-  const int kProblems = 1400;
+  const int kProblems = kUnderEmulator ? 700 : 1400;
   int sameR = 0;
   for (int i = 0; i < kProblems; ++i) {
     const int m = 1 + i % 14;
