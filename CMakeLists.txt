@@ -20,6 +20,10 @@ else()
 endif()
 option(DIDSLAM_BUILD_TESTS "build the tests (top level only)" ${DIDSLAM_TOP_LEVEL})
 option(DIDSLAM_BUILD_EXAMPLES "build the examples and benchmarks (top level only)" ${DIDSLAM_TOP_LEVEL})
+# The benchmarks only print figures; CI compiles them in the host Release
+# build and leaves them out of the sanitizer and cross builds, which never
+# run them.
+option(DIDSLAM_BUILD_BENCHMARKS "with the examples, build the benchmarks" ON)
 option(DIDSLAM_SANITIZE "build everything with ASan + UBSan" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

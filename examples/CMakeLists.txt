@@ -1,3 +1,5 @@
 # Examples, tools and benchmarks (top level only).
 add_subdirectory(tool)
-add_subdirectory(bench)
+if(DIDSLAM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

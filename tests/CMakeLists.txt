@@ -11,13 +11,17 @@ target_compile_options(didslam_test_main PUBLIC -Wall -Wextra)
 # didslam's toString(Status) is found by ADL inside doctest's stringifier and
 # returns a const char*; double stringification turns it into doctest's String.
 target_compile_definitions(didslam_test_main PUBLIC DOCTEST_CONFIG_DOUBLE_STRINGIFY)
-# Under an emulator (qemu-user: ~30x slower, float in software) the long
-# accuracy studies run with fewer trials or on the host only; see
-# support/emulation.hpp for what each test does then.
+# Under an emulator (qemu-user: ~30x slower, float in software) or with the
+# sanitizers the Monte-Carlo tests run fewer trials (support/slow_build.hpp).
 if(CMAKE_CROSSCOMPILING_EMULATOR)
   target_compile_definitions(didslam_test_main PUBLIC DIDSLAM_TEST_UNDER_EMULATOR=1)
 else()
   target_compile_definitions(didslam_test_main PUBLIC DIDSLAM_TEST_UNDER_EMULATOR=0)
+endif()
+if(DIDSLAM_SANITIZE)
+  target_compile_definitions(didslam_test_main PUBLIC DIDSLAM_TEST_SANITIZED=1)
+else()
+  target_compile_definitions(didslam_test_main PUBLIC DIDSLAM_TEST_SANITIZED=0)
 endif()
 
 # didslam_add_test(<name> [LONG] <sources…>): a doctest binary registered

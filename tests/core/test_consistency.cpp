@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "support/emulation.hpp"
+#include "support/slow_build.hpp"
 #include "support/sim_run.hpp"
 
 using namespace didslam;
@@ -112,12 +112,12 @@ Consistency monteCarlo(int runs, int steps, double filter_sigma_px = 0) {
   return c;
 }
 
-constexpr int kRuns = kUnderEmulator ? 20 : 50;
+constexpr int kRuns = kSlowBuild ? 20 : 50;
 
 template <typename Cfg>
 void checkConsistent() {
-  // 50 runs (20 under an emulator: the band widens with fewer runs, the
-  // checks stay the same; support/emulation.hpp).
+  // 50 runs (20 in a slow build: the band widens with fewer runs, the
+  // checks stay the same; support/slow_build.hpp).
   const Consistency c = monteCarlo<Cfg>(kRuns, 60);
   // A consistent filter's ANEES lies inside the band on ~95 % of frames
   // (frames are correlated, so allow 85 %), and its average sits in the band.

@@ -11,12 +11,14 @@ if(TARGET didslam_port_sim)
     moving_object_4s "moving object from 4 s*"
     deterministic "the same input*"
     full_map "a full map*")
-  # The rail and the determinism cases run on every target; the other
-  # studies are long under qemu-user (didslam_add_test's LONG).
-  didslam_mark_long(test_engine_moving_object_0s test_engine_moving_object_4s test_engine_full_map)
-  # The moving-object study measures the validators, not the target: under
-  # qemu-user (~30x slower) it is left to the host builds (support/emulation.hpp).
-  if(CMAKE_CROSSCOMPILING_EMULATOR)
+  # The determinism case runs on every target; the others are long under
+  # qemu-user (didslam_add_test's LONG): 4-5 minutes for the rail.
+  didslam_mark_long(test_engine_rail test_engine_moving_object_0s test_engine_moving_object_4s
+                    test_engine_full_map)
+  # The moving-object study measures the validators, not the target or its
+  # memory safety (the other cases run the same code): in a slow build
+  # (qemu-user, sanitizers; support/slow_build.hpp) it is left to host Release.
+  if(CMAKE_CROSSCOMPILING_EMULATOR OR DIDSLAM_SANITIZE)
     set_tests_properties(test_engine_moving_object_0s test_engine_moving_object_4s PROPERTIES DISABLED TRUE)
   endif()
   didslam_add_test(test_engine_input LONG test_engine_input.cpp)

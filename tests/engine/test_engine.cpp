@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "engine/engine_run.hpp"
+#include "support/slow_build.hpp"
 
 using namespace didslam;
 using namespace didslam::test;
@@ -109,7 +110,9 @@ TEST_CASE("moving object from 4 s: HOHCT rejects pairs and keeps tracking") {
 }
 
 TEST_CASE("the same input gives bit-identical output") {
-  sim::SyntheticCameraConfig c = sequence(sim::TrajectoryKind::kRail, 120);
+  // 120 frames (60 in a slow build, support/slow_build.hpp): DI-D promotes
+  // its first features within both.
+  sim::SyntheticCameraConfig c = sequence(sim::TrajectoryKind::kRail, kSlowBuild ? 60 : 120);
   c.switches.specular_flicker = true;
   // Two engines given the same frames (one rendering; the camera's own
   // determinism is test_port_sim's) must agree bit for bit.
@@ -120,6 +123,7 @@ TEST_CASE("the same input gives bit-identical output") {
   const RunSummary& a = s[0];
   const RunSummary& b = s[1];
   REQUIRE(a.init_status == Status::kOk);
+  CHECK(a.initialised > 0);  // the run reached DI-D promotion
   CHECK(a.frames == b.frames);
   CHECK(a.digest == b.digest);
   CHECK(a.matched == b.matched);

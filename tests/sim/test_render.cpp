@@ -13,7 +13,7 @@
 #include <cstring>
 
 #include "sim_test_support.hpp"
-#include "support/emulation.hpp"
+#include "support/slow_build.hpp"
 
 using namespace didslam;
 using namespace didslam::sim;
@@ -285,7 +285,7 @@ TEST_CASE("render: bad arguments are refused") {
   CHECK(g_a[(kSimHeight / 2) * kSimWidth + kSimWidth / 2] != 0);
 }
 
-TEST_CASE("render: time per frame at 424x240 (printed, not asserted)" * doctest::skip(didslam::test::kUnderEmulator)) {
+TEST_CASE("render: time per frame at 424x240 (printed, not asserted)" * doctest::skip(didslam::test::kSlowBuild)) {
   const CameraIntrinsics<double> k = defaultIntrinsics(kSimWidth, kSimHeight);
   SceneSwitches all;
   all.moving_object = all.repeated_pattern = all.specular_flicker = true;

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "support/emulation.hpp"
+#include "support/slow_build.hpp"
 #include "validation/validation_test_util.hpp"
 
 using namespace didslam;
@@ -36,8 +36,8 @@ double binom(int n, int k) {
 TEST_CASE("HOHCT equals brute-force enumeration on seeded EKF-like problems (double)") {
   BatchValidator<ConfigD>& v = exactValidatorD();
   ProblemRng rng(20130662);
-  // Every m in 1..14 300 times (100 under an emulator, support/emulation.hpp).
-  const int kProblems = kUnderEmulator ? 1400 : 4200;
+  // Every m in 1..14 300 times (100 in a slow build, support/slow_build.hpp).
+  const int kProblems = kSlowBuild ? 1400 : 4200;
   int identical = 0, ties = 0, eq16 = 0;
   int histogram[15] = {};
   for (int i = 0; i < kProblems; ++i) {
@@ -92,7 +92,7 @@ TEST_CASE("HOHCT in float agrees with double brute force on the rejected count")
   REQUIRE(ok(v.configure(o)));
   BatchValidator<ConfigD>& vd = exactValidatorD();
   ProblemRng rng(77);
-  const int kProblems = kUnderEmulator ? 700 : 1400;
+  const int kProblems = kSlowBuild ? 700 : 1400;
   int sameR = 0;
   for (int i = 0; i < kProblems; ++i) {
     const int m = 1 + i % 14;

@@ -86,15 +86,16 @@ SceneFrame Scene::frameState(std::uint32_t frame_index, double t_s) const {
     // makes a patch match somewhere it should not.
     Random rng(seed_ ^ (0xA24BAED4963EE407ull * (std::uint64_t(frame_index) + 1u)));
     f.flicker_on = rng.uniform() < 0.85;
-    f.flicker_s = static_cast<float>(rng.uniform(L::kFlickerCentreRect.s0, L::kFlickerCentreRect.s1));
-    f.flicker_t = static_cast<float>(rng.uniform(L::kFlickerCentreRect.t0, L::kFlickerCentreRect.t1));
+    f.flicker_s = static_cast<float>(rng.uniform(double(L::kFlickerCentreRect.s0), double(L::kFlickerCentreRect.s1)));
+    f.flicker_t = static_cast<float>(rng.uniform(double(L::kFlickerCentreRect.t0), double(L::kFlickerCentreRect.t1)));
     f.flicker_gain = static_cast<float>(rng.uniform(70.0, 170.0));
   }
   return f;
 }
 
 void Scene::markerCorners(Vec3<double> corners_W[4]) {
-  const double cx = L::kMarkerCentreX, cy = L::kMarkerCentreY, h = L::kMarkerHalf_m, z = L::kMaxZ;
+  const double cx = double(L::kMarkerCentreX), cy = double(L::kMarkerCentreY);
+  const double h = double(L::kMarkerHalf_m), z = double(L::kMaxZ);
   corners_W[0] = Vec3<double>(cx - h, cy - h, z);
   corners_W[1] = Vec3<double>(cx + h, cy - h, z);
   corners_W[2] = Vec3<double>(cx + h, cy + h, z);
