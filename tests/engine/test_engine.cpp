@@ -33,6 +33,12 @@ sim::SyntheticCameraConfig sequence(sim::TrajectoryKind kind, int frames) {
   return c;
 }
 
+// Two engines, with validators a and b, given one rendering of c.
+void runPair(const sim::SyntheticCameraConfig& c, ValidationMethod a, ValidationMethod b, RunSummary out[2]) {
+  const EngineParams<float> params[2] = {syntheticParams<float>(a), syntheticParams<float>(b)};
+  Run::runSideBySide(c, params, 2, out);
+}
+
 }  // namespace
 
 TEST_CASE("rail sequence: the trajectory error stays small and the map stays bounded") {
@@ -82,10 +88,8 @@ void movingObjectStudy(double start_s) {
   sim::SyntheticCameraConfig c = sequence(sim::TrajectoryKind::kRail, 300);
   c.switches.moving_object = true;
   c.switches.moving_object_start_s = start_s;
-  const EngineParams<float> params[2] = {syntheticParams<float>(ValidationMethod::kHohct),
-                                         syntheticParams<float>(ValidationMethod::kNone)};
   RunSummary s[2];
-  Run::runSideBySide(c, params, 2, s);
+  runPair(c, ValidationMethod::kHohct, ValidationMethod::kNone, s);
   const RunSummary& hohct = s[0];
   const RunSummary& none = s[1];
   REQUIRE(hohct.init_status == Status::kOk);
@@ -116,10 +120,8 @@ TEST_CASE("the same input gives bit-identical output") {
   c.switches.specular_flicker = true;
   // Two engines given the same frames (one rendering; the camera's own
   // determinism is test_port_sim's) must agree bit for bit.
-  const EngineParams<float> params[2] = {syntheticParams<float>(ValidationMethod::kHohct),
-                                         syntheticParams<float>(ValidationMethod::kHohct)};
   RunSummary s[2];
-  Run::runSideBySide(c, params, 2, s);
+  runPair(c, ValidationMethod::kHohct, ValidationMethod::kHohct, s);
   const RunSummary& a = s[0];
   const RunSummary& b = s[1];
   REQUIRE(a.init_status == Status::kOk);
