@@ -58,75 +58,25 @@ inline constexpr int kZnccBlock = 8;
 
 /// The window sums of kZnccBlock horizontally consecutive windows, the
 /// first with its top-left pixel at `topLeft`: entry k belongs to the
-/// window starting k pixels to the right. Reads P + kZnccBlock − 2 bytes of
+/// window starting k pixels to the right. Reads P + kZnccBlock − 1 bytes of
 /// each of P rows, all of which must lie in the image.
 ///
 /// The same exact integer sums as znccAt(), so the same scores bit for bit
-/// (a test checks it). On SSE2 (every x86-64) the eight candidates are
-/// scored together: for two patch columns c, c + 1 the image bytes of all
-/// eight windows are interleaved as 16-bit pairs (b_c, b_c+1) and one
-/// pmaddwd per four windows forms a_c b_c + a_c+1 b_c+1 exactly in 32 bits
-/// (and b² and b likewise), about a sixth of the instructions of one
-/// window at a time. The compiler does not find this by itself (its
-/// auto-vectorised widening loop was slower than scalar). Elsewhere the
-/// portable loop below runs; a NEON version is not written yet.
+/// (a test checks it, and that both kernels below give the same sums).
 struct BlockSums {
   std::int32_t sb[kZnccBlock];
   std::int32_t sbb[kZnccBlock];
   std::int32_t sab[kZnccBlock];
 };
 
-inline void znccBlockSums(const Patch& patch, const std::uint8_t* topLeft, int stride,
-                          BlockSums& out) {
+/// The portable kernel: the three sums of each window, directly. It runs
+/// where SSE2 does not (ARM; a NEON version is not written yet) and is the
+/// reference the SSE2 kernel is tested against on x86.
+inline void znccBlockSumsPortable(const Patch& patch, const std::uint8_t* topLeft, int stride,
+                                  BlockSums& out) {
   constexpr int P = Patch::kSize;
-  const std::uint8_t* a = patch.pixels();
-#if defined(__SSE2__)
-  static_assert(kZnccBlock == 8, "the SSE2 kernel scores 8 windows (two halves of 4)");
-  const __m128i zero = _mm_setzero_si128();
-  const __m128i ones = _mm_set1_epi16(1);
-  __m128i sbLo = zero, sbHi = zero, sbbLo = zero, sbbHi = zero, sabLo = zero, sabHi = zero;
-  for (int r = 0; r < P; ++r) {
-    const std::uint8_t* row = topLeft + r * stride;
-    const std::uint8_t* ar = a + r * P;
-    int c = 0;
-    for (; c + 1 < P; c += 2) {
-      // Lanes k of x0 / x1: the pixel in column c / c + 1 of window k.
-      const __m128i x0 = _mm_unpacklo_epi8(
-          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + c)), zero);
-      const __m128i x1 = _mm_unpacklo_epi8(
-          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + c + 1)), zero);
-      const __m128i pLo = _mm_unpacklo_epi16(x0, x1);  // windows 0..3
-      const __m128i pHi = _mm_unpackhi_epi16(x0, x1);  // windows 4..7
-      const __m128i w = _mm_set1_epi32(int(ar[c]) | (int(ar[c + 1]) << 16));
-      sabLo = _mm_add_epi32(sabLo, _mm_madd_epi16(pLo, w));
-      sabHi = _mm_add_epi32(sabHi, _mm_madd_epi16(pHi, w));
-      sbbLo = _mm_add_epi32(sbbLo, _mm_madd_epi16(pLo, pLo));
-      sbbHi = _mm_add_epi32(sbbHi, _mm_madd_epi16(pHi, pHi));
-      sbLo = _mm_add_epi32(sbLo, _mm_madd_epi16(pLo, ones));
-      sbHi = _mm_add_epi32(sbHi, _mm_madd_epi16(pHi, ones));
-    }
-    if (c < P) {  // the odd last column, paired with zero
-      const __m128i x0 = _mm_unpacklo_epi8(
-          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + c)), zero);
-      const __m128i pLo = _mm_unpacklo_epi16(x0, zero);
-      const __m128i pHi = _mm_unpackhi_epi16(x0, zero);
-      const __m128i w = _mm_set1_epi32(int(ar[c]));
-      sabLo = _mm_add_epi32(sabLo, _mm_madd_epi16(pLo, w));
-      sabHi = _mm_add_epi32(sabHi, _mm_madd_epi16(pHi, w));
-      sbbLo = _mm_add_epi32(sbbLo, _mm_madd_epi16(pLo, pLo));
-      sbbHi = _mm_add_epi32(sbbHi, _mm_madd_epi16(pHi, pHi));
-      sbLo = _mm_add_epi32(sbLo, _mm_madd_epi16(pLo, ones));
-      sbHi = _mm_add_epi32(sbHi, _mm_madd_epi16(pHi, ones));
-    }
-  }
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(out.sb), sbLo);
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(out.sb + 4), sbHi);
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(out.sbb), sbbLo);
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(out.sbb + 4), sbbHi);
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(out.sab), sabLo);
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(out.sab + 4), sabHi);
-#else
   constexpr int N = kZnccBlock;
+  const std::uint8_t* a = patch.pixels();
   for (int k = 0; k < N; ++k) {
     out.sb[k] = 0;
     out.sbb[k] = 0;
@@ -145,6 +95,146 @@ inline void znccBlockSums(const Patch& patch, const std::uint8_t* topLeft, int s
       }
     }
   }
+}
+
+#if defined(__SSE2__)
+static_assert(kZnccBlock == 8, "the SSE2 kernels score 8 windows (two halves of 4)");
+
+/// Σb and Σb² of the eight windows (SSE2). They do not depend on the patch
+/// (SPEC §4: only Σab does), so they are not accumulated per patch pixel:
+/// the P + 7 columns under the block are summed over the P rows once (Σb in
+/// 16 bits: a column holds at most P·255; Σb² in 32 bits, two rows per
+/// pmaddwd), and each window's sums are then P adds of column sums. Exact
+/// integer arithmetic, so the same sums as the portable kernel.
+inline void windowMomentsSse2(const std::uint8_t* topLeft, int stride, std::int32_t* sb,
+                              std::int32_t* sbb) {
+  constexpr int P = Patch::kSize;
+  constexpr int kCols = P + kZnccBlock - 1;
+  constexpr int kChunks = (kCols + 7) / 8;  // chunks of 8 columns; the last ends at kCols
+  static_assert(P * 255 <= 65535, "a column sum must fit 16 bits");
+  const __m128i zero = _mm_setzero_si128();
+  __m128i colB[kChunks];
+  __m128i colBBLo[kChunks];
+  __m128i colBBHi[kChunks];
+  for (int j = 0; j < kChunks; ++j) colB[j] = colBBLo[j] = colBBHi[j] = zero;
+  // The last chunk is shifted left to end on the last column, so nothing
+  // beyond the block's own bytes is read; the overlap is summed twice but
+  // stored to the same place.
+  auto chunkStart = [](int j) { return 8 * j + 8 <= kCols ? 8 * j : kCols - 8; };
+  int r = 0;
+  for (; r + 1 < P; r += 2) {
+    const std::uint8_t* row0 = topLeft + r * stride;
+    const std::uint8_t* row1 = row0 + stride;
+    for (int j = 0; j < kChunks; ++j) {
+      const int c = chunkStart(j);
+      const __m128i x0 =
+          _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row0 + c)), zero);
+      const __m128i x1 =
+          _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row1 + c)), zero);
+      colB[j] = _mm_add_epi16(colB[j], _mm_add_epi16(x0, x1));
+      const __m128i lo = _mm_unpacklo_epi16(x0, x1);  // (b_r, b_r+1) of columns 0..3
+      const __m128i hi = _mm_unpackhi_epi16(x0, x1);  // columns 4..7
+      colBBLo[j] = _mm_add_epi32(colBBLo[j], _mm_madd_epi16(lo, lo));
+      colBBHi[j] = _mm_add_epi32(colBBHi[j], _mm_madd_epi16(hi, hi));
+    }
+  }
+  if (r < P) {  // the odd last row, paired with zero
+    const std::uint8_t* row0 = topLeft + r * stride;
+    for (int j = 0; j < kChunks; ++j) {
+      const int c = chunkStart(j);
+      const __m128i x0 =
+          _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row0 + c)), zero);
+      colB[j] = _mm_add_epi16(colB[j], x0);
+      const __m128i lo = _mm_unpacklo_epi16(x0, zero);
+      const __m128i hi = _mm_unpackhi_epi16(x0, zero);
+      colBBLo[j] = _mm_add_epi32(colBBLo[j], _mm_madd_epi16(lo, lo));
+      colBBHi[j] = _mm_add_epi32(colBBHi[j], _mm_madd_epi16(hi, hi));
+    }
+  }
+  // Window k covers columns k .. k + P − 1: P unaligned loads of the column
+  // sums give all eight windows at once.
+  alignas(16) std::uint16_t cb[kChunks * 8];
+  alignas(16) std::int32_t cbb[kChunks * 8];
+  for (int j = 0; j < kChunks; ++j) {
+    const int c = chunkStart(j);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(cb + c), colB[j]);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(cbb + c), colBBLo[j]);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(cbb + c + 4), colBBHi[j]);
+  }
+  __m128i bbLo = zero;
+  __m128i bbHi = zero;
+  for (int c = 0; c < P; ++c) {
+    bbLo = _mm_add_epi32(bbLo, _mm_loadu_si128(reinterpret_cast<const __m128i*>(cbb + c)));
+    bbHi = _mm_add_epi32(bbHi, _mm_loadu_si128(reinterpret_cast<const __m128i*>(cbb + c + 4)));
+  }
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(sbb), bbLo);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(sbb + 4), bbHi);
+  if constexpr (Patch::kPixels * 255 <= 65535) {
+    // A window's Σb fits 16 bits too (P <= 15): eight windows per add.
+    __m128i b = zero;
+    for (int c = 0; c < P; ++c)
+      b = _mm_add_epi16(b, _mm_loadu_si128(reinterpret_cast<const __m128i*>(cb + c)));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(sb), _mm_unpacklo_epi16(b, zero));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(sb + 4), _mm_unpackhi_epi16(b, zero));
+  } else {
+    for (int k = 0; k < kZnccBlock; ++k) {
+      std::int32_t s = 0;
+      for (int c = 0; c < P; ++c) s += cb[k + c];
+      sb[k] = s;
+    }
+  }
+}
+
+/// Σab of the eight windows (SSE2): for two patch columns c, c + 1 the
+/// image bytes of all eight windows are interleaved as 16-bit pairs
+/// (b_c, b_c+1) and one pmaddwd per four windows forms a_c b_c + a_c+1 b_c+1
+/// exactly in 32 bits. The compiler does not find this by itself (its
+/// auto-vectorised widening loop was slower than scalar).
+inline void crossSumsSse2(const Patch& patch, const std::uint8_t* topLeft, int stride,
+                          std::int32_t* sab) {
+  constexpr int P = Patch::kSize;
+  const std::uint8_t* a = patch.pixels();
+  const __m128i zero = _mm_setzero_si128();
+  __m128i sabLo = zero, sabHi = zero;
+  for (int r = 0; r < P; ++r) {
+    const std::uint8_t* row = topLeft + r * stride;
+    const std::uint8_t* ar = a + r * P;
+    int c = 0;
+    for (; c + 1 < P; c += 2) {
+      // Bytes 2k, 2k + 1: the pixels in columns c, c + 1 of window k;
+      // widened, lanes (2k, 2k + 1) are the pair pmaddwd multiplies.
+      const __m128i pairs =
+          _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + c)),
+                            _mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + c + 1)));
+      const __m128i pLo = _mm_unpacklo_epi8(pairs, zero);  // windows 0..3
+      const __m128i pHi = _mm_unpackhi_epi8(pairs, zero);  // windows 4..7
+      const __m128i w = _mm_set1_epi32(int(ar[c]) | (int(ar[c + 1]) << 16));
+      sabLo = _mm_add_epi32(sabLo, _mm_madd_epi16(pLo, w));
+      sabHi = _mm_add_epi32(sabHi, _mm_madd_epi16(pHi, w));
+    }
+    if (c < P) {  // the odd last column, paired with zero
+      const __m128i x0 = _mm_unpacklo_epi8(
+          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + c)), zero);
+      const __m128i w = _mm_set1_epi32(int(ar[c]));
+      sabLo = _mm_add_epi32(sabLo, _mm_madd_epi16(_mm_unpacklo_epi16(x0, zero), w));
+      sabHi = _mm_add_epi32(sabHi, _mm_madd_epi16(_mm_unpackhi_epi16(x0, zero), w));
+    }
+  }
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(sab), sabLo);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(sab + 4), sabHi);
+}
+#endif
+
+/// On SSE2 (every x86-64) the two kernels above, about a third of the
+/// instructions of the three sums accumulated together; elsewhere the
+/// portable kernel.
+inline void znccBlockSums(const Patch& patch, const std::uint8_t* topLeft, int stride,
+                          BlockSums& out) {
+#if defined(__SSE2__)
+  windowMomentsSse2(topLeft, stride, out.sb, out.sbb);
+  crossSumsSse2(patch, topLeft, stride, out.sab);
+#else
+  znccBlockSumsPortable(patch, topLeft, stride, out);
 #endif
 }
 

@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <initializer_list>
 
 #include "frontend/frontend_images.hpp"
 #include "frontend/zncc_kernel.hpp"
@@ -210,4 +211,113 @@ TEST_CASE("the blocked ZNCC kernel gives the scalar kernel's scores bit for bit"
   frontend::detail::scoreRun(p, narrow, 20, H, H + 2, run);
   for (int k = 0; k < 3; ++k)
     CHECK(run[k] == frontend::detail::znccAt(p, narrow.row(20 - H) + k, narrow.stride));
+}
+
+namespace {
+
+// The three sums of one window, the definition (SPEC §4) written out.
+void directSums(const Patch& p, const std::uint8_t* topLeft, int stride, std::int32_t& sb,
+                std::int32_t& sbb, std::int32_t& sab) {
+  sb = sbb = sab = 0;
+  for (int r = 0; r < Patch::kSize; ++r) {
+    for (int c = 0; c < Patch::kSize; ++c) {
+      const std::int32_t a = p.pixels()[r * Patch::kSize + c];
+      const std::int32_t b = topLeft[r * stride + c];
+      sb += b;
+      sbb += b * b;
+      sab += a * b;
+    }
+  }
+}
+
+// Image content for the kernel comparison: texture, white noise, saturated
+// white or black, and a 0/255 checkerboard (the largest Σb² and Σab).
+std::uint8_t pixelOf(int pattern, int x, int y) {
+  switch (pattern) {
+    case 0: return toGrey(texture(x, y, 31u));
+    case 1: return std::uint8_t(hash3(x, y, 77u) >> 24);
+    case 2: return 255;
+    case 3: return 0;
+    default: return ((x + y) & 1) ? 255 : 0;
+  }
+}
+
+// The image lies at the very end of this buffer with no padding after its
+// last row, so a kernel reading one byte past the last window it was given
+// leaves the buffer (ASan builds report it).
+constexpr int kTightBytes = 80 * 40;
+std::uint8_t gTight[kTightBytes];
+
+}  // namespace
+
+TEST_CASE("both block kernels give the direct window sums, at the image border too") {
+  using frontend::detail::BlockSums;
+  using frontend::detail::kZnccBlock;
+  constexpr int P = Patch::kSize;
+  // Widths: exactly one block of windows, one more, odd ones; stride equal
+  // to the width (rows packed) or longer.
+  const int widths[] = {P + kZnccBlock - 1, P + kZnccBlock, 2 * P + 5, 3 * P + 4};
+  int blocks = 0;
+  int runs = 0;
+  for (int pattern = 0; pattern < 5; ++pattern) {
+    for (const int w : widths) {
+      for (const int pad : {0, 3}) {
+        const int stride = w + pad;
+        const int h = P + 2;
+        REQUIRE(stride * h <= kTightBytes);
+        std::uint8_t* data = gTight + kTightBytes - stride * h;
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < stride; ++x) data[y * stride + x] = pixelOf(pattern, x, y);
+        const GreyImageView v{data, w, h, stride};
+        // Patches: textured, saturated (flat: no score, the sums still
+        // compare) and the inverse checkerboard (the largest |Σab| spread).
+        std::uint8_t pix[Patch::kPixels];
+        for (int patchKind = 0; patchKind < 3; ++patchKind) {
+          for (int i = 0; i < Patch::kPixels; ++i) {
+            const int x = i % P;
+            const int y = i / P;
+            pix[i] = patchKind == 0   ? toGrey(texture(x + 3, y + 5, 13u))
+                     : patchKind == 1 ? std::uint8_t(255)
+                                      : std::uint8_t(((x + y) & 1) ? 0 : 255);
+          }
+          Patch p;
+          REQUIRE(p.assign(pix) == Status::kOk);
+          // Every block that fits, up to the one ending on the last column.
+          for (int y = H; y < h - H; ++y) {
+            for (int xs = H; xs + kZnccBlock - 1 <= w - 1 - H; ++xs) {
+              const std::uint8_t* topLeft = v.row(y - H) + (xs - H);
+              BlockSums fast, portable;
+              frontend::detail::znccBlockSums(p, topLeft, v.stride, fast);
+              frontend::detail::znccBlockSumsPortable(p, topLeft, v.stride, portable);
+              for (int k = 0; k < kZnccBlock; ++k) {
+                std::int32_t sb, sbb, sab;
+                directSums(p, topLeft + k, v.stride, sb, sbb, sab);
+                CHECK(fast.sb[k] == sb);
+                CHECK(fast.sbb[k] == sbb);
+                CHECK(fast.sab[k] == sab);
+                CHECK(portable.sb[k] == sb);
+                CHECK(portable.sbb[k] == sbb);
+                CHECK(portable.sab[k] == sab);
+              }
+              ++blocks;
+            }
+            // Runs of every length from every start, the last ones shorter
+            // than a block and ending on the last window that fits.
+            for (int xs = H; xs <= w - 1 - H; ++xs) {
+              for (int xe = xs; xe < xs + kZnccBlock && xe <= w - 1 - H; ++xe) {
+                float run[kZnccBlock];
+                frontend::detail::scoreRun(p, v, y, xs, xe, run);
+                for (int x = xs; x <= xe; ++x)
+                  CHECK(run[x - xs] ==
+                        frontend::detail::znccAt(p, v.row(y - H) + (x - H), v.stride));
+                ++runs;
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  CHECK(blocks > 1000);
+  CHECK(runs > 1000);
 }
