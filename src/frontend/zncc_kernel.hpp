@@ -238,6 +238,58 @@ inline void znccBlockSums(const Patch& patch, const std::uint8_t* topLeft, int s
 #endif
 }
 
+/// The scores of a block from its sums: znccFromSums() for each window.
+/// On SSE2 four windows at a time with the same operations in the same
+/// order, so the same floats bit for bit: the integer terms n Σb² − (Σb)²
+/// and n Σab − Σa Σb (SPEC §4) are formed in double, where every product
+/// and difference is exact (each is at most n² 255² < 2^47 < 2^53), and
+/// rounded once to float as the int64 → float conversion rounds them; then
+/// the float product, square root and quotient (IEEE, correctly rounded in
+/// packed and scalar form alike) and the clamp to [−1, 1]. Windows with
+/// n Σb² − (Σb)² <= 0 (flat) get kZnccNoScore as before.
+inline void znccBlockScores(const Patch& patch, const BlockSums& sums, float* score) {
+#if defined(__SSE2__)
+  if (patch.energy() <= 0) {
+    for (int k = 0; k < kZnccBlock; ++k) score[k] = kZnccNoScore;
+    return;
+  }
+  const __m128d n = _mm_set1_pd(double(Patch::kPixels));
+  const __m128d sumA = _mm_set1_pd(double(patch.sum()));
+  const __m128 inverseNorm = _mm_set1_ps(patch.inverseNorm());
+  const __m128 zeroF = _mm_setzero_ps();
+  const __m128 plusOne = _mm_set1_ps(1.0f);
+  const __m128 minusOne = _mm_set1_ps(-1.0f);
+  const __m128 noScore = _mm_set1_ps(kZnccNoScore);
+  // Two windows of int32 sums -> the two exact terms, rounded to float.
+  auto terms = [&](int k, __m128& energyB, __m128& num) {
+    const __m128d b =
+        _mm_cvtepi32_pd(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(sums.sb + k)));
+    const __m128d bb =
+        _mm_cvtepi32_pd(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(sums.sbb + k)));
+    const __m128d ab =
+        _mm_cvtepi32_pd(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(sums.sab + k)));
+    energyB = _mm_cvtpd_ps(_mm_sub_pd(_mm_mul_pd(n, bb), _mm_mul_pd(b, b)));
+    num = _mm_cvtpd_ps(_mm_sub_pd(_mm_mul_pd(n, ab), _mm_mul_pd(sumA, b)));
+  };
+  for (int k = 0; k < kZnccBlock; k += 4) {
+    __m128 e0, n0, e1, n1;
+    terms(k, e0, n0);
+    terms(k + 2, e1, n1);
+    const __m128 energyB = _mm_movelh_ps(e0, e1);
+    const __m128 num = _mm_movelh_ps(n0, n1);
+    // An integer rounds to a float > 0 exactly when it is > 0.
+    const __m128 textured = _mm_cmpgt_ps(energyB, zeroF);
+    __m128 s = _mm_div_ps(_mm_mul_ps(num, inverseNorm), _mm_sqrt_ps(energyB));
+    s = _mm_max_ps(_mm_min_ps(s, plusOne), minusOne);
+    s = _mm_or_ps(_mm_and_ps(textured, s), _mm_andnot_ps(textured, noScore));
+    _mm_storeu_ps(score + k, s);
+  }
+#else
+  for (int k = 0; k < kZnccBlock; ++k)
+    score[k] = znccFromSums(patch, sums.sb[k], sums.sbb[k], sums.sab[k]);
+#endif
+}
+
 /// Scores the windows centred on (x, y), x in [xs, xe] (xe − xs <
 /// kZnccBlock, every window fits), into out[x − xs] with one block. A run
 /// that would read past the last window that fits is computed from a block
@@ -255,10 +307,9 @@ inline void scoreRun(const Patch& patch, const GreyImageView& image, int y, int 
   }
   BlockSums sums;
   znccBlockSums(patch, image.row(y - Patch::kHalf) + (start - Patch::kHalf), image.stride, sums);
-  for (int x = xs; x <= xe; ++x) {
-    const int k = x - start;
-    out[x - xs] = znccFromSums(patch, sums.sb[k], sums.sbb[k], sums.sab[k]);
-  }
+  float scores[kZnccBlock];
+  znccBlockScores(patch, sums, scores);
+  for (int x = xs; x <= xe; ++x) out[x - xs] = scores[x - start];
 }
 
 /// The best window so far of a scan; strict '>' keeps the first in raster
