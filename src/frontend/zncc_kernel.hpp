@@ -98,59 +98,136 @@ inline void znccBlockSumsPortable(const Patch& patch, const std::uint8_t* topLef
 }
 
 #if defined(__SSE2__)
-static_assert(kZnccBlock == 8, "the SSE2 kernels score 8 windows (two halves of 4)");
+static_assert(kZnccBlock == 8, "the SSE2 kernel scores 8 windows (two sets of 4)");
 
-/// Σb and Σb² of the eight windows (SSE2). They do not depend on the patch
-/// (SPEC §4: only Σab does), so they are not accumulated per patch pixel:
-/// the P + 7 columns under the block are summed over the P rows once (Σb in
-/// 16 bits: a column holds at most P·255; Σb² in 32 bits, two rows per
-/// pmaddwd), and each window's sums are then P adds of column sums. Exact
-/// integer arithmetic, so the same sums as the portable kernel.
-inline void windowMomentsSse2(const std::uint8_t* topLeft, int stride, std::int32_t* sb,
-                              std::int32_t* sbb) {
+namespace sse2 {
+
+// 32-bit lane l of v in all four lanes (the shuffle needs an immediate).
+inline __m128i broadcastLane(__m128i v, int l) {
+  switch (l) {
+    case 0: return _mm_shuffle_epi32(v, 0x00);
+    case 1: return _mm_shuffle_epi32(v, 0x55);
+    case 2: return _mm_shuffle_epi32(v, 0xAA);
+    default: return _mm_shuffle_epi32(v, 0xFF);
+  }
+}
+
+inline __m128i load8(const std::uint8_t* p) {
+  return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p));
+}
+
+inline constexpr int kCols = Patch::kSize + kZnccBlock - 1;  // columns under a block
+inline constexpr int kChunks = (kCols + 7) / 8;  // of 8 columns; the last ends at kCols
+inline constexpr int kPairs = (Patch::kSize + 1) / 2;  // patch columns (c, c + 1) per row
+inline constexpr int kRowChunks = (Patch::kSize + 7) / 8;  // of 8 patch columns
+// A widened image row: its kCols pixels and one more (read only against a
+// zero weight, see crossRow).
+inline constexpr int kRowBuffer = kChunks * 8 + 8;
+
+// The last chunk is shifted left to end on the last column, so nothing
+// beyond the block's own bytes is read; the overlap is computed twice and
+// stored to the same place.
+constexpr int chunkStart(int j) { return 8 * j + 8 <= kCols ? 8 * j : kCols - 8; }
+
+// Patch row `ar` widened to 16 bits, 8 columns per vector: 32-bit lane l of
+// out[q] is the pair (a_8q+2l, a_8q+2l+1), 0 past the row. The last vector is
+// read as the row's last 8 bytes shifted down, so no byte past the row is
+// read. A row shorter than 8 has no such chunk: pairWeight() then builds
+// each pair from its two bytes instead.
+inline void patchRowPairs(const std::uint8_t* ar, __m128i* out) {
   constexpr int P = Patch::kSize;
-  constexpr int kCols = P + kZnccBlock - 1;
-  constexpr int kChunks = (kCols + 7) / 8;  // chunks of 8 columns; the last ends at kCols
+  if constexpr (P >= 8) {
+    const __m128i zero = _mm_setzero_si128();
+    for (int q = 0; q + 1 < kRowChunks; ++q)
+      out[q] = _mm_unpacklo_epi8(load8(ar + 8 * q), zero);
+    out[kRowChunks - 1] =
+        _mm_unpacklo_epi8(_mm_srli_si128(load8(ar + P - 8), 8 * kRowChunks - P), zero);
+  } else {
+    (void)ar;
+    (void)out;
+  }
+}
+
+// The pair (a_c, a_c+1) of patch row `ar` (a_P = 0) in all four lanes.
+inline __m128i pairWeight(const std::uint8_t* ar, const __m128i* rowPairs, int p) {
+  constexpr int P = Patch::kSize;
+  if constexpr (P >= 8) {
+    (void)ar;
+    return broadcastLane(rowPairs[p / 4], p % 4);
+  } else {
+    (void)rowPairs;
+    const int c = 2 * p;
+    return _mm_set1_epi32(int(ar[c]) | (c + 1 < P ? int(ar[c + 1]) << 16 : 0));
+  }
+}
+
+// Σab of one patch row against one widened image row, for the 8 windows:
+// read at 16-bit offset c, lanes (2j, 2j + 1) are the pixels in columns
+// c, c + 1 of window 2j; read at c + 1, those of window 2j + 1. One pmaddwd
+// per four windows forms a_c b_c + a_c+1 b_c+1 exactly in 32 bits.
+inline void crossRow(const std::uint8_t* ar, const std::int16_t* bw, __m128i& sabEven,
+                     __m128i& sabOdd) {
+  __m128i rowPairs[kRowChunks];
+  patchRowPairs(ar, rowPairs);
+  for (int p = 0; p < kPairs; ++p) {
+    const __m128i w = pairWeight(ar, rowPairs, p);
+    const int c = 2 * p;
+    sabEven = _mm_add_epi32(
+        sabEven, _mm_madd_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(bw + c)), w));
+    sabOdd = _mm_add_epi32(
+        sabOdd, _mm_madd_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(bw + c + 1)), w));
+  }
+}
+
+}  // namespace sse2
+
+/// The SSE2 kernel. Σb and Σb² of a window do not depend on the patch
+/// (SPEC §4: only Σab does), so they are not accumulated per patch pixel:
+/// the kCols columns under the block are summed over the P rows once (Σb in
+/// 16 bits, as a column holds at most P·255; Σb² in 32 bits, two rows per
+/// pmaddwd) and each window's sums are then P adds of column sums. The
+/// rows widened to 16 bits for this are kept (two rows at a time, a few
+/// hundred bytes) and Σab is read from them (crossRow). All exact integer
+/// arithmetic: the same sums as the portable kernel.
+inline void znccBlockSumsSse2(const Patch& patch, const std::uint8_t* topLeft, int stride,
+                              BlockSums& out) {
+  using namespace sse2;
+  constexpr int P = Patch::kSize;
   static_assert(P * 255 <= 65535, "a column sum must fit 16 bits");
+  const std::uint8_t* a = patch.pixels();
   const __m128i zero = _mm_setzero_si128();
   __m128i colB[kChunks];
   __m128i colBBLo[kChunks];
   __m128i colBBHi[kChunks];
   for (int j = 0; j < kChunks; ++j) colB[j] = colBBLo[j] = colBBHi[j] = zero;
-  // The last chunk is shifted left to end on the last column, so nothing
-  // beyond the block's own bytes is read; the overlap is summed twice but
-  // stored to the same place.
-  auto chunkStart = [](int j) { return 8 * j + 8 <= kCols ? 8 * j : kCols - 8; };
-  int r = 0;
-  for (; r + 1 < P; r += 2) {
+  __m128i sabEven = zero;
+  __m128i sabOdd = zero;
+  alignas(16) std::int16_t bw[2][kRowBuffer];
+  for (int i = 0; i < kRowBuffer; i += 8) {
+    _mm_store_si128(reinterpret_cast<__m128i*>(&bw[0][i]), zero);
+    _mm_store_si128(reinterpret_cast<__m128i*>(&bw[1][i]), zero);
+  }
+  for (int r = 0; r < P; r += 2) {
+    const bool pair = r + 1 < P;  // the odd last row is paired with zero
     const std::uint8_t* row0 = topLeft + r * stride;
     const std::uint8_t* row1 = row0 + stride;
     for (int j = 0; j < kChunks; ++j) {
       const int c = chunkStart(j);
-      const __m128i x0 =
-          _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row0 + c)), zero);
-      const __m128i x1 =
-          _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row1 + c)), zero);
+      const __m128i x0 = _mm_unpacklo_epi8(load8(row0 + c), zero);
+      const __m128i x1 = pair ? _mm_unpacklo_epi8(load8(row1 + c), zero) : zero;
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(&bw[0][c]), x0);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(&bw[1][c]), x1);
       colB[j] = _mm_add_epi16(colB[j], _mm_add_epi16(x0, x1));
       const __m128i lo = _mm_unpacklo_epi16(x0, x1);  // (b_r, b_r+1) of columns 0..3
       const __m128i hi = _mm_unpackhi_epi16(x0, x1);  // columns 4..7
       colBBLo[j] = _mm_add_epi32(colBBLo[j], _mm_madd_epi16(lo, lo));
       colBBHi[j] = _mm_add_epi32(colBBHi[j], _mm_madd_epi16(hi, hi));
     }
+    crossRow(a + r * P, bw[0], sabEven, sabOdd);
+    if (pair) crossRow(a + (r + 1) * P, bw[1], sabEven, sabOdd);
   }
-  if (r < P) {  // the odd last row, paired with zero
-    const std::uint8_t* row0 = topLeft + r * stride;
-    for (int j = 0; j < kChunks; ++j) {
-      const int c = chunkStart(j);
-      const __m128i x0 =
-          _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row0 + c)), zero);
-      colB[j] = _mm_add_epi16(colB[j], x0);
-      const __m128i lo = _mm_unpacklo_epi16(x0, zero);
-      const __m128i hi = _mm_unpackhi_epi16(x0, zero);
-      colBBLo[j] = _mm_add_epi32(colBBLo[j], _mm_madd_epi16(lo, lo));
-      colBBHi[j] = _mm_add_epi32(colBBHi[j], _mm_madd_epi16(hi, hi));
-    }
-  }
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(out.sab), _mm_unpacklo_epi32(sabEven, sabOdd));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(out.sab + 4), _mm_unpackhi_epi32(sabEven, sabOdd));
   // Window k covers columns k .. k + P − 1: P unaligned loads of the column
   // sums give all eight windows at once.
   alignas(16) std::uint16_t cb[kChunks * 8];
@@ -167,72 +244,32 @@ inline void windowMomentsSse2(const std::uint8_t* topLeft, int stride, std::int3
     bbLo = _mm_add_epi32(bbLo, _mm_loadu_si128(reinterpret_cast<const __m128i*>(cbb + c)));
     bbHi = _mm_add_epi32(bbHi, _mm_loadu_si128(reinterpret_cast<const __m128i*>(cbb + c + 4)));
   }
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(sbb), bbLo);
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(sbb + 4), bbHi);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(out.sbb), bbLo);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(out.sbb + 4), bbHi);
   if constexpr (Patch::kPixels * 255 <= 65535) {
     // A window's Σb fits 16 bits too (P <= 15): eight windows per add.
     __m128i b = zero;
     for (int c = 0; c < P; ++c)
       b = _mm_add_epi16(b, _mm_loadu_si128(reinterpret_cast<const __m128i*>(cb + c)));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(sb), _mm_unpacklo_epi16(b, zero));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(sb + 4), _mm_unpackhi_epi16(b, zero));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out.sb), _mm_unpacklo_epi16(b, zero));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out.sb + 4), _mm_unpackhi_epi16(b, zero));
   } else {
     for (int k = 0; k < kZnccBlock; ++k) {
       std::int32_t s = 0;
       for (int c = 0; c < P; ++c) s += cb[k + c];
-      sb[k] = s;
+      out.sb[k] = s;
     }
   }
-}
-
-/// Σab of the eight windows (SSE2): for two patch columns c, c + 1 the
-/// image bytes of all eight windows are interleaved as 16-bit pairs
-/// (b_c, b_c+1) and one pmaddwd per four windows forms a_c b_c + a_c+1 b_c+1
-/// exactly in 32 bits. The compiler does not find this by itself (its
-/// auto-vectorised widening loop was slower than scalar).
-inline void crossSumsSse2(const Patch& patch, const std::uint8_t* topLeft, int stride,
-                          std::int32_t* sab) {
-  constexpr int P = Patch::kSize;
-  const std::uint8_t* a = patch.pixels();
-  const __m128i zero = _mm_setzero_si128();
-  __m128i sabLo = zero, sabHi = zero;
-  for (int r = 0; r < P; ++r) {
-    const std::uint8_t* row = topLeft + r * stride;
-    const std::uint8_t* ar = a + r * P;
-    int c = 0;
-    for (; c + 1 < P; c += 2) {
-      // Bytes 2k, 2k + 1: the pixels in columns c, c + 1 of window k;
-      // widened, lanes (2k, 2k + 1) are the pair pmaddwd multiplies.
-      const __m128i pairs =
-          _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + c)),
-                            _mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + c + 1)));
-      const __m128i pLo = _mm_unpacklo_epi8(pairs, zero);  // windows 0..3
-      const __m128i pHi = _mm_unpackhi_epi8(pairs, zero);  // windows 4..7
-      const __m128i w = _mm_set1_epi32(int(ar[c]) | (int(ar[c + 1]) << 16));
-      sabLo = _mm_add_epi32(sabLo, _mm_madd_epi16(pLo, w));
-      sabHi = _mm_add_epi32(sabHi, _mm_madd_epi16(pHi, w));
-    }
-    if (c < P) {  // the odd last column, paired with zero
-      const __m128i x0 = _mm_unpacklo_epi8(
-          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + c)), zero);
-      const __m128i w = _mm_set1_epi32(int(ar[c]));
-      sabLo = _mm_add_epi32(sabLo, _mm_madd_epi16(_mm_unpacklo_epi16(x0, zero), w));
-      sabHi = _mm_add_epi32(sabHi, _mm_madd_epi16(_mm_unpackhi_epi16(x0, zero), w));
-    }
-  }
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(sab), sabLo);
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(sab + 4), sabHi);
 }
 #endif
 
-/// On SSE2 (every x86-64) the two kernels above, about a third of the
-/// instructions of the three sums accumulated together; elsewhere the
-/// portable kernel.
+/// On SSE2 (every x86-64) the kernel above, about a third of the
+/// instructions of the three sums accumulated together per pixel; elsewhere
+/// the portable kernel.
 inline void znccBlockSums(const Patch& patch, const std::uint8_t* topLeft, int stride,
                           BlockSums& out) {
 #if defined(__SSE2__)
-  windowMomentsSse2(topLeft, stride, out.sb, out.sbb);
-  crossSumsSse2(patch, topLeft, stride, out.sab);
+  znccBlockSumsSse2(patch, topLeft, stride, out);
 #else
   znccBlockSumsPortable(patch, topLeft, stride, out);
 #endif

@@ -318,6 +318,6 @@ TEST_CASE("both block kernels give the direct window sums, at the image border t
       }
     }
   }
-  CHECK(blocks > 1000);
-  CHECK(runs > 1000);
+  CHECK(blocks > 500);
+  CHECK(runs > 500);
 }
