@@ -10,6 +10,7 @@
 #include <didslam/active_search.hpp>
 
 #include <cmath>
+#include <cstdint>
 
 #include "frontend/scan_result.hpp"
 
@@ -136,10 +137,23 @@ Status activeSearch(const Patch& patch, const GreyImageView& image, const Vec2<S
   int y0 = 0;
   int y1 = -1;
   if (region.xMin <= region.xMax && region.yMin <= region.yMax) region.rows(y0, y1);
+  // The spans of the first kCachedRows rows are kept from the count for the
+  // scan (span() is a few square roots and exact tests per row; recomputing
+  // it gives the same span, so the cache changes nothing but the cost).
+  // Columns are kept in 16 bits (256 B of stack), so only for an image
+  // narrower than 32768.
+  constexpr int kCachedRows = 64;
+  const int cachedRows = image.width <= 32767 ? kCachedRows : 0;
+  std::int16_t cachedX0[kCachedRows];
+  std::int16_t cachedX1[kCachedRows];
   int count = 0;
   for (int y = y0; y <= y1; ++y) {
     int x0, x1;
     region.span(y, x0, x1);
+    if (y - y0 < cachedRows) {
+      cachedX0[y - y0] = std::int16_t(x0);
+      cachedX1[y - y0] = std::int16_t(x1);
+    }
     if (x1 >= x0) count += x1 - x0 + 1;
   }
   result.regionPixels = count;
@@ -154,7 +168,12 @@ Status activeSearch(const Patch& patch, const GreyImageView& image, const Vec2<S
   int evaluated = 0;
   for (int y = y0; y <= y1; ++y) {
     int x0, x1;
-    region.span(y, x0, x1);
+    if (y - y0 < cachedRows) {
+      x0 = cachedX0[y - y0];
+      x1 = cachedX1[y - y0];
+    } else {
+      region.span(y, x0, x1);
+    }
     if (x1 < x0) continue;
     frontend::detail::scanRow(patch, image, y, x0, x1, best);
     evaluated += x1 - x0 + 1;

@@ -132,6 +132,7 @@ TEST_CASE_TEMPLATE("active search scans exactly the ellipse inside the box", S, 
       {7.0, 6.0, 20, 3, 10, 5.991, 3},       // at the image corner: cut to where a patch fits
       {155.0, 116.0, 20, 3, 10, 5.991, 3},   // other corner
       {100.0, 30.0, 0.2, 0, 0.2, 5.991, 3},  // tiny: only a few pixels
+      {80.0, 60.0, 1, 0, 300, 5.991, 3},     // tall: more rows (85) than the span cache holds
   };
   for (const Case& k : cases) {
     ActiveSearchParams<S> params;
