@@ -51,7 +51,8 @@ void runHelp(std::FILE* out) {
       "                   [--validator hohct|jcbb|ic|none] [--config FILE] [--max-frames N]\n"
       "                   [--fps F] [--out DIR] [--dump-problems FILE] [--quiet]\n"
       "       synthetic sequence only: [--trajectory rail|handheld] [--moving-object]\n"
-      "                   [--repeated-pattern] [--flicker] [--seed N]\n"
+      "                   [--moving-object-start S] [--repeated-pattern] [--flicker]\n"
+      "                   [--noise GREY] [--seed N]\n"
       "       didslam run --help-config   (every --config key with its default)\n"
       "\n"
       "Without --dataset or --camera: the built-in synthetic sequence (424x240 at 15 fps,\n"
@@ -67,6 +68,10 @@ void runHelp(std::FILE* out) {
       "  --out DIR       where trajectory.tum, frames.csv, summary.txt, trajectory.svg\n"
       "                  go (default ./didslam-out)\n"
       "  --dump-problems FILE  each frame's association problem (didslam validate format)\n"
+      "  --moving-object-start S  the moving panel waits S seconds, then sweeps (implies\n"
+      "                  --moving-object)\n"
+      "  --noise GREY    sensor noise of the synthetic camera, grey levels (default 0;\n"
+      "                  the engine tests use 2)\n"
       "Ctrl-C stops cleanly: the files hold every frame done.\n");
 }
 
@@ -136,6 +141,16 @@ int parseRunOptions(int argc, char** argv, RunOptions* o) {
       o->synthetic_switch = true;
     } else if (a == "--moving-object") {
       o->synthetic.switches.moving_object = o->synthetic_switch = true;
+    } else if (a == "--moving-object-start") {
+      double start_s = 0;
+      if (!value || !parseRealNumber(argv[++i], 0.0, 1e6, &start_s))
+        return bad("--moving-object-start takes seconds from 0 to 1000000");
+      o->synthetic.switches.moving_object = o->synthetic_switch = true;
+      o->synthetic.switches.moving_object_start_s = start_s;
+    } else if (a == "--noise") {
+      if (!value || !parseRealNumber(argv[++i], 0.0, 100.0, &o->synthetic.noise_sigma))
+        return bad("--noise takes grey levels from 0 to 100");
+      o->synthetic_switch = true;
     } else if (a == "--repeated-pattern") {
       o->synthetic.switches.repeated_pattern = o->synthetic_switch = true;
     } else if (a == "--flicker") {
@@ -148,7 +163,7 @@ int parseRunOptions(int argc, char** argv, RunOptions* o) {
   }
   if (!o->dataset.empty() && !o->camera.empty()) return bad("--dataset and --camera exclude each other");
   if ((!o->dataset.empty() || !o->camera.empty()) && o->synthetic_switch)
-    return bad("--trajectory, --seed, --moving-object, --repeated-pattern and --flicker are for the synthetic sequence");
+    return bad("--trajectory, --seed, --noise, --moving-object(-start), --repeated-pattern and --flicker are for the synthetic sequence");
   if (o->dataset.empty() && o->camera.empty() && (!o->calib.empty() || !o->refs.empty()))
     return bad("--calib and --refs need --dataset or --camera");
   return 0;

@@ -50,6 +50,10 @@ expect_usage_error "--validator" --validator ransac
 expect_usage_error "--bogus" --bogus
 expect_usage_error "--max-frames" --max-frames -3
 expect_usage_error "--calib and --refs need" --calib x.txt
+expect_usage_error "--moving-object-start" --moving-object-start -1
+expect_usage_error "--moving-object-start" --moving-object-start nan
+expect_usage_error "--noise" --noise 1e9
+expect_usage_error "are for the synthetic sequence" --dataset "${work}" --noise 2
 printf 'b_min = 0.05\nno_such_key = 1\n' > "${work}/bad.conf"
 expect_usage_error "bad.conf:2: " --config "${work}/bad.conf"
 expect_usage_error "missing.conf" --config "${work}/missing.conf"
