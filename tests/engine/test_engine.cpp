@@ -80,6 +80,9 @@ namespace {
 //    an object in front of an established map. Measured: HOHCT 34.8 mm vs
 //    none 37.3 mm RMS (max 88 vs 156 mm); the clean rail is 20.5 mm, so the
 //    panel costs little even unvalidated, and HOHCT removes only part of it.
+//    Why: the innovations are ~50 times narrower than the predicted S (README,
+//    "Engine"), so the 1-3 wrong pairs a frame hide in a joint test over ~50
+//    degrees of freedom.
 //
 // A study of the validators, not of the target: ctest runs it on the host
 // builds only (tests/engine/CMakeLists.txt); HOHCT and none see one
