@@ -71,6 +71,7 @@ const Key* keys(int* count) {
       integer("track_half_window_px", &P::track_half_window_px, 1, 1000),
       real("tau_track", &P::tau_track, -1, 1, false),
       integer("candidate_max_age", &P::candidate_max_age, 1, 1000000),
+      integer("max_promotions_per_frame", &P::max_promotions_per_frame, 0, 1000000),
       integer("min_features_on_screen", &P::min_features_on_screen, 0, 1000000),
       Key{"detector.cell_size_px", Kind::kInt, 1, 100000, false, nullptr, nullptr, nullptr,
           [](P& p) { return &p.detector.cellSize_px; }, nullptr, nullptr},

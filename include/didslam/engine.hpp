@@ -57,6 +57,12 @@ struct EngineParams {
   int track_half_window_px = 7;
   float tau_track = 0.85f;         ///< least ZNCC to keep tracking a candidate
   int candidate_max_age = 90;      ///< frames a candidate may wait for parallax
+  /// Candidates promoted in one frame at most; 0 = no limit (the paper).
+  /// Beyond the paper: candidates detected together reach the parallax
+  /// together, and a burst of promotions (18 at once on the synthetic
+  /// hand-held sequence) enters the map with errors correlated through one
+  /// pose; the rest wait a frame, still tracked.
+  int max_promotions_per_frame = 0;
   int min_features_on_screen = 20; ///< detect when visible features + candidates fall below
   CornerDetectorParams detector{};
   // Bounded map (SPEC §8).

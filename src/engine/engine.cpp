@@ -28,8 +28,8 @@ bool paramsValid(const EngineParams<S>& p) {
   return std::isfinite(p.tau_ncc) && p.tau_ncc >= -1.0f && p.tau_ncc <= 1.0f &&
          std::isfinite(p.tau_track) && p.tau_track >= -1.0f && p.tau_track <= 1.0f &&
          p.track_half_window_px >= 1 && p.track_half_window_px <= TrackParams::kMaxHalfWindow_px &&
-         p.candidate_max_age >= 1 && p.min_features_on_screen >= 0 && p.age_max >= 1 &&
-         p.reject_max >= 1 && p.lost_frames >= 1;
+         p.candidate_max_age >= 1 && p.max_promotions_per_frame >= 0 &&
+         p.min_features_on_screen >= 0 && p.age_max >= 1 && p.reject_max >= 1 && p.lost_frames >= 1;
 }
 
 double microseconds(std::int64_t a_ns, std::int64_t b_ns) { return double(b_ns - a_ns) * 1e-3; }
@@ -311,7 +311,11 @@ void Engine<C>::trackAndPromote(const GreyImageView& image, FrameResult<S>& out)
     const std::int64_t a = now();
     bool promoted = false;
     Parallax<S> px;
-    if (filter_.featureCount() < kMaxFeatures &&
+    // Capped per frame (max_promotions_per_frame): a candidate over the cap
+    // stays a candidate and is looked at again next frame.
+    const bool under_cap =
+        params_.max_promotions_per_frame == 0 || out.initialised < params_.max_promotions_per_frame;
+    if (filter_.featureCount() < kMaxFeatures && under_cap &&
         computeParallax<S>(camera_, c.pose1, c.uv1, now_pose, c.uv_last, px) == Status::kOk &&
         px.alpha >= params_.alpha_min && px.baseline_m >= params_.b_min) {
       Promotion<S> pr;

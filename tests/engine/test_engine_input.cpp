@@ -143,6 +143,9 @@ TEST_CASE("engine: bad init input gives a status and no engine") {
   EngineParams<float> bad = p;
   bad.sigma_px = -1;
   CHECK(e.init(s.calibration, bad, s.frame(0), s.refs, s.n) == Status::kInvalidArgument);
+  bad = p;
+  bad.max_promotions_per_frame = -1;
+  CHECK(e.init(s.calibration, bad, s.frame(0), s.refs, s.n) == Status::kInvalidArgument);
   CHECK(!e.initialised());
   // And after all that, a good init works.
   CHECK(e.init(s.calibration, p, s.frame(0), s.refs, s.n) == Status::kOk);
