@@ -20,6 +20,7 @@
 // truth) with ever-increasing time stamps, so the engine sees an endless back-
 // and-forth without 20 000 renders.
 #include <didslam/engine.hpp>
+#include <didslam/sim/engine_params.hpp>
 #include <didslam/sim/synthetic_camera.hpp>
 
 #include <algorithm>
@@ -119,8 +120,7 @@ int main(int argc, char** argv) {
     refs[j].X_W = rd[j].X_W.cast<S>();
     refs[j].uv = rd[j].uv.cast<S>();
   }
-  EngineParams<S> params;
-  params.b_min = S(0.05);  // the room is a few metres across (see didslam run)
+  EngineParams<S> params = sim::syntheticEngineParams<S>();  // as didslam run
   params.clock_ns = g_callgrind_out || g_profile ? nullptr : steadyNs;
   auto frameAt = [&](long k) {
     // Frame k of the endless rail: image k mod period, time continued.

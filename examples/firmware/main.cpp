@@ -98,8 +98,13 @@ std::uintptr_t address(const void* p) { return reinterpret_cast<std::uintptr_t>(
 
 EngineParams<S> engineParams() {
   EngineParams<S> p;
-  // As the host's synthetic run: the room is a few metres across, so a 5 cm
-  // baseline gives the paper's 5° parallax at ~0.6 m.
+  // The room is a few metres across, so a 5 cm baseline gives the paper's 5°
+  // parallax at ~0.6 m. Not the host's sim::syntheticEngineParams: its
+  // tight R (sigma_px 0.2) and promotion cap were measured worse in this
+  // smaller configuration (N_max 16, 320x240: RMS 303.7 mm against 98.8 mm):
+  // with only the marker's 4 features for the first ~30 frames the pose
+  // drifts ~150 mm, and under a tight R the features promoted from that pose
+  // keep its error.
   p.b_min = S(0.05);
   return p;
 }

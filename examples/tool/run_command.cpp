@@ -5,6 +5,7 @@
 // ground truth, ATE and RPE (SPEC §13).
 #include <didslam/engine.hpp>
 #include <didslam/inverse_depth.hpp>
+#include <didslam/sim/engine_params.hpp>
 #include <didslam/sim/synthetic_camera.hpp>
 
 #include <chrono>
@@ -171,11 +172,8 @@ int parseRunOptions(int argc, char** argv, RunOptions* o) {
 
 // Defaults, then the source's own defaults, then --config, then --validator.
 bool buildParams(const RunOptions& o, EngineParams<S>* params, std::string* error) {
-  if (o.dataset.empty() && o.camera.empty()) {
-    // The synthetic room is a few metres across and the rail 1 m long: a
-    // baseline of 5 cm gives the 5° parallax the paper asks for at ~0.6 m.
-    params->b_min = S(0.05);
-  }
+  // The synthetic camera's own parameters (sim/engine_params.hpp).
+  if (o.dataset.empty() && o.camera.empty()) *params = sim::syntheticEngineParams<S>();
   if (!o.config.empty() && !readEngineConfig(o.config, params, error)) return false;
   if (o.validator) {
     const std::string m = o.validator;

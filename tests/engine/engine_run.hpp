@@ -3,6 +3,7 @@
 #pragma once
 
 #include <didslam/engine.hpp>
+#include <didslam/sim/engine_params.hpp>
 #include <didslam/sim/synthetic_camera.hpp>
 
 #include <cmath>
@@ -22,6 +23,7 @@ struct RunSummary {
   int max_features = 0;
   int max_candidates = 0;
   long matched = 0, rejected = 0, initialised = 0, removed = 0;
+  int max_initialised = 0;     ///< most candidates promoted in one frame
   long r_hist[4] = {0, 0, 0, 0};
   int lost_or_reset = 0;
   std::uint64_t digest = 1469598103934665603ull;  ///< FNV-1a over every output pose
@@ -51,6 +53,7 @@ void score(const FrameResult<S>& r, const Pose<double>& gt, double* sum2, Pose<d
   out->matched += r.matched;
   out->rejected += r.rejected;
   out->initialised += r.initialised;
+  if (r.initialised > out->max_initialised) out->max_initialised = r.initialised;
   out->removed += r.removed;
   if (r.matched > 0) ++out->r_hist[r.rejected < 3 ? r.rejected : 3];
   if (r.state == TrackingState::kLost || r.state == TrackingState::kReset) ++out->lost_or_reset;
@@ -161,13 +164,11 @@ Engine<Cfg> EngineRun<Cfg>::engines[EngineRun<Cfg>::kMaxEngines];
 template <typename Cfg>
 Engine<Cfg>& EngineRun<Cfg>::engine = EngineRun<Cfg>::engines[0];
 
-/// The parameters the synthetic room calls for: a few metres across, so a
-/// 5 cm baseline gives the paper's 5° parallax at ~0.6 m.
+/// The synthetic camera's parameters (sim/engine_params.hpp) with `method`.
 template <typename S>
 EngineParams<S> syntheticParams(ValidationMethod method) {
-  EngineParams<S> p;
+  EngineParams<S> p = sim::syntheticEngineParams<S>();
   p.validator = method;
-  p.b_min = S(0.05);
   return p;
 }
 

@@ -59,61 +59,82 @@ TEST_CASE("rail sequence: the trajectory error stays small and the map stays bou
 
 namespace {
 
-// The issue's goal — HOHCT's RMS error WELL below no validation's with the
-// moving panel — is NOT met; both runs are measured and printed, and what
-// holds is asserted: HOHCT rejects pairs, no validation rejects none,
-// HOHCT does not lose track and is not worse than no validation by > 20 %.
-//
-// Two timings of the same panel (0.5 m square at 1.5 m, ~100 px wide in the
-// 424 px image, sweeping 2.4 m in 5 s, up to ~6 px per frame):
+// HOHCT against no validation with the moving panel (0.5 m square at 1.5 m,
+// ~100 px wide in the 424 px image, sweeping 2.4 m in 5 s, up to ~6 px per
+// frame), at two timings:
 // 1. From frame 0 it crosses the view — and the marker — in frames ~25-60,
-//    exactly while DI-D promotes the first ~22 features at once (only the 4
-//    marker features exist before). 5-8 of the ~26 features then project
-//    onto the panel (occluded wall points or panel points) and 1-2 of the 4
-//    marker corners are hidden: a quarter or more of the pairs are wrong
-//    while the map's depths are still uncertain, so S is wide and the wrong
-//    pairs stay jointly compatible with the rest. HOHCT assumes the low
-//    spurious rate DI-D gives (paper, Section 5); here no validator copes
-//    (measured: HOHCT 305 mm, none 298, JCBB 228, IC 337 mm RMS).
-// 2. The panel waits until 4 s (frame 60, the map full and converged: the
-//    rail error is then ~16 mm without the panel) — the paper's situation,
-//    an object in front of an established map. Measured: HOHCT 34.8 mm vs
-//    none 37.3 mm RMS (max 88 vs 156 mm); the clean rail is 20.5 mm, so the
-//    panel costs little even unvalidated, and HOHCT removes only part of it.
-//    Why: the innovations are ~50 times narrower than the predicted S (README,
-//    "Engine"), so the 1-3 wrong pairs a frame hide in a joint test over ~50
-//    degrees of freedom.
+//    while DI-D promotes the first features (only the 4 marker features
+//    exist before): the young map takes wrong pairs from panel points and
+//    occluded wall points.
+// 2. From 4 s (frame 60, the map full and converged): an object in front of
+//    an established map, the paper's situation.
+// With the synthetic camera's parameters (sim/engine_params.hpp: R_uv from
+// the renderer's real match precision, promotions capped per frame) the
+// joint tests see the wrong pairs, and an unvalidated filter that trusts
+// its matches as much is pulled far off: per seed (scene and noise) HOHCT
+// must beat no validation, and over three seeds its summed RMS error must
+// be under half of no validation's ("well below"; measured with
+// `didslam run --noise 2 --seed N --moving-object-start S --validator V`:
+// README, "Engine"). Seeds 1-3 also keep a lucky scene from deciding it.
 //
 // A study of the validators, not of the target: ctest runs it on the host
-// builds only (tests/engine/CMakeLists.txt); HOHCT and none see one
+// Release build only (tests/engine/CMakeLists.txt); HOHCT and none see one
 // rendering side by side.
 void movingObjectStudy(double start_s) {
-  sim::SyntheticCameraConfig c = sequence(sim::TrajectoryKind::kRail, 300);
-  c.switches.moving_object = true;
-  c.switches.moving_object_start_s = start_s;
-  RunSummary s[2];
-  runPair(c, ValidationMethod::kHohct, ValidationMethod::kNone, s);
-  const RunSummary& hohct = s[0];
-  const RunSummary& none = s[1];
-  REQUIRE(hohct.init_status == Status::kOk);
-  REQUIRE(none.init_status == Status::kOk);
-  std::printf("panel from %.0f s:\n", start_s);
-  print("moving object, HOHCT", hohct);
-  print("moving object, none ", none);
-  CHECK(hohct.rejected > 0);
-  CHECK(none.rejected == 0);
-  CHECK(hohct.lost_or_reset == 0);
-  CHECK(hohct.rms_error_m < 1.2 * none.rms_error_m);
+  double sum_hohct = 0, sum_none = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    sim::SyntheticCameraConfig c = sequence(sim::TrajectoryKind::kRail, 300);
+    c.seed = seed;
+    c.switches.moving_object = true;
+    c.switches.moving_object_start_s = start_s;
+    RunSummary s[2];
+    runPair(c, ValidationMethod::kHohct, ValidationMethod::kNone, s);
+    const RunSummary& hohct = s[0];
+    const RunSummary& none = s[1];
+    REQUIRE(hohct.init_status == Status::kOk);
+    REQUIRE(none.init_status == Status::kOk);
+    std::printf("panel from %.0f s, seed %d:\n", start_s, int(seed));
+    print("moving object, HOHCT", hohct);
+    print("moving object, none ", none);
+    CHECK(hohct.rejected > 0);
+    CHECK(none.rejected == 0);
+    CHECK(hohct.lost_or_reset == 0);
+    CHECK(hohct.rms_error_m < none.rms_error_m);
+    sum_hohct += hohct.rms_error_m;
+    sum_none += none.rms_error_m;
+  }
+  std::printf("panel from %.0f s: summed RMS over seeds 1-3, HOHCT %.1f mm, none %.1f mm (ratio %.2f)\n",
+              start_s, 1e3 * sum_hohct, 1e3 * sum_none, sum_hohct / sum_none);
+  CHECK(sum_hohct < 0.5 * sum_none);
 }
 
 }  // namespace
 
-TEST_CASE("moving object from 0 s: HOHCT rejects pairs and keeps tracking") {
+TEST_CASE("moving object from 0 s: HOHCT's error is well below no validation's") {
   movingObjectStudy(0.0);
 }
 
-TEST_CASE("moving object from 4 s: HOHCT rejects pairs and keeps tracking") {
+TEST_CASE("moving object from 4 s: HOHCT's error is well below no validation's") {
   movingObjectStudy(4.0);
+}
+
+TEST_CASE("DI-D promotions are capped per frame") {
+  // Frames 0-40 hold the first burst of promotions (frames ~21-27: the
+  // candidates of frame 1 reach the parallax together).
+  const sim::SyntheticCameraConfig c = sequence(sim::TrajectoryKind::kRail, 40);
+  EngineParams<float> params[2] = {syntheticParams<float>(ValidationMethod::kHohct),
+                                   syntheticParams<float>(ValidationMethod::kHohct)};
+  params[0].max_promotions_per_frame = 0;  // control: no cap
+  params[1].max_promotions_per_frame = 2;
+  RunSummary s[2];
+  Run::runSideBySide(c, params, 2, s);
+  REQUIRE(s[0].init_status == Status::kOk);
+  REQUIRE(s[1].init_status == Status::kOk);
+  std::printf("promotions in one frame at most: no cap %d, cap 2: %d (in all %ld, %ld)\n",
+              s[0].max_initialised, s[1].max_initialised, s[0].initialised, s[1].initialised);
+  CHECK(s[0].max_initialised > 2);  // the burst the cap is for exists
+  CHECK(s[1].max_initialised <= 2);
+  CHECK(s[1].max_initialised > 0);  // and the capped run still promotes
 }
 
 TEST_CASE("the same input gives bit-identical output") {
