@@ -33,10 +33,13 @@ sim::SyntheticCameraConfig sequence(sim::TrajectoryKind kind, int frames) {
   return c;
 }
 
-// Two engines, with validators a and b, given one rendering of c.
+// Two engines, with validators a and b, given one rendering of c; both must
+// have started.
 void runPair(const sim::SyntheticCameraConfig& c, ValidationMethod a, ValidationMethod b, RunSummary out[2]) {
   const EngineParams<float> params[2] = {syntheticParams<float>(a), syntheticParams<float>(b)};
   Run::runSideBySide(c, params, 2, out);
+  REQUIRE(out[0].init_status == Status::kOk);
+  REQUIRE(out[1].init_status == Status::kOk);
 }
 
 }  // namespace
@@ -91,8 +94,6 @@ void movingObjectStudy(double start_s) {
     runPair(c, ValidationMethod::kHohct, ValidationMethod::kNone, s);
     const RunSummary& hohct = s[0];
     const RunSummary& none = s[1];
-    REQUIRE(hohct.init_status == Status::kOk);
-    REQUIRE(none.init_status == Status::kOk);
     std::printf("panel from %.0f s, seed %d:\n", start_s, int(seed));
     print("moving object, HOHCT", hohct);
     print("moving object, none ", none);
@@ -148,7 +149,6 @@ TEST_CASE("the same input gives bit-identical output") {
   runPair(c, ValidationMethod::kHohct, ValidationMethod::kHohct, s);
   const RunSummary& a = s[0];
   const RunSummary& b = s[1];
-  REQUIRE(a.init_status == Status::kOk);
   CHECK(a.initialised > 0);  // the run reached DI-D promotion
   CHECK(a.frames == b.frames);
   CHECK(a.digest == b.digest);
