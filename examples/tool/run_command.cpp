@@ -5,6 +5,7 @@
 // ground truth, ATE and RPE (SPEC §13).
 #include <didslam/engine.hpp>
 #include <didslam/inverse_depth.hpp>
+#include <didslam/sim/engine_params.hpp>
 #include <didslam/sim/synthetic_camera.hpp>
 
 #include <chrono>
@@ -51,7 +52,8 @@ void runHelp(std::FILE* out) {
       "                   [--validator hohct|jcbb|ic|none] [--config FILE] [--max-frames N]\n"
       "                   [--fps F] [--out DIR] [--dump-problems FILE] [--quiet]\n"
       "       synthetic sequence only: [--trajectory rail|handheld] [--moving-object]\n"
-      "                   [--repeated-pattern] [--flicker] [--seed N]\n"
+      "                   [--moving-object-start S] [--repeated-pattern] [--flicker]\n"
+      "                   [--noise GREY] [--seed N]\n"
       "       didslam run --help-config   (every --config key with its default)\n"
       "\n"
       "Without --dataset or --camera: the built-in synthetic sequence (424x240 at 15 fps,\n"
@@ -67,6 +69,10 @@ void runHelp(std::FILE* out) {
       "  --out DIR       where trajectory.tum, frames.csv, summary.txt, trajectory.svg\n"
       "                  go (default ./didslam-out)\n"
       "  --dump-problems FILE  each frame's association problem (didslam validate format)\n"
+      "  --moving-object-start S  the moving panel waits S seconds, then sweeps (implies\n"
+      "                  --moving-object)\n"
+      "  --noise GREY    sensor noise of the synthetic camera, grey levels (default 0;\n"
+      "                  the engine tests use 2)\n"
       "Ctrl-C stops cleanly: the files hold every frame done.\n");
 }
 
@@ -136,6 +142,16 @@ int parseRunOptions(int argc, char** argv, RunOptions* o) {
       o->synthetic_switch = true;
     } else if (a == "--moving-object") {
       o->synthetic.switches.moving_object = o->synthetic_switch = true;
+    } else if (a == "--moving-object-start") {
+      double start_s = 0;
+      if (!value || !parseRealNumber(argv[++i], 0.0, 1e6, &start_s))
+        return bad("--moving-object-start takes seconds from 0 to 1000000");
+      o->synthetic.switches.moving_object = o->synthetic_switch = true;
+      o->synthetic.switches.moving_object_start_s = start_s;
+    } else if (a == "--noise") {
+      if (!value || !parseRealNumber(argv[++i], 0.0, 100.0, &o->synthetic.noise_sigma))
+        return bad("--noise takes grey levels from 0 to 100");
+      o->synthetic_switch = true;
     } else if (a == "--repeated-pattern") {
       o->synthetic.switches.repeated_pattern = o->synthetic_switch = true;
     } else if (a == "--flicker") {
@@ -148,7 +164,7 @@ int parseRunOptions(int argc, char** argv, RunOptions* o) {
   }
   if (!o->dataset.empty() && !o->camera.empty()) return bad("--dataset and --camera exclude each other");
   if ((!o->dataset.empty() || !o->camera.empty()) && o->synthetic_switch)
-    return bad("--trajectory, --seed, --moving-object, --repeated-pattern and --flicker are for the synthetic sequence");
+    return bad("--trajectory, --seed, --noise, --moving-object(-start), --repeated-pattern and --flicker are for the synthetic sequence");
   if (o->dataset.empty() && o->camera.empty() && (!o->calib.empty() || !o->refs.empty()))
     return bad("--calib and --refs need --dataset or --camera");
   return 0;
@@ -156,11 +172,8 @@ int parseRunOptions(int argc, char** argv, RunOptions* o) {
 
 // Defaults, then the source's own defaults, then --config, then --validator.
 bool buildParams(const RunOptions& o, EngineParams<S>* params, std::string* error) {
-  if (o.dataset.empty() && o.camera.empty()) {
-    // The synthetic room is a few metres across and the rail 1 m long: a
-    // baseline of 5 cm gives the 5° parallax the paper asks for at ~0.6 m.
-    params->b_min = S(0.05);
-  }
+  // The synthetic camera's own parameters (sim/engine_params.hpp).
+  if (o.dataset.empty() && o.camera.empty()) *params = sim::syntheticEngineParams<S>();
   if (!o.config.empty() && !readEngineConfig(o.config, params, error)) return false;
   if (o.validator) {
     const std::string m = o.validator;
