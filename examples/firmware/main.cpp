@@ -9,6 +9,7 @@
 // Everything large is a static object, so the linker places it and its size
 // is known before the program runs; nothing is allocated (heap_stub.cmake).
 #include <didslam/engine.hpp>
+#include <didslam/sim/engine_params.hpp>
 #include <didslam/sim/synthetic_camera.hpp>
 #include <didslam/sinks.hpp>
 
@@ -56,13 +57,15 @@ constexpr double kNoiseSigma = 2.0;  ///< grey levels, as the engine's own tests
 constexpr int kMinProcessedFrames = 100;
 /// Position error RMS and maximum as fractions of the ground-truth path.
 /// Measured first, then set with margin. The host's rail run (424x240,
-/// N_max 32, 300 frames) keeps 20.5 mm RMS; this configuration does not:
-/// for the first ~16 frames only the marker's four corners are in the state
+/// N_max 32, 300 frames) keeps 17.8 mm RMS; this configuration does not:
+/// for the first ~20 frames only the marker's four corners are in the state
 /// (no candidate has the 5 degree parallax of DI-D yet) and the error grows
-/// to ~120 mm there, and 16 features on a 320 px image hold it near 0.1 m
-/// after. Measured on the Cortex-M7: RMS 98.8 mm (4.9 % of the 2.0 m path),
-/// max 194 mm (9.7 %), with or without the two bad frames. The bounds are
-/// ~1.5 times that: a diverging or lost filter is off by metres.
+/// to ~140 mm there, and 16 features on a 320 px image hold it near 0.1 m
+/// after. Measured on the Cortex-M7 with the synthetic camera's parameters
+/// (sim/engine_params.hpp): RMS 114.0 mm (5.7 % of the 2.0 m path), max
+/// 166.4 mm (8.3 %); with the paper's sigma_px 1 and no promotion cap it was
+/// 98.8 / 194 mm. The bounds are 1.3 and 1.8 times that: a diverging or lost
+/// filter is off by metres.
 constexpr double kRmsFractionOfPath = 0.075;
 constexpr double kMaxFractionOfPath = 0.15;
 /// Frames after the black frame by which tracking must have recovered
@@ -96,18 +99,8 @@ SimulatedCameraDma g_dma(sensorConfig(), g_frame_buffer, sizeof g_frame_buffer);
 
 std::uintptr_t address(const void* p) { return reinterpret_cast<std::uintptr_t>(p); }
 
-EngineParams<S> engineParams() {
-  EngineParams<S> p;
-  // The room is a few metres across, so a 5 cm baseline gives the paper's 5°
-  // parallax at ~0.6 m. Not the host's sim::syntheticEngineParams: its
-  // tight R (sigma_px 0.2) and promotion cap were measured worse in this
-  // smaller configuration (N_max 16, 320x240: RMS 303.7 mm against 98.8 mm):
-  // with only the marker's 4 features for the first ~30 frames the pose
-  // drifts ~150 mm, and under a tight R the features promoted from that pose
-  // keep its error.
-  p.b_min = S(0.05);
-  return p;
-}
+// As the host's synthetic run (sim/engine_params.hpp).
+EngineParams<S> engineParams() { return sim::syntheticEngineParams<S>(); }
 
 // Ground truth of a frame from its time stamp (the port numbers transfers,
 // the sensor numbers frames: the time stamp is what both agree on).

@@ -1,9 +1,8 @@
-// The engine parameters the synthetic camera calls for in the default
-// configuration (N_max 32, 424x240): where its room and its renderer differ
-// from the paper's real camera (SPEC §4, §7). One definition for `didslam
-// run`, the engine tests and the benchmark, so they all run the same engine.
-// (The firmware's smaller configuration keeps sigma_px 1 and no cap:
-// examples/firmware/main.cpp says why.)
+// The engine parameters the synthetic camera calls for: where its room and
+// its renderer differ from the paper's real camera (SPEC §4, §7). One
+// definition for every user of the synthetic sequence — `didslam run`, the
+// engine tests, the benchmark and the firmware — so they all run the same
+// engine.
 #pragma once
 
 #include <didslam/engine.hpp>
@@ -14,20 +13,20 @@ namespace didslam::sim {
 /// - b_min = 0.05 m: the room is a few metres across and the rail 1 m long;
 ///   a 5 cm baseline gives the paper's 5° parallax at ~0.6 m (the paper's
 ///   0.15 m is for a larger scene).
-/// - sigma_px = 0.2 px: R_uv is the match noise, and the renderer's matches
-///   are far more precise than the paper's camera (1 px). On the clean rail
-///   the innovations are 0.067 px RMS, which bounds the match noise from
-///   above (they include the prediction error); 0.2 px keeps a threefold
-///   margin. With 1 px, R was ~15 times too wide and wrong pairs a few pixels
-///   off hid in every joint test (README, "Engine").
+/// - sigma_px = 0.5 px: R_uv is the match noise, and the renderer's matches
+///   are far more precise than the paper's camera (1 px): on the clean rail
+///   the innovations are 0.067 px RMS, an upper bound on the match noise
+///   (they include the prediction error). With 1 px, wrong pairs a few
+///   pixels off hid in every joint test. Tighter is not better: at 0.3 and
+///   0.2 px the 20 000-frame benchmark run diverged at a rail turnaround
+///   (frame ~1650) and lost its map, at 0.5 px it did not (README, "Engine").
 /// - max_promotions_per_frame = 2: candidates detected in one frame reach
-///   the parallax in one frame, and a burst of promotions distorted the map
-///   (README, "Engine", for what each change measured).
+///   the parallax in one frame, and a burst of promotions distorted the map.
 template <typename S>
 EngineParams<S> syntheticEngineParams() {
   EngineParams<S> p;
   p.b_min = S(0.05);
-  p.sigma_px = S(0.2);
+  p.sigma_px = S(0.5);
   p.max_promotions_per_frame = 2;
   return p;
 }
