@@ -121,7 +121,7 @@ TEST_CASE("moving object from 4 s: HOHCT's error is well below no validation's")
 }
 
 TEST_CASE("DI-D promotions are capped per frame") {
-  // Frames 0-40 hold the first burst of promotions (frames ~21-27: the
+  // Frames 0-39 hold the first burst of promotions (frames ~21-27: the
   // candidates of frame 1 reach the parallax together).
   const sim::SyntheticCameraConfig c = sequence(sim::TrajectoryKind::kRail, 40);
   EngineParams<float> params[2] = {syntheticParams<float>(ValidationMethod::kHohct),
