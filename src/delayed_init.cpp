@@ -3,6 +3,7 @@
 #include <didslam/delayed_init.hpp>
 #include <didslam/inverse_depth.hpp>
 #include <didslam/rotation.hpp>
+#include <didslam/state_layout.hpp>
 
 #include <cmath>
 
@@ -148,6 +149,52 @@ Status promoteCandidate(const CameraModel<S>& camera, const Pose<S>& pose1, cons
 }
 
 template <typename S>
+Status promoteOnRay(const CameraModel<S>& camera, const Pose<S>& pose1, const Vec2<S>& uv1,
+                    S rho_prior, Promotion<S>& out) {
+  if (!pose1.r_WC.allFinite() || !pose1.q_WC.allFinite() || !uv1.allFinite() ||
+      !std::isfinite(rho_prior))
+    return Status::kNonFinite;
+  Vec3<S> ray1;
+  Mat<S, 3, 2> J_ray1_uv1;
+  Status st = cameraRay<S>(camera, uv1, ray1, &J_ray1_uv1);
+  if (st != Status::kOk) return st;
+  const Mat3<S> R1 = rotationMatrix(pose1.q_WC);
+  const Vec3<S> d1 = R1.lazyProduct(ray1);
+  S theta, phi;
+  Mat<S, 2, 3> J_ang_d1;
+  st = rayAngles<S>(d1, theta, phi, &J_ang_d1);
+  if (st != Status::kOk) return st;
+  Promotion<S> p;
+  p.y << pose1.r_WC(0), pose1.r_WC(1), pose1.r_WC(2), theta, phi, rho_prior;
+  p.J_y_lambda.template block<3, 3>(0, 0).setIdentity();
+  p.J_y_lambda.template block<2, 4>(3, 3) =
+      J_ang_d1.lazyProduct(jacobianRotate(pose1.q_WC, ray1));
+  p.J_y_lambda.template block<2, 2>(3, 7) = J_ang_d1.lazyProduct(R1.lazyProduct(J_ray1_uv1));
+  if (!p.y.allFinite() || !p.J_y_lambda.allFinite()) return Status::kNonFinite;
+  out = p;
+  return Status::kOk;
+}
+
+template <typename S>
+S fuseInverseDepthPrior(const Mat<S, 7, 7>& P_pose, S rho_prior, S sigma_prior, Promotion<S>& pr,
+                        Mat6<S>& P_extra) {
+  constexpr int kRho = StateLayout::kRho;
+  const Mat<S, 1, 7> J = pr.J_y_xv.template block<1, 7>(kRho, 0);
+  const S var_measured = J.lazyProduct(P_pose).lazyProduct(J.transpose())(0, 0) + P_extra(kRho, kRho);
+  const S var_prior = sigma_prior * sigma_prior;
+  const S w = var_prior / (var_measured + var_prior);
+  // rho = w rho_D + (1 - w) rho_prior: the rho row and column of every
+  // input's contribution scale by w, the prior adds its own share.
+  pr.y(kRho) = w * pr.y(kRho) + (S(1) - w) * rho_prior;
+  pr.J_y_xv.row(kRho) *= w;
+  pr.J_y_lambda.row(kRho) *= w;
+  P_extra.row(kRho) *= w;
+  P_extra.col(kRho) *= w;
+  P_extra(kRho, kRho) += (S(1) - w) * (S(1) - w) * var_prior;
+  return w;
+}
+
+template <typename S>
 Mat6<S> promotionInputCovariance(const Mat<S, 6, 11>& J, const Mat<S, 7, 7>& P_pose1, S sigma_px) {
   // blkdiag(P_pose1, R_uv, R_uv) is block-diagonal, so the product splits.
   const Mat<S, 6, 7> Jp = J.template leftCols<7>();
@@ -163,7 +210,10 @@ Mat6<S> promotionInputCovariance(const Mat<S, 6, 11>& J, const Mat<S, 7, 7>& P_p
                                      const Pose<S>&, const Vec2<S>&, Parallax<S>&);             \
   template Status promoteCandidate<S>(const CameraModel<S>&, const Pose<S>&, const Vec2<S>&,    \
                                       const Pose<S>&, const Vec2<S>&, Promotion<S>&);           \
-  template Mat6<S> promotionInputCovariance<S>(const Mat<S, 6, 11>&, const Mat<S, 7, 7>&, S);
+  template Mat6<S> promotionInputCovariance<S>(const Mat<S, 6, 11>&, const Mat<S, 7, 7>&, S);  \
+  template Status promoteOnRay<S>(const CameraModel<S>&, const Pose<S>&, const Vec2<S>&, S,     \
+                                  Promotion<S>&);                                               \
+  template S fuseInverseDepthPrior<S>(const Mat<S, 7, 7>&, S, S, Promotion<S>&, Mat6<S>&);
 DIDSLAM_INSTANTIATE(float)
 DIDSLAM_INSTANTIATE(double)
 #undef DIDSLAM_INSTANTIATE

@@ -17,7 +17,7 @@ namespace didslam {
 enum class MatchOutcome : std::uint8_t {
   kMatched,       ///< best score >= tau_ncc; z is the measurement
   kNoMatch,       ///< no pixel of the region scored >= tau_ncc (or the region is empty)
-  kAreaTooLarge,  ///< the region exceeds maxSearchArea_px: not searched this frame
+  kAreaTooLarge,  ///< the region exceeds kMaxStride² maxSearchArea_px: not searched this frame
 };
 
 /// "matched", "no match", "area too large" (static strings).
@@ -52,10 +52,16 @@ struct ActiveSearchParams {
   S chi2Gate = S(5.991);
   /// n_sigma: the bounding box of half-widths n_sigma sqrt(S_i(k, k)); > 0.
   S nSigma = S(3);
-  /// The largest region searched, pixels (> 0). A feature whose ellipse area
-  /// or whose region pixel count exceeds it is not searched (kAreaTooLarge),
-  /// which bounds the cost per feature.
+  /// The largest region scanned pixel by pixel (> 0). A larger region is
+  /// scanned coarse-to-fine: about this many windows on a lattice of stride
+  /// s = ceil(sqrt(region / maxSearchArea_px)), then the kCoarseKept best
+  /// lattice windows' neighbourhoods at full resolution; a region needing a
+  /// stride above kMaxStride is not searched (kAreaTooLarge). This bounds the
+  /// cost per feature to maxSearchArea_px + kCoarseKept (2 kMaxStride − 1)²
+  /// windows.
   S maxSearchArea_px = S(1000);
+  static constexpr int kMaxStride = 8;
+  static constexpr int kCoarseKept = 3;
   /// tau_ncc: the least ZNCC accepted as a match, in [-1, 1].
   float tauNcc = 0.8f;
   /// Refine the integer peak to sub-pixel (a 2-D quadratic over its 3x3
@@ -76,7 +82,10 @@ struct ActiveSearchParams {
 /// or parameters out of range, kNonFinite for a NaN/Inf in h, S_i or the
 /// parameters, kNotPositiveDefinite when S_i is not SPD. On an error the
 /// result is reset to its defaults (kNoMatch, nothing evaluated).
-/// No allocation; work is bounded by maxSearchArea_px evaluations.
+/// A region over maxSearchArea_px pixels is searched coarse-to-fine (see
+/// ActiveSearchParams), so its best pixel is the best of the windows
+/// re-scanned at full resolution, not necessarily of the whole region.
+/// No allocation; work is bounded as ActiveSearchParams says.
 template <typename S>
 Status activeSearch(const Patch& patch, const GreyImageView& image, const Vec2<S>& h,
                     const Mat2<S>& S_i, const ActiveSearchParams<S>& params,

@@ -53,6 +53,31 @@ template <typename S>
 Status promoteCandidate(const CameraModel<S>& camera, const Pose<S>& pose1, const Vec2<S>& uv1,
                         const Pose<S>& pose2, const Vec2<S>& uv2, Promotion<S>& out);
 
+/// A candidate that has not (yet) seen parallax enough for its depth to be
+/// measured, promoted on its ray with an inverse-depth prior instead (SPEC
+/// §7, beyond the paper; the undelayed start of Civera et al.):
+/// y_new = [r1, theta(d1), phi(d1), rho_prior]. J_y_xv is zero (nothing of
+/// the current camera enters), J_y_lambda holds the anchor and angle rows;
+/// the prior's variance enters through fuseInverseDepthPrior. kNonFinite,
+/// the camera's kNotConverged, kDegenerate for a ray along ±y.
+template <typename S>
+Status promoteOnRay(const CameraModel<S>& camera, const Pose<S>& pose1, const Vec2<S>& uv1,
+                    S rho_prior, Promotion<S>& out);
+
+/// Fuses the promoted feature's inverse depth with an independent prior
+/// rho ~ N(rho_prior, sigma_prior²) (SPEC §7: the depth from the parallax,
+/// weighed by how well the parallax measured it): with sigma_D² =
+/// J_rho,pose P_pose J_rho,pose^T + P_extra(rho, rho), the variance of the
+/// measured rho, the fused rho = w rho_D + (1 − w) rho_prior with
+/// w = sigma_prior² / (sigma_D² + sigma_prior²); the rho rows of the
+/// Jacobians are scaled by w and P_extra(rho, rho) gains (1 − w)² sigma_prior².
+/// A well-measured depth (sigma_D << sigma_prior) is left almost as it is; a
+/// depth the parallax says nothing about becomes the prior. P_pose is the
+/// 7x7 covariance of the current pose [r_WC, q_WC]. Returns w.
+template <typename S>
+S fuseInverseDepthPrior(const Mat<S, 7, 7>& P_pose, S rho_prior, S sigma_prior, Promotion<S>& pr,
+                        Mat6<S>& P_extra);
+
 /// P_extra = J_lambda blkdiag(P_pose1, R_uv, R_uv) J_lambda^T, the part of the
 /// new feature's covariance that comes from the candidate's own inputs
 /// (SPEC §7); the filter adds J_y_xv P_vv J_y_xv^T and the cross-covariance.

@@ -23,9 +23,11 @@ namespace didslam {
 /// values, checked by Engine::init(). Units are SI unless suffixed.
 template <typename S>
 struct EngineParams {
-  // Motion model (SPEC §2). The paper: sigma² = 4 at 15 fps.
-  S sigma_a = S(2);       ///< m/s²
-  S sigma_alpha = S(2);   ///< rad/s²
+  // Motion model (SPEC §2). The paper: sigma² = 4 at 15 fps on a smooth
+  // hand-held path; real hand-held and drone footage turns harder (README,
+  // "Real video": chosen over the three real sequences).
+  S sigma_a = S(2);         ///< m/s²
+  S sigma_alpha = S(4.5);   ///< rad/s²
   S sigma_px = S(1);      ///< R_uv = diag(sigma_px²), pixels
   // Initial state (SPEC §9): P0 around the PnP pose.
   S sigma_r0 = S(0.01);   ///< m
@@ -47,22 +49,32 @@ struct EngineParams {
   ValidationOptions validation{};
   // DI-D (SPEC §7).
   S alpha_min = S(0.0873);   ///< rad (paper: 5°)
-  S b_min = S(0.15);         ///< m (paper: 0.15; scene-dependent)
-  /// Candidate tracking window ±W around the last pixel: (2W + 1)² ZNCCs per
-  /// candidate and frame, the largest front-end cost after active search. W
-  /// must cover a candidate's image motion between frames; on the synthetic
-  /// rail and hand-held sequences at 15 fps W = 5 already gave output
-  /// identical to W = 10 (rail) or within 1 % RMS (hand-held), so 7 keeps a
-  /// 2 px margin. Faster motion or a lower frame rate needs more.
-  int track_half_window_px = 7;
+  /// m: the least baseline of a parallax promotion, a floor against pose
+  /// noise (the paper's 0.15 m suits one room; the parallax is the test).
+  S b_min = S(0.01);
+  /// A candidate tracked this long while the map is short of visible
+  /// features is promoted whatever its parallax, its inverse depth fused
+  /// with the prior below (SPEC §7; Civera's undelayed start): under
+  /// rotation a candidate may never reach alpha_min.
+  S candidate_wait_s = S(0.3);
+  /// The inverse-depth prior: the median inverse depth of the map's visible
+  /// features (1/depth_prior_m when none), with a standard deviation of
+  /// rho_prior_ratio times itself.
+  S depth_prior_m = S(2);
+  S rho_prior_ratio = S(1);
+  /// Candidate tracking (SPEC §7): a candidate is searched over the image
+  /// band of its ray from candidate_min_depth_m to infinity, seen from the
+  /// current pose, widened by this margin plus three sigma of the rotation
+  /// the filter is unsure of between two frames.
+  int track_half_window_px = 4;
+  S candidate_min_depth_m = S(0.25);  ///< nearest depth a candidate may have
   float tau_track = 0.85f;         ///< least ZNCC to keep tracking a candidate
   int candidate_max_age = 90;      ///< frames a candidate may wait for parallax
   /// Candidates promoted in one frame at most; 0 = no limit (the paper).
-  /// Beyond the paper: candidates detected together reach the parallax
-  /// together, and a burst of promotions (18 at once on the synthetic
-  /// hand-held sequence) enters the map with errors correlated through one
-  /// pose; the rest wait a frame, still tracked.
-  int max_promotions_per_frame = 0;
+  /// Beyond the paper: candidates detected together reach the parallax (or
+  /// their wait) together, and a burst of promotions enters the map with
+  /// errors correlated through one pose; the rest wait a frame, still tracked.
+  int max_promotions_per_frame = 3;
   int min_features_on_screen = 20; ///< detect when visible features + candidates fall below
   CornerDetectorParams detector{};
   // Bounded map (SPEC §8).
@@ -207,6 +219,7 @@ class Engine {
     Pose<S> pose1;                      ///< T_WC when detected
     Mat<S, 7, 7> P_pose1 = Mat<S, 7, 7>::Zero();
     std::uint32_t first_frame = 0;
+    std::int64_t first_timestamp_ns = 0;
   };
 
   Status checkFrame(const Frame& frame) const;
@@ -214,7 +227,9 @@ class Engine {
   void searchFeatures(const GreyImageView& image, FrameResult<S>& out);
   void validateAndUpdate(FrameResult<S>& out);
   void manageMap(FrameResult<S>& out);
-  void trackAndPromote(const GreyImageView& image, FrameResult<S>& out);
+  void trackAndPromote(const GreyImageView& image, S dt, FrameResult<S>& out);
+  S inverseDepthPrior() const;
+  bool promote(const Candidate& c, const Pose<S>& now_pose, bool waited);
   void detectCandidates(const GreyImageView& image, FrameResult<S>& out);
   Status addReferenceFeature(const ReferencePoint<S>& ref, const GreyImageView& image);
   Status startFilter(const Pose<S>& pose);
@@ -235,9 +250,11 @@ class Engine {
   Corner corners_[kMaxCandidates > 0 ? kMaxCandidates : 1];
   PixelCoord avoid_[kMaxFeatures + (kMaxCandidates > 0 ? kMaxCandidates : 1)];
   std::uint8_t occupied_[CornerDetector::kMaxCells] = {};
+  Pose<S> prev_pose_;  ///< the pose after the previous frame's update
   std::uint32_t frame_index_ = 0;
   std::uint32_t next_id_ = 0;
   std::int64_t last_timestamp_ns_ = 0;
+  std::int64_t candidate_wait_ns_ = 0;  ///< candidate_wait_s in nanoseconds
   int frames_without_match_ = 0;
   int detect_start_cell_ = 0;
   bool initialised_ = false;

@@ -5,6 +5,7 @@
 #include <didslam/inverse_depth.hpp>
 #include <didslam/rotation.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace didslam {
@@ -21,7 +22,8 @@ bool positiveFinite(S v) {
 template <typename S>
 bool paramsValid(const EngineParams<S>& p) {
   const S positive[] = {p.sigma_a, p.sigma_alpha, p.sigma_px, p.sigma_r0, p.sigma_q0, p.sigma_v0,
-                        p.sigma_w0, p.sigma_reference_m, p.chi2_search, p.n_sigma,
+                        p.sigma_w0, p.sigma_reference_m, p.candidate_min_depth_m, p.candidate_wait_s,
+                        p.depth_prior_m, p.rho_prior_ratio, p.chi2_search, p.n_sigma,
                         p.max_search_area_px, p.alpha_min, p.b_min, p.max_gap_s};
   for (S v : positive)
     if (!positiveFinite(v)) return false;
@@ -130,6 +132,8 @@ Status Engine<C>::init(const CameraIntrinsics<S>& calibration, const EngineParam
   Status st = camera_.init(calibration);
   if (st != Status::kOk) return st;
   params_ = params;
+  // Once, so the per-frame test is an integer comparison (no double on an FPU-less core).
+  candidate_wait_ns_ = std::int64_t(double(params.candidate_wait_s) * 1e9);
   st = checkFrame(first_frame);
   if (st != Status::kOk) return st;
   st = validator_.configure(params.validation);
@@ -155,6 +159,7 @@ Status Engine<C>::init(const CameraIntrinsics<S>& calibration, const EngineParam
     if (st != Status::kOk) return st;
   }
   last_timestamp_ns_ = first_frame.timestamp_ns;
+  prev_pose_ = pnp.T_WC;
   FrameResult<S> scratch;
   detectCandidates(first_frame.image, scratch);
   initialised_ = true;
@@ -186,20 +191,9 @@ void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) 
     ++out.predicted;
     mi.sigma_px = Vec2<S>::Constant(params_.sigma_px);
     Mat2<S> S_i = filter_.measurementCovariance(mi);
-    // Bounded cost (SPEC §4): an ellipse larger than the search area is not
-    // searched. While tracking, that only skips a few uncertain features a
-    // frame. But after frames without any accepted match (blank frames, a
-    // gap) every ellipse may have grown past the limit and skipping would
-    // never let the uncertainty shrink again; then the most likely central
-    // part is searched, S_i scaled so the gate ellipse fits the area.
-    // (Searching the central part always was measured to bias matches of
-    // fresh, depth-uncertain features: 20 mm -> 169 mm RMS on the rail.)
-    const S det = S_i(0, 0) * S_i(1, 1) - S_i(1, 0) * S_i(1, 0);
-    const S area = S(3.14159265358979323846) * params_.chi2_search * std::sqrt(det > S(0) ? det : S(0));
-    if (frames_without_match_ > 0 && area > params_.max_search_area_px) {
-      const S k = S(0.8) * params_.max_search_area_px / area;
-      S_i *= k;
-    }
+    // Bounded cost (SPEC §4): an ellipse too large to scan whole is searched
+    // coarse-to-fine by activeSearch; only one past its largest stride is
+    // not searched this frame.
     const std::int64_t a = now();
     PatchMatch<S> match;
     const Status st = activeSearch<S>(f.patch, image, mi.h, S_i, asp, match);
@@ -285,21 +279,35 @@ void Engine<C>::manageMap(FrameResult<S>& out) {
 }
 
 template <typename C>
-void Engine<C>::trackAndPromote(const GreyImageView& image, FrameResult<S>& out) {
+void Engine<C>::trackAndPromote(const GreyImageView& image, S dt, FrameResult<S>& out) {
   TrackParams tp;
-  tp.halfWindow_px = params_.track_half_window_px;
   tp.tauNcc = params_.tau_track;
   Pose<S> now_pose;
   const Mat<S, 7, 1> pose = filter_.pose();
   now_pose.r_WC = pose.template segment<3>(L::kR);
   now_pose.q_WC = pose.template segment<4>(L::kQ);
+  // The rotation between the previous and this frame is uncertain by about
+  // sigma_w dt; three sigma of it in pixels widen every candidate's window.
+  const ConstMatrixView<S> P = filter_.P();
+  S var_w = S(0);
+  for (int k = 0; k < 3; ++k) var_w = std::fmax(var_w, P(L::kW + k, L::kW + k));
+  const S margin = S(params_.track_half_window_px) +
+                   S(3) * camera_.intrinsics().fx * std::sqrt(var_w) * dt;
+  int visible = 0;
+  for (int k = 0; k < filter_.featureCount(); ++k) visible += features_[k].visible ? 1 : 0;
   const std::int64_t t0 = now();
   std::int64_t t_promote = 0;
   int i = 0;
   while (i < candidate_count_) {
     Candidate& c = candidates_[i];
     PatchMatch<S> match;
-    const Status st = trackPatch<S>(c.patch, image, c.uv_last, tp, match);
+    CandidateWindow<S> window;
+    Status st = predictCandidateWindow<S>(camera_, prev_pose_, c.uv_last, now_pose,
+                                          params_.candidate_min_depth_m, margin, window);
+    if (st == Status::kOk) {
+      tp.halfWindow_px = window.halfWindow_px;
+      st = trackPatch<S>(c.patch, image, window.centre, tp, match);
+    }
     const bool lost = st != Status::kOk || match.outcome != MatchOutcome::kMatched ||
                       frame_index_ - c.first_frame > std::uint32_t(params_.candidate_max_age);
     if (lost) {
@@ -307,35 +315,19 @@ void Engine<C>::trackAndPromote(const GreyImageView& image, FrameResult<S>& out)
       continue;
     }
     c.uv_last = match.z;
-    // SPEC §7: promote once the parallax and baseline suffice and a slot is free.
+    // SPEC §7: promote once the parallax suffices, or once the candidate has
+    // waited while the map is short of features, and a slot is free; capped
+    // per frame (max_promotions_per_frame): a candidate over the cap stays a
+    // candidate and is looked at again next frame.
     const std::int64_t a = now();
-    bool promoted = false;
-    Parallax<S> px;
-    // Capped per frame (max_promotions_per_frame): a candidate over the cap
-    // stays a candidate and is looked at again next frame.
     const bool under_cap =
         params_.max_promotions_per_frame == 0 || out.initialised < params_.max_promotions_per_frame;
-    if (filter_.featureCount() < kMaxFeatures && under_cap &&
-        computeParallax<S>(camera_, c.pose1, c.uv1, now_pose, c.uv_last, px) == Status::kOk &&
-        px.alpha >= params_.alpha_min && px.baseline_m >= params_.b_min) {
-      Promotion<S> pr;
-      if (promoteCandidate<S>(camera_, c.pose1, c.uv1, now_pose, c.uv_last, pr) == Status::kOk &&
-          pr.y(L::kRho) > S(0)) {
-        const Mat6<S> P_extra =
-            promotionInputCovariance<S>(pr.J_y_lambda, c.P_pose1, params_.sigma_px);
-        int slot = -1;
-        if (filter_.addFeature(pr.y, pr.J_y_xv, P_extra, &slot) == Status::kOk) {
-          FeatureInfo& f = features_[slot];
-          f = FeatureInfo{};
-          f.id = next_id_++;
-          f.patch = c.patch;
-          f.last_matched = frame_index_;
-          f.visible = true;
-          f.uv = c.uv_last;
-          ++out.initialised;
-          promoted = true;
-        }
-      }
+    const bool waited = last_timestamp_ns_ - c.first_timestamp_ns >= candidate_wait_ns_ &&
+        visible + out.initialised < params_.min_features_on_screen;
+    bool promoted = false;
+    if (filter_.featureCount() < kMaxFeatures && under_cap && promote(c, now_pose, waited)) {
+      ++out.initialised;
+      promoted = true;
     }
     t_promote += now() - a;
     if (promoted) {
@@ -346,6 +338,55 @@ void Engine<C>::trackAndPromote(const GreyImageView& image, FrameResult<S>& out)
   }
   out.times.promotion_us = double(t_promote) * 1e-3;
   out.times.detection_us = microseconds(t0, now()) - out.times.promotion_us;
+}
+
+template <typename C>
+typename C::Scalar Engine<C>::inverseDepthPrior() const {
+  // The median inverse depth of the visible features (anchor-relative, which
+  // is close enough for a prior), 1/depth_prior_m when none is visible.
+  S rho[kMaxFeatures];
+  int n = 0;
+  for (int i = 0; i < filter_.featureCount(); ++i)
+    if (features_[i].visible && filter_.feature(i)(L::kRho) > S(0))
+      rho[n++] = filter_.feature(i)(L::kRho);
+  if (n == 0) return S(1) / params_.depth_prior_m;
+  std::nth_element(rho, rho + n / 2, rho + n);
+  return rho[n / 2];
+}
+
+template <typename C>
+bool Engine<C>::promote(const Candidate& c, const Pose<S>& now_pose, bool waited) {
+  // The depth from the parallax (Algorithm 7) when it is measured, fused
+  // with the map's inverse-depth prior; the prior alone, on the candidate's
+  // ray, when a candidate that waited has no usable triangle.
+  const S rho_prior = inverseDepthPrior();
+  Promotion<S> pr;
+  Mat6<S> P_extra;
+  const Status st = promoteCandidate<S>(camera_, c.pose1, c.uv1, now_pose, c.uv_last, pr);
+  const bool measured = st == Status::kOk && pr.y(L::kRho) > S(0);
+  const bool parallax = measured && pr.parallax.alpha >= params_.alpha_min &&
+                        pr.parallax.baseline_m >= params_.b_min;
+  if (!parallax && !waited) return false;
+  const S sigma_prior = params_.rho_prior_ratio * rho_prior;
+  if (measured) {
+    P_extra = promotionInputCovariance<S>(pr.J_y_lambda, c.P_pose1, params_.sigma_px);
+    static_cast<void>(
+        fuseInverseDepthPrior<S>(filter_.poseCovariance(), rho_prior, sigma_prior, pr, P_extra));
+  } else {
+    if (promoteOnRay<S>(camera_, c.pose1, c.uv1, rho_prior, pr) != Status::kOk) return false;
+    P_extra = promotionInputCovariance<S>(pr.J_y_lambda, c.P_pose1, params_.sigma_px);
+    P_extra(L::kRho, L::kRho) += sigma_prior * sigma_prior;
+  }
+  int slot = -1;
+  if (filter_.addFeature(pr.y, pr.J_y_xv, P_extra, &slot) != Status::kOk) return false;
+  FeatureInfo& f = features_[slot];
+  f = FeatureInfo{};
+  f.id = next_id_++;
+  f.patch = c.patch;
+  f.last_matched = frame_index_;
+  f.visible = true;
+  f.uv = c.uv_last;
+  return true;
 }
 
 template <typename C>
@@ -385,6 +426,7 @@ void Engine<C>::detectCandidates(const GreyImageView& image, FrameResult<S>& out
       c.pose1.q_WC = pose.template segment<4>(L::kQ);
       c.P_pose1 = P_pose;
       c.first_frame = frame_index_;
+      c.first_timestamp_ns = last_timestamp_ns_;
       ++candidate_count_;
       ++out.detected;
     }
@@ -477,7 +519,7 @@ FrameResult<typename C::Scalar> Engine<C>::processFrame(const Frame& frame) {
   searchFeatures(frame.image, out);      // Algorithm 5
   validateAndUpdate(out);                // Algorithm 8 (or JCBB, IC, none), Eq. 11–14
   manageMap(out);                        // SPEC §8
-  trackAndPromote(frame.image, out);     // Algorithm 7
+  trackAndPromote(frame.image, dt, out); // Algorithm 7
   detectCandidates(frame.image, out);    // SPEC §7
 
   const int accepted = out.matched - out.rejected;
@@ -495,6 +537,7 @@ FrameResult<typename C::Scalar> Engine<C>::processFrame(const Frame& frame) {
     out.state = TrackingState::kDegraded;
   }
   fillResult(out);
+  prev_pose_ = out.pose;
   out.times.total_us = microseconds(t_start, now());
   return out;
 }

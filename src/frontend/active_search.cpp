@@ -6,9 +6,10 @@
 // visited, and each visited pixel costs one ZNCC (zncc_kernel.hpp: integer
 // sums, the stored patch's mean and norm precomputed). A first pass counts
 // the region (a few operations per row) so that an oversized region is
-// refused before any ZNCC is spent on it.
+// scanned coarse-to-fine (or refused) before any ZNCC is spent on it.
 #include <didslam/active_search.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -85,6 +86,51 @@ struct SearchRegion {
   }
 };
 
+// The coarse-to-fine scan of a large region (see activeSearch). Lattice
+// points are taken on rows y0, y0 + s, ... and, in each row, from the span's
+// first pixel on; ties keep the first in raster order, as everywhere.
+template <typename S>
+Status coarseToFine(const Patch& patch, const GreyImageView& image, const SearchRegion<S>& region,
+                    int y0, int y1, int stride, const ActiveSearchParams<S>& params,
+                    PatchMatch<S>& result) {
+  constexpr int kKept = ActiveSearchParams<S>::kCoarseKept;
+  frontend::detail::ScanBest kept[kKept];
+  int evaluated = 0;
+  for (int y = y0; y <= y1; y += stride) {
+    int x0, x1;
+    region.span(y, x0, x1);
+    for (int x = x0; x <= x1; x += stride) {
+      const float score = frontend::detail::znccCentred(patch, image, x, y);
+      ++evaluated;
+      // Insert into the kKept best (sorted, best first; strict '>' keeps
+      // the earlier on ties).
+      int k = kKept;
+      while (k > 0 && score > kept[k - 1].score) --k;
+      if (k == kKept) continue;
+      for (int j = kKept - 1; j > k; --j) kept[j] = kept[j - 1];
+      kept[k] = frontend::detail::ScanBest{score, x, y};
+    }
+  }
+  frontend::detail::ScanBest best;
+  for (int k = 0; k < kKept; ++k) {
+    if (kept[k].score == kZnccNoScore) break;
+    const int reach = stride - 1;
+    const int ya = std::max(kept[k].y - reach, region.yMin);
+    const int yb = std::min(kept[k].y + reach, region.yMax);
+    for (int y = ya; y <= yb; ++y) {
+      int x0, x1;
+      region.span(y, x0, x1);
+      x0 = std::max(x0, kept[k].x - reach);
+      x1 = std::min(x1, kept[k].x + reach);
+      if (x1 < x0) continue;
+      frontend::detail::scanRow(patch, image, y, x0, x1, best);
+      evaluated += x1 - x0 + 1;
+    }
+  }
+  return frontend::detail::concludeScan<S>(patch, image, best, evaluated, params.tauNcc,
+                                          params.subpixel, result);
+}
+
 template <typename S>
 bool finite(const ActiveSearchParams<S>& p) {
   return std::isfinite(p.chi2Gate) && std::isfinite(p.nSigma) &&
@@ -130,7 +176,8 @@ Status activeSearch(const Patch& patch, const GreyImageView& image, const Vec2<S
   // before walking its rows), then the exact pixel count (a thin ellipse
   // can hold more lattice pixels than its area).
   result.ellipseArea_px = S(kPi) * params.chi2Gate * std::sqrt(region.det);
-  if (result.ellipseArea_px > params.maxSearchArea_px) {
+  constexpr int kMaxStride = ActiveSearchParams<S>::kMaxStride;
+  if (result.ellipseArea_px > S(kMaxStride * kMaxStride) * params.maxSearchArea_px) {
     result.outcome = MatchOutcome::kAreaTooLarge;
     return Status::kOk;
   }
@@ -158,8 +205,18 @@ Status activeSearch(const Patch& patch, const GreyImageView& image, const Vec2<S
   }
   result.regionPixels = count;
   if (S(count) > params.maxSearchArea_px) {
-    result.outcome = MatchOutcome::kAreaTooLarge;
-    return Status::kOk;
+    // Coarse-to-fine (SPEC §4): a region too large to scan whole is scored on
+    // a lattice of stride s (about maxSearchArea_px windows), and the best
+    // kCoarseKept lattice windows are re-scanned at full resolution over the
+    // s-neighbourhood they stand for. An 11-pixel patch still correlates
+    // well s/2 pixels off its peak for s <= kMaxStride; a larger region is
+    // refused rather than sampled too thinly to find anything.
+    const int stride = int(std::ceil(std::sqrt(S(count) / params.maxSearchArea_px)));
+    if (stride > kMaxStride) {
+      result.outcome = MatchOutcome::kAreaTooLarge;
+      return Status::kOk;
+    }
+    return coarseToFine(patch, image, region, y0, y1, stride, params, result);
   }
 
   // Algorithm 5: keep the best ZNCC over the region (first in raster order

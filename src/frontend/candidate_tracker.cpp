@@ -1,7 +1,10 @@
 // Candidate tracking by ZNCC in a square window (SPEC §7). Unlike active
 // search there is no innovation ellipse: a candidate is not in the filter
-// state yet, so its motion is bounded only by the window.
+// state yet, so the window comes from the camera's motion and the depths
+// the candidate may have.
 #include <didslam/candidate_tracker.hpp>
+#include <didslam/delayed_init.hpp>
+#include <didslam/rotation.hpp>
 
 #include <cmath>
 
@@ -19,6 +22,44 @@ int clampToInt(S v, int lo, int hi) {
 }
 
 }  // namespace
+
+template <typename S>
+Status predictCandidateWindow(const CameraModel<S>& camera, const Pose<S>& pose_prev,
+                              const Vec2<S>& uv_prev, const Pose<S>& pose_now, S min_depth_m,
+                              S margin_px, CandidateWindow<S>& out) {
+  if (!std::isfinite(min_depth_m) || !(min_depth_m > S(0)) || !std::isfinite(margin_px) ||
+      !(margin_px > S(0)))
+    return Status::kInvalidArgument;
+  Vec3<S> d;
+  Status st = worldRay<S>(camera, pose_prev, uv_prev, d);
+  if (st != Status::kOk) return st;
+  // In the rho-scaled form of Eq. 8, h_C = R_CW (rho (r_prev - r_now) + d):
+  // rho = 0 is the point at infinity (pure rotation), rho = 1/min_depth the
+  // nearest; the image of the band lies between their projections.
+  const Mat3<S> R_CW = rotationMatrix(pose_now.q_WC).transpose();
+  const Vec3<S> far_C = R_CW.lazyProduct(d);
+  if (!(far_C.z() > S(0))) return Status::kBehindCamera;
+  Vec2<S> far_uv;
+  st = camera.project(far_C, far_uv, nullptr);
+  if (st != Status::kOk) return st;
+  Vec2<S> lo = far_uv, hi = far_uv;
+  const Vec3<S> near_C =
+      R_CW.lazyProduct(Vec3<S>((pose_prev.r_WC - pose_now.r_WC) / min_depth_m + d));
+  Vec2<S> near_uv;
+  // A near end behind the camera (or projected off to nowhere) leaves the
+  // far end alone: the depths seen from pose_now start in front of it.
+  if (near_C.z() > S(0) && camera.project(near_C, near_uv, nullptr) == Status::kOk &&
+      near_uv.allFinite()) {
+    lo = lo.cwiseMin(near_uv);
+    hi = hi.cwiseMax(near_uv);
+  }
+  out = CandidateWindow<S>{};
+  out.centre = (lo + hi) * S(0.5);
+  out.band_px = (hi - lo).norm();
+  const S half = std::fmax(hi.x() - lo.x(), hi.y() - lo.y()) * S(0.5) + margin_px;
+  out.halfWindow_px = clampToInt(std::ceil(half), 1, TrackParams::kMaxHalfWindow_px);
+  return Status::kOk;
+}
 
 template <typename S>
 Status trackPatch(const Patch& patch, const GreyImageView& image, const Vec2<S>& last,
@@ -60,6 +101,12 @@ Status trackPatch(const Patch& patch, const GreyImageView& image, const Vec2<S>&
                                           params.subpixel, result);
 }
 
+template Status predictCandidateWindow<float>(const CameraModel<float>&, const Pose<float>&,
+                                              const Vec2<float>&, const Pose<float>&, float,
+                                              float, CandidateWindow<float>&);
+template Status predictCandidateWindow<double>(const CameraModel<double>&, const Pose<double>&,
+                                               const Vec2<double>&, const Pose<double>&, double,
+                                               double, CandidateWindow<double>&);
 template Status trackPatch<float>(const Patch&, const GreyImageView&, const Vec2<float>&,
                                   const TrackParams&, PatchMatch<float>&);
 template Status trackPatch<double>(const Patch&, const GreyImageView&, const Vec2<double>&,

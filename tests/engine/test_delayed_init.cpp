@@ -5,6 +5,7 @@
 #include <didslam/inverse_depth.hpp>
 #include <didslam/rotation.hpp>
 #include <didslam/sim/random.hpp>
+#include <didslam/state_layout.hpp>
 #include <doctest/doctest.h>
 
 #include <Eigen/Dense>
@@ -231,4 +232,82 @@ TEST_CASE("Monte-Carlo: the promoted covariance matches the sampled spread") {
   // check can tell a wrong covariance from a right one.
   const Mat6<double> incomplete = promotionInputCovariance<double>(pr.J_y_lambda, P1, spx);
   CHECK(std::fabs(sampled(5, 5) - incomplete(5, 5)) / predicted(5, 5) > 0.08);
+}
+
+TEST_CASE_TEMPLATE("promotion on the ray: the ray's angles, the prior's depth, Jacobians against central differences", S, float, double) {
+  const CameraModel<S> cam = camera<S>();
+  sim::Random rng(13);
+  int tested = 0;
+  for (int i = 0; i < 200 && tested < 50; ++i) {
+    Scene<S> sc;
+    if (!makeScene(rng, cam, 0.2, sc)) continue;
+    Promotion<S> pr;
+    const S rho_prior = S(0.4);
+    REQUIRE(promoteOnRay<S>(cam, sc.pose1, sc.uv1, rho_prior, pr) == Status::kOk);
+    ++tested;
+    // The feature lies on the ray through uv1 at 1/rho_prior.
+    Vec3<S> p;
+    REQUIRE(inverseDepthToEuclidean<S>(pr.y, p, nullptr) == Status::kOk);
+    const Vec3<double> to_point = sc.point - sc.pose1.r_WC.template cast<double>();
+    const Vec3<double> to_feature = (p - sc.pose1.r_WC).template cast<double>();
+    CHECK(to_feature.normalized().dot(to_point.normalized()) > 1 - 1e-5);
+    CHECK(std::fabs(to_feature.norm() - 1 / double(rho_prior)) < 1e-3);
+    CHECK(pr.y(StateLayout::kRho) == rho_prior);
+    CHECK(pr.J_y_xv.isZero());  // nothing of the current camera enters
+    Mat<S, 11, 1> lam;
+    lam << sc.pose1.r_WC, sc.pose1.q_WC, sc.uv1, sc.uv2;
+    auto fl = [&](const Mat<S, 11, 1>& l) {
+      Pose<S> p1;
+      p1.r_WC = l.template head<3>();
+      p1.q_WC = l.template segment<4>(3);
+      Promotion<S> o;
+      REQUIRE(promoteOnRay<S>(cam, p1, Vec2<S>(l.template segment<2>(7)), rho_prior, o) ==
+              Status::kOk);
+      return o.y;
+    };
+    const S h = didslam::test::DiffTolerance<S>::kStep;
+    const S tol = (sizeof(S) == 4 ? S(2e-2) : S(1e-5));
+    CHECK(relativeError(pr.J_y_lambda, centralDifference<6, 11>(fl, lam, h)) < tol);
+  }
+  CHECK(tested >= 40);
+}
+
+TEST_CASE("the inverse-depth prior: fused by weight, a measured depth kept, an unmeasured one replaced") {
+  // rho = w rho_D + (1 - w) rho_prior with w = s_p² / (s_D² + s_p²): check
+  // the weight, the mean, the scaled Jacobian rows and the fused variance
+  // against the textbook product of two Gaussians.
+  const CameraModel<double> cam = camera<double>();
+  sim::Random rng(14);
+  const Mat<double, 7, 7> P_pose = Mat<double, 7, 7>::Identity() * 1e-6;
+  const Mat<double, 7, 7> P1 = Mat<double, 7, 7>::Identity() * 1e-6;
+  int tested = 0;
+  for (int i = 0; i < 200 && tested < 20; ++i) {
+    Scene<double> sc;
+    if (!makeScene(rng, cam, rng.uniform(0.02, 0.6), sc)) continue;
+    Promotion<double> pr;
+    if (promoteCandidate<double>(cam, sc.pose1, sc.uv1, sc.pose2, sc.uv2, pr) != Status::kOk) continue;
+    ++tested;
+    const Mat6<double> P_extra0 = promotionInputCovariance<double>(pr.J_y_lambda, P1, 1.0);
+    const int k = StateLayout::kRho;
+    const Mat<double, 1, 7> J = pr.J_y_xv.block<1, 7>(k, 0);
+    const double var_D = (J * P_pose * J.transpose())(0, 0) + P_extra0(k, k);
+    const double rho_D = pr.y(k);
+    for (double sigma_prior : {1e-3, 0.3, 30.0}) {
+      Promotion<double> f = pr;
+      Mat6<double> P_extra = P_extra0;
+      const double rho_prior = 0.5;
+      const double w = fuseInverseDepthPrior<double>(P_pose, rho_prior, sigma_prior, f, P_extra);
+      const double var_p = sigma_prior * sigma_prior;
+      CHECK(w == doctest::Approx(var_p / (var_D + var_p)));
+      CHECK(f.y(k) == doctest::Approx((rho_D / var_D + rho_prior / var_p) / (1 / var_D + 1 / var_p)));
+      const Mat<double, 1, 7> Jf = f.J_y_xv.block<1, 7>(k, 0);
+      const double var_fused = (Jf * P_pose * Jf.transpose())(0, 0) + P_extra(k, k);
+      CHECK(var_fused == doctest::Approx(1 / (1 / var_D + 1 / var_p)).epsilon(1e-9));
+      CHECK((f.J_y_lambda.row(k) - w * pr.J_y_lambda.row(k)).norm() < 1e-12);
+      CHECK((f.y.head<5>() - pr.y.head<5>()).norm() == 0.0);
+      if (sigma_prior > 10) CHECK(std::fabs(f.y(k) - rho_D) < 1e-3 * std::fabs(rho_D) + 1e-6);
+      if (sigma_prior < 1e-2 && var_D > 1e-4) CHECK(std::fabs(f.y(k) - rho_prior) < 0.05);
+    }
+  }
+  CHECK(tested >= 15);
 }

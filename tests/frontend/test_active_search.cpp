@@ -187,31 +187,48 @@ TEST_CASE_TEMPLATE("active search ignores a better decoy outside the gate", S, f
   CHECK(m.score == doctest::Approx(1.0f).epsilon(1e-6));
 }
 
-TEST_CASE_TEMPLATE("active search refuses regions above the area limit", S, float, double) {
+TEST_CASE_TEMPLATE("active search scans large regions coarse-to-fine and refuses only past the largest stride", S, float, double) {
   renderTexture(gA, W, H, 4u);
   Patch p;
   REQUIRE(p.extract(gA.view(), 70, 55) == Status::kOk);
   ActiveSearchParams<S> params;
   params.maxSearchArea_px = S(1000);
+  constexpr int kS = ActiveSearchParams<S>::kMaxStride;
+  const int bound = 1000 + ActiveSearchParams<S>::kCoarseKept * (2 * kS - 1) * (2 * kS - 1);
   PatchMatch<S> m;
-  // pi 5.991 400 = 7528 px² > 1000: not searched at all.
-  REQUIRE(activeSearch(p, gA.view(), Vec2<S>(S(70), S(55)), cov<S>(400, 0, 400), params, m) ==
+  // pi 5.991 400 = 7528 px² > 1000, the prediction 9 px off the patch:
+  // searched on a lattice, then at full resolution, and the exact pixel found.
+  REQUIRE(activeSearch(p, gA.view(), Vec2<S>(S(79), S(51)), cov<S>(400, 0, 400), params, m) ==
           Status::kOk);
-  CHECK(m.outcome == MatchOutcome::kAreaTooLarge);
-  CHECK(m.evaluated == 0);
   CHECK(double(m.ellipseArea_px) > 1000.0);
-  // Just under the limit it is searched.
+  CHECK(m.regionPixels > 1000);
+  CHECK(m.outcome == MatchOutcome::kMatched);
+  CHECK(m.peakX_px == 70);
+  CHECK(m.peakY_px == 55);
+  CHECK(m.evaluated > 0);
+  CHECK(m.evaluated <= bound);
+  CHECK(m.evaluated < m.regionPixels);
+  // Just under the limit it is scanned whole.
   REQUIRE(activeSearch(p, gA.view(), Vec2<S>(S(70), S(55)), cov<S>(25, 0, 25), params, m) ==
           Status::kOk);
   CHECK(m.outcome == MatchOutcome::kMatched);
+  CHECK(m.evaluated == m.regionPixels);
   CHECK(m.evaluated <= 1000);
   // A thin ellipse: area pi 5.991 5 = 94 px², but a whole column of ~100
-  // lattice pixels: refused by the pixel count.
-  params.maxSearchArea_px = S(100);
+  // lattice pixels: over the limit by the pixel count, so coarse-to-fine.
+  params.maxSearchArea_px = S(50);
   REQUIRE(activeSearch(p, gA.view(), Vec2<S>(S(70), S(55)), cov<S>(0.01, 0, 2500), params, m) ==
           Status::kOk);
   CHECK(double(m.ellipseArea_px) < 100.0);
-  CHECK(m.regionPixels > 100);
+  CHECK(m.regionPixels > 50);
+  CHECK(m.outcome == MatchOutcome::kMatched);
+  CHECK(m.peakY_px == 55);
+  CHECK(m.evaluated < m.regionPixels);
+  // Past kMaxStride² times the limit: refused before any ZNCC.
+  params.maxSearchArea_px = S(10);
+  REQUIRE(activeSearch(p, gA.view(), Vec2<S>(S(70), S(55)), cov<S>(400, 0, 400), params, m) ==
+          Status::kOk);
+  CHECK(double(m.ellipseArea_px) > double(kS * kS) * 10.0);
   CHECK(m.outcome == MatchOutcome::kAreaTooLarge);
   CHECK(m.evaluated == 0);
 }

@@ -2,6 +2,7 @@
 // sub-pixel accuracy, loses it when it leaves the window, bounds its work,
 // and rejects bad input.
 #include <didslam/candidate_tracker.hpp>
+#include <didslam/rotation.hpp>
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -126,4 +127,92 @@ TEST_CASE("the tracker rejects bad input") {
   CHECK(trackPatch(p, gFrame.view(), last, bp, m) == Status::kInvalidArgument);
   bp.tauNcc = std::numeric_limits<float>::infinity();
   CHECK(trackPatch(p, gFrame.view(), last, bp, m) == Status::kNonFinite);
+}
+
+namespace {
+
+template <typename S>
+CameraModel<S> trackerCamera() {
+  CameraIntrinsics<S> k;
+  k.width = 752;
+  k.height = 480;
+  k.fx = k.fy = S(450);
+  k.cx = S(375.5);
+  k.cy = S(239.5);
+  k.k1 = S(-0.28);
+  k.k2 = S(0.07);
+  CameraModel<S> c;
+  REQUIRE(c.init(k) == Status::kOk);
+  return c;
+}
+
+// q(axis-angle) for a small rotation about a unit axis.
+template <typename S>
+Quat<S> axisAngle(S x, S y, S z, S angle) {
+  const S s = std::sin(angle / S(2));
+  return Quat<S>(std::cos(angle / S(2)), s * x, s * y, s * z);
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("the candidate window holds the point's true pixel at every depth it may have", S, float, double) {
+  // A camera turning 2° about y and moving 3 cm between two frames (real
+  // footage: ~15 px of image motion at f = 450): wherever the point lies on
+  // its ray, from min_depth to far away, its projection from the new pose
+  // falls inside the predicted window.
+  const CameraModel<S> cam = trackerCamera<S>();
+  Pose<S> prev, now;
+  prev.r_WC = Vec3<S>(S(0.1), S(-0.2), S(0.05));
+  prev.q_WC = axisAngle<S>(S(0), S(1), S(0), S(0.3));
+  now.r_WC = prev.r_WC + Vec3<S>(S(0.03), S(0.005), S(-0.01));
+  now.q_WC = axisAngle<S>(S(0), S(1), S(0), S(0.3) + S(0.035));
+  const Mat3<S> R_prev = rotationMatrix(prev.q_WC);
+  const Mat3<S> R_now = rotationMatrix(now.q_WC);
+  const S min_depth = S(0.5);
+  const S margin = S(2);
+  int checked = 0;
+  for (const Vec2<S> uv : {Vec2<S>(S(375), S(240)), Vec2<S>(S(100), S(60)), Vec2<S>(S(650), S(420))}) {
+    CandidateWindow<S> w;
+    REQUIRE(predictCandidateWindow<S>(cam, prev, uv, now, min_depth, margin, w) == Status::kOk);
+    CHECK(w.halfWindow_px >= 3);
+    CHECK(w.halfWindow_px <= TrackParams::kMaxHalfWindow_px);
+    CHECK(double(w.band_px) > 0.5);  // the depth is unknown: the band is not a point
+    Vec2<S> xn;
+    REQUIRE(cam.unproject(uv, xn, nullptr) == Status::kOk);
+    const Vec3<S> ray_W = R_prev * Vec3<S>(xn.x(), xn.y(), S(1));
+    for (S z : {S(0.5), S(0.8), S(1.5), S(4), S(20), S(1000)}) {
+      const Vec3<S> p_W = prev.r_WC + ray_W * z;  // depth z along the optical axis
+      Vec2<S> truth;
+      REQUIRE(cam.project(Vec3<S>(R_now.transpose() * (p_W - now.r_WC)), truth, nullptr) ==
+              Status::kOk);
+      CHECK(std::abs(double(truth.x() - w.centre.x())) <= double(w.halfWindow_px));
+      CHECK(std::abs(double(truth.y() - w.centre.y())) <= double(w.halfWindow_px));
+      ++checked;
+    }
+  }
+  CHECK(checked == 18);
+  // Without motion the window is the margin around the pixel itself.
+  CandidateWindow<S> still;
+  REQUIRE(predictCandidateWindow<S>(cam, prev, Vec2<S>(S(200), S(300)), prev, min_depth, margin,
+                                    still) == Status::kOk);
+  CHECK(double((still.centre - Vec2<S>(S(200), S(300))).norm()) < 1e-2);
+  CHECK(still.halfWindow_px == 2);
+}
+
+TEST_CASE_TEMPLATE("the candidate window refuses bad input and rays behind the camera", S, float, double) {
+  const CameraModel<S> cam = trackerCamera<S>();
+  Pose<S> prev, turned;
+  turned.q_WC = axisAngle<S>(S(0), S(1), S(0), S(3.14159265358979323846));  // looking back
+  CandidateWindow<S> w;
+  CHECK(predictCandidateWindow<S>(cam, prev, Vec2<S>(S(375), S(240)), turned, S(0.5), S(2), w) ==
+        Status::kBehindCamera);
+  CHECK(predictCandidateWindow<S>(cam, prev, Vec2<S>(S(375), S(240)), prev, S(0), S(2), w) ==
+        Status::kInvalidArgument);
+  CHECK(predictCandidateWindow<S>(cam, prev, Vec2<S>(S(375), S(240)), prev, S(0.5), S(-1), w) ==
+        Status::kInvalidArgument);
+  const S nan = std::numeric_limits<S>::quiet_NaN();
+  CHECK(predictCandidateWindow<S>(cam, prev, Vec2<S>(S(375), S(240)), prev, nan, S(2), w) ==
+        Status::kInvalidArgument);
+  CHECK(predictCandidateWindow<S>(cam, prev, Vec2<S>(nan, S(240)), prev, S(0.5), S(2), w) !=
+        Status::kOk);
 }

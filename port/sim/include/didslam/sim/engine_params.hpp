@@ -22,12 +22,22 @@ namespace didslam::sim {
 ///   (frame ~1650) and lost its map, at 0.5 px it did not (README, "Engine").
 /// - max_promotions_per_frame = 2: candidates detected in one frame reach
 ///   the parallax in one frame, and a burst of promotions distorted the map.
+/// - sigma_alpha = 2 rad/s²: the synthetic trajectories turn as smoothly as
+///   the paper's (sigma² = 4); the library default is set for real footage.
+/// - tau_track = 0.9: the renderer's patches match their true track almost
+///   exactly, so a stricter candidate threshold costs nothing and keeps the
+///   moving panel's look-alikes out of the map (panel from 4 s, seeds 1-3,
+///   HOHCT / none: 22.6 / 46.7, 22.4 / 79.8, 27.0 / 67.6 mm; with the
+///   library's 0.85: 285.6 / 369.7, 44.6 / 78.3, 52.1 / 76.7 mm). Real
+///   footage needs 0.85 (README, "Real video").
 template <typename S>
 EngineParams<S> syntheticEngineParams() {
   EngineParams<S> p;
   p.b_min = S(0.05);
   p.sigma_px = S(0.5);
   p.max_promotions_per_frame = 2;
+  p.sigma_alpha = S(2);
+  p.tau_track = 0.9f;
   return p;
 }
 
