@@ -473,6 +473,7 @@ int runCommand(int argc, char** argv) {
     }
     row.state = toString(r.state);
     row.predicted = r.predicted;
+    row.searched = r.searched;
     row.matched = r.matched;
     row.rejected = r.rejected;
     row.features = r.features;

@@ -25,7 +25,7 @@ struct FrameRow {
   double t = 0;            ///< seconds (the source's time stamp)
   const char* status = "";  ///< toString(Status) of the frame, or of the acquire
   const char* state = "";   ///< toString(TrackingState), empty when not processed
-  int predicted = 0, matched = 0, rejected = 0, features = 0, candidates = 0;
+  int predicted = 0, searched = 0, matched = 0, rejected = 0, features = 0, candidates = 0;
   int initialised = 0, removed = 0;
   long long evaluated = 0;  ///< validator hypotheses (HOHCT) or nodes (JCBB)
   StageTimes times;

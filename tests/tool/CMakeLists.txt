@@ -23,7 +23,6 @@ if(DIDSLAM_BUILD_EXAMPLES)
   add_test(NAME test_run_vamr_checkerboard
     COMMAND ${DIDSLAM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_vamr_test.sh
       $<TARGET_FILE:didslam> ${DIDSLAM_DATA_DIR}/vamr_checkerboard
-      ${PROJECT_SOURCE_DIR}/examples/configs/vamr_checkerboard.conf
       "${CMAKE_CROSSCOMPILING_EMULATOR}")
   set_tests_properties(test_run_vamr_checkerboard PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()

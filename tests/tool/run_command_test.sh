@@ -31,7 +31,7 @@ fi
 [ "$(wc -l < "${out}/frames.csv")" = 41 ] || fail "frames.csv: $(wc -l < "${out}/frames.csv") lines, want header + 40"
 head -n 1 "${out}/frames.csv" | grep -q '^frame,time_s,status,state,predicted,matched,rejected,features,candidates' ||
   fail "frames.csv header"
-awk -F, 'NR > 1 && NF != 20 {exit 1}' "${out}/frames.csv" || fail "frames.csv: a row without 20 fields"
+awk -F, 'NR > 1 && NF != 21 {exit 1}' "${out}/frames.csv" || fail "frames.csv: a row without 21 fields"
 grep -q '^ATE SE(3) ' "${out}/summary.txt" || fail "summary.txt has no ATE"
 grep -q '^r histogram' "${work}/short.stdout" || fail "stdout has no r histogram"
 head -c 4 "${out}/trajectory.svg" | grep -q '<svg' || fail "trajectory.svg does not start with <svg"
@@ -84,7 +84,7 @@ st=$(stopped_run KILL "${work}/kill")
 [ "${st}" = 137 ] || fail "SIGKILL run exited ${st}, want 137"
 rows=$(tum_rows "${work}/kill/trajectory.tum")
 { [ "${rows}" != bad ] && [ "${rows}" -ge 20 ]; } || fail "SIGKILL run: trajectory rows ${rows} (every row must be whole)"
-awk -F, 'NR > 1 && NF != 20 {exit 1}' "${work}/kill/frames.csv" || fail "SIGKILL run: a partial frames.csv row"
+awk -F, 'NR > 1 && NF != 21 {exit 1}' "${work}/kill/frames.csv" || fail "SIGKILL run: a partial frames.csv row"
 
 # 4. didslam eval on the short run (only where the tool has the file port).
 if "${emu[@]}" "${tool}" --help | grep -q '^  eval '; then
@@ -94,7 +94,10 @@ if "${emu[@]}" "${tool}" --help | grep -q '^  eval '; then
   grep -q '^associated  40 of 40' "${work}/eval.stdout" || fail "eval: $(head -n 1 "${work}/eval.stdout")"
   run_se3=$(awk '/^ATE SE\(3\)/ {print $3}' "${out}/summary.txt")
   eval_se3=$(awk '/^ATE SE\(3\)/ {printf "%.4f", $3}' "${work}/eval.stdout")
-  [ "${run_se3}" = "${eval_se3}" ] || fail "eval ATE SE(3) ${eval_se3} differs from run's ${run_se3}"
+  # Printed to 4 decimals from poses that trajectory.tum rounds to 1e-9: a
+  # value on a rounding boundary may print one unit apart, no more.
+  awk -v a="${run_se3}" -v b="${eval_se3}" 'BEGIN { d = a - b; exit !(d <= 0.00011 && d >= -0.00011) }' ||
+    fail "eval ATE SE(3) ${eval_se3} differs from run's ${run_se3}"
   didslam eval --gt "${out}/groundtruth.tum" > /dev/null 2> "${work}/err"
   [ $? = 2 ] || fail "eval without --est: want exit 2"
   echo "1 2 3" > "${work}/broken.tum"

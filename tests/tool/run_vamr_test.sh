@@ -1,17 +1,17 @@
 #!/usr/bin/env bash
 # `didslam run` on the real hand-held checkerboard sequence (README, "Real
-# data"), HOHCT, metric start alone: the absolute trajectory error with no
-# alignment must stay under 1 % of the path length (issue 5's target).
+# video") with the library defaults (no config file), HOHCT, metric start
+# alone: the absolute trajectory error with no alignment must stay under 1 %
+# of the path length (the real-video issue's target).
 #
-# Why 1 %: on x86-64 the run measures 0.13 % (3.0 mm over 2.38 m) with the
-# shipped config; the good band of process noise is narrow (README), so a
-# change that loses the track jumps to tens of centimetres — far above the
-# bound — while rounding differences stay far below it.
-#   run_vamr_test.sh <didslam> <data dir> <config> [<emulator;args>]
+# Why 1 %: on x86-64 the run measures 0.51 % (12.1 mm over 2.38 m); a change
+# that loses the track jumps to tens of centimetres (34.7 % with the former
+# defaults) — far above the bound — while rounding differences stay below it.
+#   run_vamr_test.sh <didslam> <data dir> [<emulator;args>]
 # Exit 77 (ctest: skipped) when the data or JPEG decoding is absent.
 set -u
-tool="$1" data="$2" config="$3"
-IFS=';' read -r -a emu <<< "${4:-}"
+tool="$1" data="$2"
+IFS=';' read -r -a emu <<< "${3:-}"
 if [ ! -f "${data}/rgb.txt" ]; then
   echo "SKIP: no real data at ${data} (see the README's 'Real data')"
   exit 77
@@ -22,7 +22,7 @@ if ! "${emu[@]}" "${tool}" --help | grep -q '^  eval '; then
 fi
 work="$(mktemp -d)"
 trap 'rm -rf "${work}"' EXIT
-"${emu[@]}" "${tool}" run --dataset "${data}" --config "${config}" --validator hohct \
+"${emu[@]}" "${tool}" run --dataset "${data}" --validator hohct \
   --out "${work}" --quiet > "${work}/stdout" 2> "${work}/stderr"
 st=$?
 cat "${work}/stdout"
