@@ -58,7 +58,8 @@ extern template Status predictCandidateWindow<double>(const CameraModel<double>&
                                                       const Pose<double>&, double, double,
                                                       CandidateWindow<double>&);
 
-/// Scores every pixel of the (2W + 1)² window centred on round(last) where a
+/// Scores every pixel of the (2W + 1)² window centred on round(last) (the
+/// candidate's last pixel, or the centre predictCandidateWindow gives) where a
 /// patch window fits and returns the best: kMatched with z refined to
 /// sub-pixel when its ZNCC >= tauNcc, else kNoMatch (the candidate is lost).
 /// result.evaluated counts the window's evaluated pixels; regionPixels

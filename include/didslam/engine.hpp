@@ -126,7 +126,7 @@ struct FrameResult {
   Vec3<S> v_W = Vec3<S>::Zero();
   Vec3<S> w_C = Vec3<S>::Zero();
   int predicted = 0;    ///< features predicted inside the image
-  int searched = 0;     ///< of those, searched (whole ellipse, or its central part)
+  int searched = 0;     ///< of those, searched (whole ellipse, or coarse-to-fine)
   int matched = 0;      ///< m: pairs handed to the validator
   int rejected = 0;     ///< r: pairs the validator rejected
   int features = 0;     ///< features in the state after the frame
@@ -228,8 +228,10 @@ class Engine {
   void validateAndUpdate(FrameResult<S>& out);
   void manageMap(FrameResult<S>& out);
   void trackAndPromote(const GreyImageView& image, S dt, FrameResult<S>& out);
+  int visibleFeatureCount() const;
   S inverseDepthPrior() const;
-  bool promote(const Candidate& c, const Pose<S>& now_pose, bool waited);
+  bool mayPromote(const Candidate& c, const Pose<S>& now_pose, bool waited) const;
+  bool promote(const Candidate& c, const Pose<S>& now_pose, bool waited, S rho_prior);
   void detectCandidates(const GreyImageView& image, FrameResult<S>& out);
   Status addReferenceFeature(const ReferencePoint<S>& ref, const GreyImageView& image);
   Status startFilter(const Pose<S>& pose);

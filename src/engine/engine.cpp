@@ -293,8 +293,11 @@ void Engine<C>::trackAndPromote(const GreyImageView& image, S dt, FrameResult<S>
   for (int k = 0; k < 3; ++k) var_w = std::fmax(var_w, P(L::kW + k, L::kW + k));
   const S margin = S(params_.track_half_window_px) +
                    S(3) * camera_.intrinsics().fx * std::sqrt(var_w) * dt;
-  int visible = 0;
-  for (int k = 0; k < filter_.featureCount(); ++k) visible += features_[k].visible ? 1 : 0;
+  const int visible = visibleFeatureCount();
+  // The map's inverse-depth prior, computed when a promotion first needs it
+  // and again after each promotion (the new feature joins the median).
+  S rho_prior = S(0);
+  bool prior_known = false;
   const std::int64_t t0 = now();
   std::int64_t t_promote = 0;
   int i = 0;
@@ -325,9 +328,16 @@ void Engine<C>::trackAndPromote(const GreyImageView& image, S dt, FrameResult<S>
     const bool waited = last_timestamp_ns_ - c.first_timestamp_ns >= candidate_wait_ns_ &&
         visible + out.initialised < params_.min_features_on_screen;
     bool promoted = false;
-    if (filter_.featureCount() < kMaxFeatures && under_cap && promote(c, now_pose, waited)) {
-      ++out.initialised;
-      promoted = true;
+    if (filter_.featureCount() < kMaxFeatures && under_cap && mayPromote(c, now_pose, waited)) {
+      if (!prior_known) {
+        rho_prior = inverseDepthPrior();
+        prior_known = true;
+      }
+      if (promote(c, now_pose, waited, rho_prior)) {
+        ++out.initialised;
+        promoted = true;
+        prior_known = false;
+      }
     }
     t_promote += now() - a;
     if (promoted) {
@@ -338,6 +348,27 @@ void Engine<C>::trackAndPromote(const GreyImageView& image, S dt, FrameResult<S>
   }
   out.times.promotion_us = double(t_promote) * 1e-3;
   out.times.detection_us = microseconds(t0, now()) - out.times.promotion_us;
+}
+
+template <typename C>
+int Engine<C>::visibleFeatureCount() const {
+  int n = 0;
+  for (int i = 0; i < filter_.featureCount(); ++i) n += features_[i].visible ? 1 : 0;
+  return n;
+}
+
+template <typename C>
+bool Engine<C>::mayPromote(const Candidate& c, const Pose<S>& now_pose, bool waited) const {
+  // Most tracked candidates are far from the parallax test each frame; the
+  // parallax alone (no Jacobians) turns those away before promote() builds
+  // the whole Promotion. The margins keep every candidate the full test
+  // could accept: the two computations round differently, by far less.
+  if (waited) return true;
+  Parallax<S> px;
+  if (computeParallax<S>(camera_, c.pose1, c.uv1, now_pose, c.uv_last, px) != Status::kOk)
+    return true;  // let promote() decide on its own triangle
+  return px.alpha >= params_.alpha_min - S(1e-3) &&
+         px.baseline_m >= params_.b_min * (S(1) - S(1e-3));
 }
 
 template <typename C>
@@ -355,11 +386,10 @@ typename C::Scalar Engine<C>::inverseDepthPrior() const {
 }
 
 template <typename C>
-bool Engine<C>::promote(const Candidate& c, const Pose<S>& now_pose, bool waited) {
+bool Engine<C>::promote(const Candidate& c, const Pose<S>& now_pose, bool waited, S rho_prior) {
   // The depth from the parallax (Algorithm 7) when it is measured, fused
   // with the map's inverse-depth prior; the prior alone, on the candidate's
   // ray, when a candidate that waited has no usable triangle.
-  const S rho_prior = inverseDepthPrior();
   Promotion<S> pr;
   Mat6<S> P_extra;
   const Status st = promoteCandidate<S>(camera_, c.pose1, c.uv1, now_pose, c.uv_last, pr);
@@ -393,8 +423,7 @@ template <typename C>
 void Engine<C>::detectCandidates(const GreyImageView& image, FrameResult<S>& out) {
   // SPEC §7: detect only when visible features + candidates run short, in
   // grid cells holding neither, strongest first, a patch apart.
-  int visible = candidate_count_;
-  for (int i = 0; i < filter_.featureCount(); ++i) visible += features_[i].visible ? 1 : 0;
+  const int visible = candidate_count_ + visibleFeatureCount();
   const int room = kMaxCandidates - candidate_count_;
   if (visible >= params_.min_features_on_screen || room <= 0) return;
   const std::int64_t t0 = now();

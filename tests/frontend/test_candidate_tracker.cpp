@@ -171,7 +171,7 @@ TEST_CASE_TEMPLATE("the candidate window holds the point's true pixel at every d
   const S min_depth = S(0.5);
   const S margin = S(2);
   int checked = 0;
-  for (const Vec2<S> uv : {Vec2<S>(S(375), S(240)), Vec2<S>(S(100), S(60)), Vec2<S>(S(650), S(420))}) {
+  for (const Vec2<S>& uv : {Vec2<S>(S(375), S(240)), Vec2<S>(S(100), S(60)), Vec2<S>(S(650), S(420))}) {
     CandidateWindow<S> w;
     REQUIRE(predictCandidateWindow<S>(cam, prev, uv, now, min_depth, margin, w) == Status::kOk);
     CHECK(w.halfWindow_px >= 3);
