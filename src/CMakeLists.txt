@@ -14,6 +14,7 @@ add_library(didslam_core STATIC
   dense.cpp
   filter.cpp
   delayed_init.cpp
+  candidate_store.cpp
 )
 # Each module folder (validation/, frontend/, …) lists its own sources in a
 # sources.cmake of target_sources(didslam_core PRIVATE …).

@@ -53,8 +53,11 @@ CameraState<typename C::Scalar> Filter<C>::cameraState() const {
 }
 
 template <typename C>
-Mat<typename C::Scalar, 7, 1> Filter<C>::pose() const {
-  return Eigen::Map<const Mat<S, 7, 1>>(x_ + L::kR);
+Pose<typename C::Scalar> Filter<C>::pose() const {
+  Pose<S> p;
+  p.r_WC = Eigen::Map<const Vec3<S>>(x_ + L::kR);
+  p.q_WC = Eigen::Map<const Quat<S>>(x_ + L::kQ);
+  return p;
 }
 
 template <typename C>
@@ -133,7 +136,8 @@ Status Filter<C>::predictMeasurement(int i, const CameraModel<S>& camera,
   if (!initialised_ || i < 0 || i >= n_) return Status::kNotFound;
   Vec2<S> h;
   FeatureJacobian<S> J;
-  const Status st = predictFeaturePixel(camera, pose(), feature(i), h, &J);
+  const Mat<S, 7, 1> pose_vector = Eigen::Map<const Mat<S, 7, 1>>(x_ + L::kR);
+  const Status st = predictFeaturePixel(camera, pose_vector, feature(i), h, &J);
   if (st != Status::kOk) return st;
   if (!finite(J.J_h_pose) || !finite(J.J_h_yi)) return Status::kNonFinite;
   out.feature = i;

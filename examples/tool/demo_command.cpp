@@ -91,7 +91,7 @@ int runDemo(int frames, int points, unsigned long long seed) {
     matched_total += m;
     // Error against the truth: position, and the rotation of q_true^* ⊗ q_est.
     const CameraState<double>& truth = sim.truth();
-    const Mat<double, 7, 1> pose = filter.pose().template cast<double>();
+    const Mat<double, 7, 1> pose = filter.cameraState().template head<7>().template cast<double>();
     const double pos = (pose.head<3>() - truth.head<3>()).norm();
     const Quat<double> qt = truth.segment<4>(StateLayout::kQ);
     const Quat<double> dq = quatMultiply<double>(Quat<double>(qt(0), -qt(1), -qt(2), -qt(3)),

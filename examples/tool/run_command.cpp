@@ -433,8 +433,8 @@ int runCommand(int argc, char** argv) {
     return 1;
   }
   if (dump.file) engine.setProblemSink(&ProblemDump::sink, &dump);
-  tally.estimate.push_back(stampedPose<S>(t0, engine.filter().pose().template head<3>(),
-                                               engine.filter().pose().template tail<4>()));
+  tally.estimate.push_back(stampedPose<S>(t0, engine.filter().pose().r_WC,
+                                               engine.filter().pose().q_WC));
   out.writePose(tally.estimate.back());
   FrameRow init_row;
   init_row.t = t0;

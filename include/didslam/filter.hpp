@@ -7,6 +7,7 @@
 #include <didslam/config.hpp>
 #include <didslam/measurement_model.hpp>
 #include <didslam/motion_model.hpp>
+#include <didslam/pose.hpp>
 #include <didslam/state_layout.hpp>
 #include <didslam/status.hpp>
 #include <didslam/types.hpp>
@@ -66,7 +67,7 @@ class Filter {
   /// P, dim() x dim(), column-major with stride kMaxDim.
   ConstMatrixView<S> P() const { return ConstMatrixView<S>(P_, dim(), dim(), kMaxDim); }
   CameraState<S> cameraState() const;
-  Mat<S, 7, 1> pose() const;  ///< [r_WC, q_WC]
+  Pose<S> pose() const;  ///< T_WC: [r_WC, q_WC] of x_v
   Vec6<S> feature(int i) const;
 
   /// Eq. 5–7 over dt seconds: x_v' = f_v(x_v), P_vv' = F P_vv F^T + G Q G^T,

@@ -1,1 +1,6 @@
-target_sources(didslam_core PRIVATE ${CMAKE_CURRENT_LIST_DIR}/engine.cpp)
+target_sources(didslam_core PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/engine.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/engine_params.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/feature_map.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/frame_result.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/metric_start.cpp)

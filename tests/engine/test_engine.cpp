@@ -58,6 +58,20 @@ TEST_CASE("rail sequence: the trajectory error stays small and the map stays bou
   CHECK(s.max_candidates <= ConfigF::kMaxCandidates);
   CHECK(s.initialised > 0);  // DI-D really promoted features
   CHECK(s.lost_or_reset == 0);
+  // The output of this run, pinned: a refactoring (moving code between
+  // files, renaming) must leave it bit-identical; a change of behaviour
+  // updates the number in the same commit and says why. Floating-point
+  // results depend on the compiler and libm, so it is checked on the
+  // toolchain it was recorded with (x86-64, GCC 12, glibc 2.36: Debian 12,
+  // host Release) and only reported elsewhere.
+#if defined(__x86_64__) && defined(NDEBUG) && !defined(__FMA__) && defined(__GNUC__) && \
+    !defined(__clang__) && __GNUC__ == 12 && defined(__GLIBC__) && __GLIBC__ == 2 &&   \
+    __GLIBC_MINOR__ == 36
+  if (ConfigF::kMaxFeatures == 32 && ConfigF::kMaxCandidates == 32)
+    CHECK(s.digest == 0xa4b2cd2275a5faebull);
+#else
+  MESSAGE("the pinned rail digest is not checked on this toolchain");
+#endif
 }
 
 namespace {

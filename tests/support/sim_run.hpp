@@ -24,7 +24,7 @@ struct PoseScore {
 template <typename F>
 PoseScore<F> scorePose(const F& filter, const CameraState<double>& truth) {
   using L = StateLayout;
-  const Eigen::Matrix<double, 7, 1> pose = filter.pose().template cast<double>();
+  const Eigen::Matrix<double, 7, 1> pose = filter.cameraState().template head<7>().template cast<double>();
   const Quat<double> q = truth.segment<4>(L::kQ);
   const Quat<double> q_conj(q(0), -q(1), -q(2), -q(3));
   Eigen::Matrix<double, 6, 1> e;

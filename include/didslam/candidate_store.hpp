@@ -1,0 +1,99 @@
+// CandidateStore: the DI-D candidates of SPEC §7 and their policy — where
+// corners are detected, how each candidate is tracked from frame to frame,
+// and when one is promoted into the map (the mathematics of the promotion is
+// delayed_init.hpp's).
+#pragma once
+
+#include <cstdint>
+
+#include <didslam/camera_model.hpp>
+#include <didslam/config.hpp>
+#include <didslam/corner_detector.hpp>
+#include <didslam/engine_params.hpp>
+#include <didslam/feature_map.hpp>
+#include <didslam/filter.hpp>
+#include <didslam/frame_result.hpp>
+#include <didslam/image.hpp>
+#include <didslam/patch.hpp>
+#include <didslam/pose.hpp>
+#include <didslam/status.hpp>
+
+namespace didslam {
+
+/// At most Config::kMaxCandidates candidates, no heap. The engine calls
+/// trackAndPromote() then detect() once a frame, after the map's update.
+template <typename ConfigT>
+class CandidateStore {
+ public:
+  using Config = ConfigT;
+  using S = typename Config::Scalar;
+  static constexpr int kMaxFeatures = Config::kMaxFeatures;
+  static constexpr int kMaxCandidates = Config::kMaxCandidates;
+  static constexpr int kCapacity = kMaxCandidates > 0 ? kMaxCandidates : 1;
+
+  struct Candidate {
+    Patch patch;
+    Vec2<S> uv1 = Vec2<S>::Zero();      ///< pixel when detected
+    Vec2<S> uv_last = Vec2<S>::Zero();  ///< pixel in the last tracked frame
+    Pose<S> pose1;                      ///< T_WC when detected
+    Mat<S, 7, 7> P_pose1 = Mat<S, 7, 7>::Zero();
+    std::uint32_t first_frame = 0;
+    std::int64_t first_timestamp_ns = 0;
+  };
+
+  /// What a frame's tracking and promotion needs of the engine.
+  struct FrameContext {
+    const CameraModel<S>* camera = nullptr;
+    const EngineParams<S>* params = nullptr;
+    Pose<S> prev_pose;               ///< after the previous frame's update
+    std::uint32_t frame = 0;         ///< frame index
+    std::int64_t timestamp_ns = 0;
+    S dt = S(0);                     ///< seconds since the previous frame
+  };
+
+  /// Takes params' detector and wait, and empties the store. The
+  /// detector's kInvalidArgument for bad detector parameters.
+  Status init(const EngineParams<S>& params);
+
+  /// Drops every candidate and restarts the detector's scan (a new start).
+  void clear();
+  /// Drops every candidate; the scan goes on (a reset of the map).
+  void dropAll() { count_ = 0; }
+  int count() const { return count_; }
+
+  /// Tracks each candidate around where the current pose puts its first ray
+  /// (predictCandidateWindow, trackPatch), drops the lost and the too old,
+  /// and promotes those with enough parallax — or that waited
+  /// candidate_wait_s while the map is short of visible features — into a
+  /// free slot, at most max_promotions_per_frame. Counts into
+  /// out.initialised and times into out.times.
+  void trackAndPromote(const GreyImageView& image, const FrameContext& ctx, Filter<Config>& filter,
+                       FeatureMap<Config>& map, FrameResult<S>& out);
+
+  /// When the visible features and candidates fall below
+  /// min_features_on_screen, detects corners in grid cells holding neither,
+  /// each a new candidate seen from the filter's current pose. Counts into
+  /// out.detected.
+  void detect(const GreyImageView& image, const FrameContext& ctx, const Filter<Config>& filter,
+              const FeatureMap<Config>& map, FrameResult<S>& out);
+
+ private:
+  bool mayPromote(const Candidate& c, const FrameContext& ctx, const Pose<S>& now_pose,
+                  bool waited) const;
+  bool promote(const Candidate& c, const FrameContext& ctx, const Pose<S>& now_pose, bool waited,
+               S rho_prior, Filter<Config>& filter, FeatureMap<Config>& map) const;
+
+  CornerDetector detector_;
+  Candidate candidates_[kCapacity];
+  int count_ = 0;
+  std::int64_t wait_ns_ = 0;  ///< candidate_wait_s in nanoseconds
+  Corner corners_[kCapacity];
+  PixelCoord avoid_[kMaxFeatures + kCapacity];
+  std::uint8_t occupied_[CornerDetector::kMaxCells] = {};
+  int detect_start_cell_ = 0;
+};
+
+extern template class CandidateStore<ConfigF>;
+extern template class CandidateStore<ConfigD>;
+
+}  // namespace didslam

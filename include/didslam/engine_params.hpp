@@ -1,0 +1,86 @@
+// EngineParams: every runtime parameter of the engine, checked once by
+// Engine::init() (SPEC §2, §4, §5, §7–§9).
+#pragma once
+
+#include <cstdint>
+
+#include <didslam/corner_detector.hpp>
+#include <didslam/validation.hpp>
+
+namespace didslam {
+
+/// The runtime parameters of the engine (SPEC §2, §4, §5, §7–§9). Plain
+/// values, checked by Engine::init(). Units are SI unless suffixed.
+template <typename S>
+struct EngineParams {
+  // Motion model (SPEC §2). The paper: sigma² = 4 at 15 fps on a smooth
+  // hand-held path; real hand-held and drone footage turns harder (README,
+  // "Real video": chosen over the three real sequences).
+  S sigma_a = S(2);         ///< m/s²
+  S sigma_alpha = S(4.5);   ///< rad/s²
+  S sigma_px = S(1);      ///< R_uv = diag(sigma_px²), pixels
+  // Initial state (SPEC §9): P0 around the PnP pose.
+  S sigma_r0 = S(0.01);   ///< m
+  S sigma_q0 = S(0.01);   ///< rad per axis
+  S sigma_v0 = S(0.05);   ///< m/s (the camera starts at rest)
+  S sigma_w0 = S(0.05);   ///< rad/s
+  /// Reference points' world positions are known to this, metres; it sets
+  /// their features' ray and inverse-depth variance.
+  S sigma_reference_m = S(0.002);
+  // Active search (SPEC §4).
+  S chi2_search = S(5.991);  ///< gate of Eq. 9 (95 % of chi2(2))
+  S n_sigma = S(3);          ///< bounding box of the search
+  /// Larger ellipses are searched coarse-to-fine: on a lattice of about
+  /// this many windows, the best ones refined at full resolution.
+  S max_search_area_px = S(900);
+  float tau_ncc = 0.8f;      ///< least ZNCC of a match
+  // Validation (SPEC §5).
+  ValidationMethod validator = ValidationMethod::kHohct;
+  ValidationOptions validation{};
+  // DI-D (SPEC §7).
+  S alpha_min = S(0.0873);   ///< rad (paper: 5°)
+  /// m: the least baseline of a parallax promotion, a floor against pose
+  /// noise (the paper's 0.15 m suits one room; the parallax is the test).
+  S b_min = S(0.01);
+  /// A candidate tracked this long while the map is short of visible
+  /// features is promoted whatever its parallax, its inverse depth fused
+  /// with the prior below (SPEC §7; Civera's undelayed start): under
+  /// rotation a candidate may never reach alpha_min.
+  S candidate_wait_s = S(0.3);
+  /// The inverse-depth prior: the median inverse depth of the map's visible
+  /// features (1/depth_prior_m when none), with a standard deviation of
+  /// rho_prior_ratio times itself.
+  S depth_prior_m = S(2);
+  S rho_prior_ratio = S(1);
+  /// Candidate tracking (SPEC §7): a candidate is searched over the image
+  /// band of its ray from candidate_min_depth_m to infinity, seen from the
+  /// current pose, widened by this margin plus three sigma of the rotation
+  /// the filter is unsure of between two frames.
+  int track_half_window_px = 4;
+  S candidate_min_depth_m = S(0.25);  ///< nearest depth a candidate may have
+  float tau_track = 0.85f;         ///< least ZNCC to keep tracking a candidate
+  int candidate_max_age = 90;      ///< frames a candidate may wait for parallax
+  /// Candidates promoted in one frame at most; 0 = no limit (the paper).
+  /// Beyond the paper: candidates detected together reach the parallax (or
+  /// their wait) together, and a burst of promotions enters the map with
+  /// errors correlated through one pose; the rest wait a frame, still tracked.
+  int max_promotions_per_frame = 3;
+  int min_features_on_screen = 20; ///< detect when visible features + candidates fall below
+  CornerDetectorParams detector{};
+  // Bounded map (SPEC §8).
+  int age_max = 30;                ///< frames since the last validated match
+  int reject_max = 3;              ///< consecutive validator rejections
+  // Robustness.
+  S max_gap_s = S(1);        ///< larger time gaps reset the velocities
+  int lost_frames = 15;      ///< frames without an accepted match before a reset
+  /// Optional monotonic clock for the per-stage times; null gives zeros (the
+  /// core reads no clock of its own).
+  std::int64_t (*clock_ns)() = nullptr;
+};
+
+/// True when every parameter is in its range (positive and finite sigmas
+/// and thresholds, ZNCC thresholds in [-1, 1], counts at least 1).
+template <typename S>
+bool paramsValid(const EngineParams<S>& p);
+
+}  // namespace didslam

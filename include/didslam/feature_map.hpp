@@ -1,0 +1,80 @@
+// FeatureMap: the bounded map of SPEC §8 — what the engine keeps beside each
+// feature of the filter state (stable id, patch, last validated match,
+// rejections in a row, where it is seen this frame), and the aging-out that
+// keeps the map, and so the per-frame cost, bounded.
+#pragma once
+
+#include <cstdint>
+
+#include <didslam/config.hpp>
+#include <didslam/filter.hpp>
+#include <didslam/patch.hpp>
+#include <didslam/status.hpp>
+#include <didslam/types.hpp>
+
+namespace didslam {
+
+/// Slot i of the map describes feature i of the filter: the two are added
+/// and removed together (add(), removeAt()), so slot order is the filter's.
+template <typename ConfigT>
+class FeatureMap {
+ public:
+  using Config = ConfigT;
+  using S = typename Config::Scalar;
+  static constexpr int kMaxFeatures = Config::kMaxFeatures;
+
+  struct Entry {
+    std::uint32_t id = 0;            ///< stable over the run, counting up from 0
+    Patch patch;                     ///< ZNCC template, from the first detection
+    std::uint32_t last_matched = 0;  ///< frame of the last validated match
+    int rejections = 0;              ///< consecutive validator rejections
+    bool visible = false;            ///< predicted inside the image this frame
+    Vec2<S> uv = Vec2<S>::Zero();    ///< predicted (or matched) pixel this frame
+  };
+
+  /// Forget every entry and restart the ids at 0 (the filter is reset apart).
+  void clear() { next_id_ = 0; }
+
+  /// Appends y with its covariance to the filter (Filter::addFeature) and
+  /// its entry, seen at uv and counted as matched in frame. The filter's
+  /// statuses: kCapacityExceeded (N_max held), kNonFinite,
+  /// kNotPositiveDefinite; on failure neither changes.
+  Status add(Filter<Config>& filter, const Vec6<S>& y, const Mat<S, 6, 13>& J_y_xv,
+             const Mat6<S>& P_extra, const Patch& patch, const Vec2<S>& uv,
+             std::uint32_t frame);
+
+  /// Removes feature slot from the filter and its entry; later slots move
+  /// down one, in order. kNotFound for a slot not in the filter.
+  Status removeAt(Filter<Config>& filter, int slot);
+
+  /// SPEC §8: removes the features not validated for more than age_max
+  /// frames before frame, or rejected reject_max frames in a row. Returns
+  /// how many left.
+  int ageOut(Filter<Config>& filter, std::uint32_t frame, int age_max, int reject_max);
+
+  /// After the validator: each of the m measurements (meas[j].feature a
+  /// slot) accepted by an update that took place counts as matched in frame
+  /// and clears its rejections; each rejected one adds a rejection. An
+  /// accepted pair whose update was skipped changes nothing.
+  void recordValidation(const Measurement<S>* meas, const std::uint8_t* accepted, int m,
+                        bool updated, std::uint32_t frame);
+
+  /// Features predicted inside the image this frame, of the filter's n.
+  int visibleCount(int n) const;
+
+  /// The median inverse depth of the visible features (anchor-relative,
+  /// close enough for a prior); fallback when none is visible.
+  S medianVisibleInverseDepth(const Filter<Config>& filter, S fallback) const;
+
+  Entry& operator[](int slot) { return entries_[slot]; }
+  const Entry& operator[](int slot) const { return entries_[slot]; }
+
+ private:
+  Entry entries_[kMaxFeatures];
+  std::uint32_t next_id_ = 0;
+};
+
+extern template class FeatureMap<ConfigF>;
+extern template class FeatureMap<ConfigD>;
+
+}  // namespace didslam

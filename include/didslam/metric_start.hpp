@@ -1,0 +1,59 @@
+// The metric start (SPEC §9, Algorithm 2): the initial camera covariance
+// around the PnP pose, the one a reset keeps the pose under, and the
+// reference points as features of known world position.
+#pragma once
+
+#include <didslam/config.hpp>
+#include <didslam/engine_params.hpp>
+#include <didslam/feature_map.hpp>
+#include <didslam/filter.hpp>
+#include <didslam/image.hpp>
+#include <didslam/motion_model.hpp>
+#include <didslam/pose.hpp>
+#include <didslam/state_layout.hpp>
+#include <didslam/status.hpp>
+#include <didslam/types.hpp>
+
+namespace didslam {
+
+/// x_v = [r, q, 0, 0]: the camera at pose, at rest.
+template <typename S>
+CameraState<S> cameraStateAtRest(const Pose<S>& pose);
+
+/// P0 of x_v = [r, q, 0, 0]: sigma_r0², sigma_v0², sigma_w0² on the
+/// diagonal, and for q the image of a rotation-vector error of sigma_q0 per
+/// axis through q ⊗ q(e), plus a tiny multiple of q q^T so that the 13x13
+/// block is definite.
+template <typename S>
+CameraCovariance<S> initialCameraCovariance(const Pose<S>& pose, const EngineParams<S>& params);
+
+/// The camera covariance after a reset (SPEC §8a): the pose keeps its 7x7
+/// covariance P_pose, the velocities restart as at the start (sigma_v0,
+/// sigma_w0, uncorrelated), and q regains the tiny q q^T term that
+/// renormalisation took out of its block.
+template <typename S>
+CameraCovariance<S> resetCameraCovariance(const Quat<S>& q_WC, const Mat<S, 7, 7>& P_pose,
+                                          const EngineParams<S>& params);
+
+/// A reference point as a feature (SPEC §9): anchored at the camera centre
+/// r_WC, the ray to X_j, rho = 1/|X_j - r_WC|. y depends on the camera
+/// through the anchor and d = X_j - r_WC (J_y_xv), and on X_j's own
+/// uncertainty sigma_reference_m (in P_extra). kDegenerate (from
+/// euclideanToInverseDepth) when X_j is at the camera centre or straight
+/// above or below it.
+template <typename S>
+Status referenceFeature(const Vec3<S>& r_WC, const Vec3<S>& X_W, S sigma_reference_m,
+                        Vec6<S>& y, Mat<S, 6, 13>& J_y_xv, Mat6<S>& P_extra);
+
+/// Each of the n reference points a feature of the filter and the map
+/// (referenceFeature from the filter's camera centre), its patch cut from
+/// the first frame at its pixel. referenceFeature's statuses, Patch's
+/// kOutsideImage, and FeatureMap::add's; on failure the points before the
+/// failing one stay added.
+template <typename Config>
+Status addReferenceFeatures(Filter<Config>& filter, FeatureMap<Config>& map,
+                            const ReferencePoint<typename Config::Scalar>* refs, int n,
+                            const GreyImageView& first_image,
+                            typename Config::Scalar sigma_reference_m);
+
+}  // namespace didslam

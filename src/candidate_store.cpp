@@ -1,0 +1,207 @@
+// SPEC §7: the DI-D candidates' detection, tracking and promotion policy.
+#include <didslam/candidate_store.hpp>
+#include <didslam/candidate_tracker.hpp>
+#include <didslam/delayed_init.hpp>
+#include <didslam/state_layout.hpp>
+
+#include <cmath>
+
+namespace didslam {
+
+namespace {
+
+using L = StateLayout;
+
+std::int64_t now(std::int64_t (*clock_ns)()) { return clock_ns ? clock_ns() : 0; }
+
+double microseconds(std::int64_t a_ns, std::int64_t b_ns) { return double(b_ns - a_ns) * 1e-3; }
+
+int roundPx(double v) { return int(std::floor(v + 0.5)); }
+
+}  // namespace
+
+template <typename C>
+Status CandidateStore<C>::init(const EngineParams<S>& params) {
+  const Status st = detector_.init(params.detector);
+  if (st != Status::kOk) return st;
+  // Once, so the per-frame test is an integer comparison (no double on an FPU-less core).
+  wait_ns_ = std::int64_t(double(params.candidate_wait_s) * 1e9);
+  clear();
+  return Status::kOk;
+}
+
+template <typename C>
+void CandidateStore<C>::clear() {
+  count_ = 0;
+  detect_start_cell_ = 0;
+}
+
+template <typename C>
+void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameContext& ctx,
+                                        Filter<C>& filter, FeatureMap<C>& map,
+                                        FrameResult<S>& out) {
+  const EngineParams<S>& params = *ctx.params;
+  TrackParams tp;
+  tp.tauNcc = params.tau_track;
+  const Pose<S> now_pose = filter.pose();
+  // The rotation between the previous and this frame is uncertain by about
+  // sigma_w dt; three sigma of it in pixels widen every candidate's window.
+  const ConstMatrixView<S> P = filter.P();
+  S var_w = S(0);
+  for (int k = 0; k < 3; ++k) var_w = std::fmax(var_w, P(L::kW + k, L::kW + k));
+  const S margin = S(params.track_half_window_px) +
+                   S(3) * ctx.camera->intrinsics().fx * std::sqrt(var_w) * ctx.dt;
+  const int visible = map.visibleCount(filter.featureCount());
+  // The map's inverse-depth prior, computed when a promotion first needs it
+  // and again after each promotion (the new feature joins the median).
+  S rho_prior = S(0);
+  bool prior_known = false;
+  const std::int64_t t0 = now(params.clock_ns);
+  std::int64_t t_promote = 0;
+  int i = 0;
+  while (i < count_) {
+    Candidate& c = candidates_[i];
+    PatchMatch<S> match;
+    CandidateWindow<S> window;
+    Status st = predictCandidateWindow<S>(*ctx.camera, ctx.prev_pose, c.uv_last, now_pose,
+                                          params.candidate_min_depth_m, margin, window);
+    if (st == Status::kOk) {
+      tp.halfWindow_px = window.halfWindow_px;
+      st = trackPatch<S>(c.patch, image, window.centre, tp, match);
+    }
+    const bool lost = st != Status::kOk || match.outcome != MatchOutcome::kMatched ||
+                      ctx.frame - c.first_frame > std::uint32_t(params.candidate_max_age);
+    if (lost) {
+      candidates_[i] = candidates_[--count_];  // order does not matter
+      continue;
+    }
+    c.uv_last = match.z;
+    // Promote once the parallax suffices, or once the candidate has waited
+    // while the map is short of features, and a slot is free; capped per
+    // frame (max_promotions_per_frame): a candidate over the cap stays a
+    // candidate and is looked at again next frame.
+    const std::int64_t a = now(params.clock_ns);
+    const bool under_cap =
+        params.max_promotions_per_frame == 0 || out.initialised < params.max_promotions_per_frame;
+    const bool waited = ctx.timestamp_ns - c.first_timestamp_ns >= wait_ns_ &&
+                        visible + out.initialised < params.min_features_on_screen;
+    bool promoted = false;
+    if (filter.featureCount() < kMaxFeatures && under_cap &&
+        mayPromote(c, ctx, now_pose, waited)) {
+      if (!prior_known) {
+        rho_prior = map.medianVisibleInverseDepth(filter, S(1) / params.depth_prior_m);
+        prior_known = true;
+      }
+      if (promote(c, ctx, now_pose, waited, rho_prior, filter, map)) {
+        ++out.initialised;
+        promoted = true;
+        prior_known = false;
+      }
+    }
+    t_promote += now(params.clock_ns) - a;
+    if (promoted) {
+      candidates_[i] = candidates_[--count_];
+      continue;
+    }
+    ++i;
+  }
+  out.times.promotion_us = double(t_promote) * 1e-3;
+  out.times.detection_us = microseconds(t0, now(params.clock_ns)) - out.times.promotion_us;
+}
+
+template <typename C>
+bool CandidateStore<C>::mayPromote(const Candidate& c, const FrameContext& ctx,
+                                   const Pose<S>& now_pose, bool waited) const {
+  // Most tracked candidates are far from the parallax test each frame; the
+  // parallax alone (no Jacobians) turns those away before promote() builds
+  // the whole Promotion. The margins keep every candidate the full test
+  // could accept: the two computations round differently, by far less.
+  if (waited) return true;
+  Parallax<S> px;
+  if (computeParallax<S>(*ctx.camera, c.pose1, c.uv1, now_pose, c.uv_last, px) != Status::kOk)
+    return true;  // let promote() decide on its own triangle
+  return px.alpha >= ctx.params->alpha_min - S(1e-3) &&
+         px.baseline_m >= ctx.params->b_min * (S(1) - S(1e-3));
+}
+
+template <typename C>
+bool CandidateStore<C>::promote(const Candidate& c, const FrameContext& ctx,
+                                const Pose<S>& now_pose, bool waited, S rho_prior,
+                                Filter<C>& filter, FeatureMap<C>& map) const {
+  // The depth from the parallax (Algorithm 7) when it is measured, fused
+  // with the map's inverse-depth prior; the prior alone, on the candidate's
+  // ray, when a candidate that waited has no usable triangle.
+  const EngineParams<S>& params = *ctx.params;
+  Promotion<S> pr;
+  Mat6<S> P_extra;
+  const Status st = promoteCandidate<S>(*ctx.camera, c.pose1, c.uv1, now_pose, c.uv_last, pr);
+  const bool measured = st == Status::kOk && pr.y(L::kRho) > S(0);
+  const bool parallax = measured && pr.parallax.alpha >= params.alpha_min &&
+                        pr.parallax.baseline_m >= params.b_min;
+  if (!parallax && !waited) return false;
+  const S sigma_prior = params.rho_prior_ratio * rho_prior;
+  if (measured) {
+    P_extra = promotionInputCovariance<S>(pr.J_y_lambda, c.P_pose1, params.sigma_px);
+    static_cast<void>(
+        fuseInverseDepthPrior<S>(filter.poseCovariance(), rho_prior, sigma_prior, pr, P_extra));
+  } else {
+    if (promoteOnRay<S>(*ctx.camera, c.pose1, c.uv1, rho_prior, pr) != Status::kOk) return false;
+    P_extra = promotionInputCovariance<S>(pr.J_y_lambda, c.P_pose1, params.sigma_px);
+    P_extra(L::kRho, L::kRho) += sigma_prior * sigma_prior;
+  }
+  return map.add(filter, pr.y, pr.J_y_xv, P_extra, c.patch, c.uv_last, ctx.frame) == Status::kOk;
+}
+
+template <typename C>
+void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& ctx,
+                               const Filter<C>& filter, const FeatureMap<C>& map,
+                               FrameResult<S>& out) {
+  // Detect only when visible features + candidates run short, in grid cells
+  // holding neither, strongest first, a patch apart.
+  const int n = filter.featureCount();
+  const int visible = count_ + map.visibleCount(n);
+  const int room = kMaxCandidates - count_;
+  if (visible >= ctx.params->min_features_on_screen || room <= 0) return;
+  const std::int64_t t0 = now(ctx.params->clock_ns);
+  const int cols = detector_.gridCols(image.width), rows = detector_.gridRows(image.height);
+  const int cells = cols * rows;
+  const int cell = detector_.params().cellSize_px;
+  for (int k = 0; k < cells; ++k) occupied_[k] = 0;
+  int n_avoid = 0;
+  auto mark = [&](const Vec2<S>& uv) {
+    const int x = roundPx(double(uv(0))), y = roundPx(double(uv(1)));
+    if (x < 0 || y < 0 || x >= image.width || y >= image.height) return;
+    occupied_[(y / cell) * cols + (x / cell)] = 1;
+    avoid_[n_avoid++] = PixelCoord{x, y};
+  };
+  for (int i = 0; i < n; ++i)
+    if (map[i].visible) mark(map[i].uv);
+  for (int i = 0; i < count_; ++i) mark(candidates_[i].uv_last);
+  int found = 0;
+  if (detector_.detect(image, occupied_, cells, avoid_, n_avoid, detect_start_cell_, corners_,
+                       room, found) == Status::kOk) {
+    const Pose<S> pose = filter.pose();
+    const Mat<S, 7, 7> P_pose = filter.poseCovariance();
+    for (int k = 0; k < found && count_ < kMaxCandidates; ++k) {
+      Candidate& c = candidates_[count_];
+      if (c.patch.extract(image, corners_[k].x_px, corners_[k].y_px) != Status::kOk) continue;
+      c.uv1 = Vec2<S>(S(corners_[k].x_px), S(corners_[k].y_px));
+      c.uv_last = c.uv1;
+      c.pose1 = pose;
+      c.P_pose1 = P_pose;
+      c.first_frame = ctx.frame;
+      c.first_timestamp_ns = ctx.timestamp_ns;
+      ++count_;
+      ++out.detected;
+    }
+  }
+  // Rotate the first cell scanned so a bounded scan covers the image over frames.
+  detect_start_cell_ =
+      (detect_start_cell_ + detector_.params().maxCellsPerCall) % (cells > 0 ? cells : 1);
+  out.times.detection_us += microseconds(t0, now(ctx.params->clock_ns));
+}
+
+template class CandidateStore<ConfigF>;
+template class CandidateStore<ConfigD>;
+
+}  // namespace didslam

@@ -1,0 +1,122 @@
+// The bounded map (SPEC §8): entries follow the filter's slots through adds
+// and removals, aging-out and rejection counts remove the right features,
+// and the inverse-depth prior is the median over the visible ones.
+#include <didslam/feature_map.hpp>
+#include <didslam/state_layout.hpp>
+#include <doctest/doctest.h>
+
+using namespace didslam;
+
+namespace {
+
+using L = StateLayout;
+using Map = FeatureMap<ConfigD>;
+
+void startFilter(Filter<ConfigD>& filter) {
+  CameraState<double> xv = CameraState<double>::Zero();
+  xv(L::kQ) = 1.0;
+  REQUIRE(filter.reset(xv, CameraCovariance<double>::Identity() * 1e-4) == Status::kOk);
+}
+
+// Feature k: a ray along +Z from the origin with inverse depth rho.
+Status addFeature(Filter<ConfigD>& filter, Map& map, double rho, std::uint32_t frame) {
+  Vec6<double> y = Vec6<double>::Zero();
+  y(L::kRho) = rho;
+  const Mat<double, 6, 13> J = Mat<double, 6, 13>::Zero();
+  const Mat6<double> P_extra = Mat6<double>::Identity() * 1e-3;
+  return map.add(filter, y, J, P_extra, Patch{}, Vec2<double>(rho, 0.0), frame);
+}
+
+}  // namespace
+
+TEST_CASE("entries follow the filter's slots through adds and removals") {
+  Filter<ConfigD> filter;
+  startFilter(filter);
+  Map map;
+  map.clear();
+  for (int k = 0; k < 4; ++k) REQUIRE(addFeature(filter, map, 0.1 * (k + 1), 0) == Status::kOk);
+  CHECK(filter.featureCount() == 4);
+  for (int k = 0; k < 4; ++k) CHECK(map[k].id == std::uint32_t(k));
+  REQUIRE(map.removeAt(filter, 1) == Status::kOk);
+  CHECK(filter.featureCount() == 3);
+  // Slots 1 and 2 now hold what were 2 and 3, in the filter and the map alike.
+  const std::uint32_t ids[] = {0, 2, 3};
+  for (int k = 0; k < 3; ++k) {
+    CHECK(map[k].id == ids[k]);
+    CHECK(filter.feature(k)(L::kRho) == doctest::Approx(0.1 * (ids[k] + 1)));
+    CHECK(map[k].uv(0) == doctest::Approx(filter.feature(k)(L::kRho)));
+  }
+  CHECK(map.removeAt(filter, 7) == Status::kNotFound);
+  CHECK(filter.featureCount() == 3);
+  // Ids keep counting up; clear() restarts them.
+  REQUIRE(addFeature(filter, map, 0.5, 0) == Status::kOk);
+  CHECK(map[3].id == 4u);
+  map.clear();
+  startFilter(filter);
+  REQUIRE(addFeature(filter, map, 0.5, 0) == Status::kOk);
+  CHECK(map[0].id == 0u);
+}
+
+TEST_CASE("a full filter refuses a feature and leaves the map as it was") {
+  Filter<ConfigD> filter;
+  startFilter(filter);
+  Map map;
+  for (int k = 0; k < ConfigD::kMaxFeatures; ++k)
+    REQUIRE(addFeature(filter, map, 0.5, 0) == Status::kOk);
+  const std::uint32_t last_id = map[ConfigD::kMaxFeatures - 1].id;
+  CHECK(addFeature(filter, map, 0.5, 0) == Status::kCapacityExceeded);
+  CHECK(filter.featureCount() == ConfigD::kMaxFeatures);
+  REQUIRE(map.removeAt(filter, 0) == Status::kOk);
+  REQUIRE(addFeature(filter, map, 0.5, 0) == Status::kOk);
+  CHECK(map[ConfigD::kMaxFeatures - 1].id == last_id + 1);  // no id spent on a refusal
+}
+
+TEST_CASE("validation results age the map: old and repeatedly rejected features leave") {
+  Filter<ConfigD> filter;
+  startFilter(filter);
+  Map map;
+  for (int k = 0; k < 4; ++k) REQUIRE(addFeature(filter, map, 0.2, 0) == Status::kOk);
+  // Frame 5: features 0 and 1 measured; 0 accepted, 1 rejected.
+  Measurement<double> meas[2];
+  meas[0].feature = 0;
+  meas[1].feature = 1;
+  const std::uint8_t accepted[2] = {1, 0};
+  map.recordValidation(meas, accepted, 2, true, 5);
+  CHECK(map[0].last_matched == 5u);
+  CHECK(map[0].rejections == 0);
+  CHECK(map[1].last_matched == 0u);
+  CHECK(map[1].rejections == 1);
+  // An accepted pair whose update was skipped is neither matched nor rejected.
+  map.recordValidation(meas, accepted, 1, false, 6);
+  CHECK(map[0].last_matched == 5u);
+  // Two more rejections of feature 1: with reject_max 3 it leaves at once.
+  map.recordValidation(meas, accepted, 2, true, 7);
+  map.recordValidation(meas, accepted, 2, true, 8);
+  CHECK(map[1].rejections == 3);
+  CHECK(map.ageOut(filter, 8, 10, 3) == 1);
+  CHECK(filter.featureCount() == 3);
+  CHECK(map[1].id == 2u);
+  // Features 2 and 3 (now slots 1, 2) were last matched at frame 0: at
+  // frame 10 with age_max 10 they stay, at frame 11 they leave; feature 0,
+  // matched at frame 8, stays.
+  CHECK(map.ageOut(filter, 10, 10, 3) == 0);
+  CHECK(map.ageOut(filter, 11, 10, 3) == 2);
+  REQUIRE(filter.featureCount() == 1);
+  CHECK(map[0].id == 0u);
+}
+
+TEST_CASE("the inverse-depth prior is the median over visible features with positive rho") {
+  Filter<ConfigD> filter;
+  startFilter(filter);
+  Map map;
+  const double rhos[] = {0.9, 0.1, 0.5, -0.2, 0.3, 2.0};
+  for (double r : rhos) REQUIRE(addFeature(filter, map, r, 0) == Status::kOk);
+  for (int k = 0; k < 6; ++k) map[k].visible = true;
+  map[5].visible = false;  // the 2.0 is out of view
+  CHECK(map.visibleCount(filter.featureCount()) == 5);
+  // Visible with rho > 0: 0.9, 0.1, 0.5, 0.3 -> the upper median, 0.5.
+  CHECK(map.medianVisibleInverseDepth(filter, 7.0) == doctest::Approx(0.5));
+  for (int k = 0; k < 6; ++k) map[k].visible = false;
+  CHECK(map.visibleCount(filter.featureCount()) == 0);
+  CHECK(map.medianVisibleInverseDepth(filter, 7.0) == 7.0);
+}
