@@ -55,6 +55,8 @@ const Key* keys(int* count) {
       real("chi2_search", &P::chi2_search, 0, kInf, true),
       real("n_sigma", &P::n_sigma, 0, kInf, true),
       real("max_search_area_px", &P::max_search_area_px, 0, kInf, true),
+      Key{"search_budget_windows", Kind::kInt64, 1, 1e15, false, nullptr, nullptr, nullptr,
+          nullptr, nullptr, [](P& p) { return &p.search_budget_windows; }},
       real("tau_ncc", &P::tau_ncc, -1, 1, false),
       Key{"validator", Kind::kMethod, 0, 0, false, nullptr, nullptr, nullptr, nullptr, nullptr,
           nullptr},

@@ -33,6 +33,10 @@ struct EngineParams {
   /// Larger ellipses are searched coarse-to-fine: on a lattice of about
   /// this many windows, the best ones refined at full resolution.
   S max_search_area_px = S(900);
+  /// ZNCC windows the active search of one frame may evaluate, shared among
+  /// the visible features: the per-frame bound on the search's cost (at
+  /// 752x480 the real sequences use at most 12 400, the median 11 100).
+  std::int64_t search_budget_windows = 20000;
   float tau_ncc = 0.8f;      ///< least ZNCC of a match
   // Validation (SPEC §5).
   ValidationMethod validator = ValidationMethod::kHohct;

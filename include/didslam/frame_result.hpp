@@ -49,6 +49,7 @@ struct FrameResult {
   Vec3<S> w_C = Vec3<S>::Zero();
   int predicted = 0;    ///< features predicted inside the image
   int searched = 0;     ///< of those, searched (whole ellipse, or coarse-to-fine)
+  std::int64_t search_windows = 0;  ///< ZNCC windows active search evaluated (the budget's unit)
   int matched = 0;      ///< m: pairs handed to the validator
   int rejected = 0;     ///< r: pairs the validator rejected
   int features = 0;     ///< features in the state after the frame

@@ -76,42 +76,56 @@ template <typename C>
 void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) {
   // Algorithm 5 for every feature: predict h_i and S_i (Eq. 8–10), search
   // the ellipse. Features whose projection fails or leaves the image are
-  // simply not visible this frame (they age).
-  ActiveSearchParams<S> asp;
-  asp.chi2Gate = params_.chi2_search;
-  asp.nSigma = params_.n_sigma;
-  asp.maxSearchArea_px = params_.max_search_area_px;
-  asp.tauNcc = params_.tau_ncc;
+  // simply not visible this frame (they age). All are predicted first, so
+  // that the frame's search budget is shared among the visible ones.
   const S margin = S(Patch::kHalf + 1);
-  int m = 0;
   const std::int64_t t0 = now();
-  std::int64_t t_search = 0;
+  int n_visible = 0;
   for (int i = 0; i < filter_.featureCount(); ++i) {
     typename FeatureMap<C>::Entry& f = map_[i];
     f.visible = false;
-    Measurement<S>& mi = meas_[m];
+    Measurement<S>& mi = meas_[n_visible];
     if (filter_.predictMeasurement(i, camera_, mi) != Status::kOk) continue;
     if (!camera_.inImage(mi.h, margin)) continue;
     f.visible = true;
     f.uv = mi.h;
-    ++out.predicted;
     mi.sigma_px = Vec2<S>::Constant(params_.sigma_px);
-    Mat2<S> S_i = filter_.measurementCovariance(mi);
-    // Bounded cost (SPEC §4): an ellipse too large to scan whole is searched
-    // coarse-to-fine by activeSearch; only one past its largest stride is
-    // not searched this frame.
+    S_pred_[n_visible++] = filter_.measurementCovariance(mi);
+  }
+  out.predicted = n_visible;
+  // Bounded cost (SPEC §4): an ellipse too large to scan whole is searched
+  // coarse-to-fine on a lattice of at most max_search_area_px windows, and
+  // the frame's budget (search_budget_windows, in ZNCC windows) is shared:
+  // each feature may use what is left over the features still to search.
+  // Only a feature past the largest stride of its share is not searched.
+  ActiveSearchParams<S> asp;
+  asp.chi2Gate = params_.chi2_search;
+  asp.nSigma = params_.n_sigma;
+  asp.tauNcc = params_.tau_ncc;
+  std::int64_t used = 0, t_search = 0;
+  int m = 0;
+  for (int k = 0; k < n_visible; ++k) {
+    const S share = S(double(params_.search_budget_windows - used) / double(n_visible - k));
+    asp.maxSearchArea_px = std::fmin(params_.max_search_area_px, share);
+    const Measurement<S> mk = meas_[k];  // m <= k: the matched are compacted in place
+    typename FeatureMap<C>::Entry& f = map_[mk.feature];
     const std::int64_t a = now();
     PatchMatch<S> match;
-    const Status st = activeSearch<S>(f.patch, image, mi.h, S_i, asp, match);
+    const Status st = asp.maxSearchArea_px >= S(1)
+                          ? activeSearch<S>(f.patch, image, mk.h, S_pred_[k], asp, match)
+                          : Status::kCapacityExceeded;
     t_search += now() - a;
+    used += match.evaluated;
     if (st != Status::kOk || match.outcome == MatchOutcome::kAreaTooLarge) continue;
     ++out.searched;
     if (match.outcome != MatchOutcome::kMatched) continue;
-    mi.z = match.z;
+    meas_[m] = mk;
+    meas_[m].z = match.z;
     f.uv = match.z;
     ++m;
   }
   out.matched = m;
+  out.search_windows = used;
   out.times.search_us = double(t_search) * 1e-3;
   out.times.measurement_us = microseconds(t0, now()) - out.times.search_us;
 }

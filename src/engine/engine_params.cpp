@@ -28,7 +28,7 @@ bool paramsValid(const EngineParams<S>& p) {
          std::isfinite(p.tau_track) && p.tau_track >= -1.0f && p.tau_track <= 1.0f &&
          p.track_half_window_px >= 1 && p.track_half_window_px <= TrackParams::kMaxHalfWindow_px &&
          p.candidate_max_age >= 1 && p.max_promotions_per_frame >= 0 &&
-         p.min_features_on_screen >= 0 && p.age_max >= 1 && p.reject_max >= 1 && p.lost_frames >= 1;
+         p.min_features_on_screen >= 0 && p.search_budget_windows >= 1 && p.age_max >= 1 && p.reject_max >= 1 && p.lost_frames >= 1;
 }
 
 template bool paramsValid<float>(const EngineParams<float>&);

@@ -2,6 +2,7 @@
 // engine keeps going.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -150,4 +151,48 @@ TEST_CASE("engine: bad init input gives a status and no engine") {
   // And after all that, a good init works.
   CHECK(e.init(s.calibration, p, s.frame(0), s.refs, s.n) == Status::kOk);
   CHECK(e.processFrame(s.frame(1)).status == Status::kOk);
+}
+
+TEST_CASE("engine: the frame's search budget bounds active search and is shared") {
+  static Setup s;
+  E& e = Run::engine;
+  EngineParams<float> p = syntheticParams<float>(ValidationMethod::kHohct);
+  // Each feature may overrun its share by its coarse-to-fine refinement.
+  const std::int64_t overrun = ActiveSearchParams<float>::kCoarseKept *
+                               (2 * ActiveSearchParams<float>::kMaxStride - 1) *
+                               (2 * ActiveSearchParams<float>::kMaxStride - 1);
+  // A budget that never binds gives the output of no budget at all.
+  Pose<float> unbounded[10];
+  p.search_budget_windows = std::int64_t(1) << 40;
+  REQUIRE(e.init(s.calibration, p, s.frame(0), s.refs, s.n) == Status::kOk);
+  std::int64_t most = 0;
+  for (int k = 1; k < 10; ++k) {
+    const FrameResult<float> r = e.processFrame(s.frame(k));
+    REQUIRE(r.status == Status::kOk);
+    unbounded[k] = r.pose;
+    most = std::max(most, r.search_windows);
+  }
+  REQUIRE(most > 0);
+  p.search_budget_windows = most;
+  REQUIRE(e.init(s.calibration, p, s.frame(0), s.refs, s.n) == Status::kOk);
+  for (int k = 1; k < 10; ++k) {
+    const FrameResult<float> r = e.processFrame(s.frame(k));
+    CHECK(r.pose.r_WC == unbounded[k].r_WC);
+    CHECK(r.pose.q_WC == unbounded[k].q_WC);
+  }
+  // A budget far below what the frames use: every frame stays within it
+  // (plus the refinements), fewer features are searched than are visible,
+  // and the engine goes on.
+  p.search_budget_windows = most / 8;
+  REQUIRE(e.init(s.calibration, p, s.frame(0), s.refs, s.n) == Status::kOk);
+  int short_frames = 0;
+  for (int k = 1; k < 10; ++k) {
+    const FrameResult<float> r = e.processFrame(s.frame(k));
+    REQUIRE(r.status == Status::kOk);
+    CHECK(r.search_windows <= p.search_budget_windows + r.predicted * overrun);
+    short_frames += r.searched < r.predicted ? 1 : 0;
+  }
+  CHECK(short_frames > 0);
+  p.search_budget_windows = 0;  // out of range
+  CHECK(e.init(s.calibration, p, s.frame(0), s.refs, s.n) == Status::kInvalidArgument);
 }
