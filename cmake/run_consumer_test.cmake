@@ -1,5 +1,5 @@
 # Install the current build into a scratch prefix, then configure, build and
-# run tests/consumer against it with find_package(didslam). Invoked by the
+# run tests/consumer and examples/minimal against it with find_package(didslam). Invoked by the
 # proof_install_consumer ctest:
 #   cmake -DBUILD_DIR=… -DSOURCE_DIR=… -DWORK_DIR=… -DGENERATOR=… -DCXX_COMPILER=…
 #         -DBUILD_TYPE=… -DEXPECTED_MAX_FEATURES=… [-DLINK_FLAGS=…] -P run_consumer_test.cmake
@@ -48,6 +48,10 @@ run("build consumer" ${CMAKE_COMMAND} --build ${consumer_build})
 run("run consumer" ${consumer_build}/didslam_consumer)
 if(NOT last_output MATCHES "didslam consumer: OK")
   message(FATAL_ERROR "run_consumer_test: the consumer did not report OK")
+endif()
+run("run minimal example" ${consumer_build}/minimal/didslam_minimal)
+if(NOT last_output MATCHES "didslam minimal: OK")
+  message(FATAL_ERROR "run_consumer_test: examples/minimal did not report OK")
 endif()
 # The ports, when this build installed any.
 if(EXISTS ${consumer_build}/didslam_consumer_ports)

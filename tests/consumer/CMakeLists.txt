@@ -11,6 +11,9 @@ target_link_libraries(didslam_consumer PRIVATE didslam::core)
 target_compile_definitions(didslam_consumer PRIVATE
   EXPECTED_MAX_FEATURES=${EXPECTED_MAX_FEATURES})
 
+# The README's embedding example, built the way a user builds it.
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../../examples/minimal minimal)
+
 # The ports, where the installed build has them.
 if(TARGET didslam::port_file OR TARGET didslam::port_v4l2)
   add_executable(didslam_consumer_ports ports.cpp)
