@@ -11,6 +11,7 @@
 int validateCommand(int argc, char** argv);
 int demoCommand(int argc, char** argv);
 int runCommand(int argc, char** argv);
+int plotCommand(int argc, char** argv);
 #if DIDSLAM_TOOL_HAS_FILE
 int evalCommand(int argc, char** argv);    // reads TUM files through port_file
 #endif

@@ -19,6 +19,7 @@ struct Command {
 const Command kCommands[] = {
     {"run", runCommand,
      "the SLAM engine on the synthetic sequence, a dataset or a camera"},
+    {"plot", plotCommand, "run.png of a run's output folder: trajectory, error, matches"},
 #if DIDSLAM_TOOL_HAS_FILE
     {"eval", evalCommand, "ATE (SE(3), Sim(3)) and RPE of a trajectory against ground truth"},
 #endif

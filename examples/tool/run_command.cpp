@@ -24,6 +24,7 @@
 #include "engine_config.hpp"
 #include "option_values.hpp"
 #include "run_outputs.hpp"
+#include "run_plot.hpp"
 #include "run_sources.hpp"
 #include "trajectory_metrics.hpp"
 #include "trajectory_svg.hpp"
@@ -529,6 +530,10 @@ int runCommand(int argc, char** argv) {
   for (const StampedPose& p : src.ground_truth) plot.ground_truth.push_back(p.r_WC);
   for (const auto& kv : tally.map_points) plot.map_points.push_back(kv.second);
   if (!writeTrajectorySvg(out.path("trajectory.svg"), plot, &error)) {
+    std::fprintf(stderr, "didslam run: %s\n", error.c_str());
+    files_ok = false;
+  }
+  if (!plotRunFolder(out.dir(), src.ground_truth, &error)) {  // run.png
     std::fprintf(stderr, "didslam run: %s\n", error.c_str());
     files_ok = false;
   }

@@ -1,11 +1,16 @@
 # Tool-side code of `didslam` (examples/tool): trajectory evaluation, the
-# --config format, and `didslam run` end to end (outputs, bad usage, an
+# --config format, run.png, and `didslam run` end to end (outputs, bad usage, an
 # interrupted run, and the real checkerboard sequence when its data is here).
 didslam_add_test(test_trajectory_metrics test_trajectory_metrics.cpp
   ${PROJECT_SOURCE_DIR}/examples/tool/trajectory_metrics.cpp)
 didslam_add_test(test_engine_config test_engine_config.cpp
   ${PROJECT_SOURCE_DIR}/examples/tool/engine_config.cpp)
-foreach(t test_trajectory_metrics test_engine_config)
+didslam_add_test(test_run_plot test_run_plot.cpp
+  ${PROJECT_SOURCE_DIR}/examples/tool/run_plot.cpp
+  ${PROJECT_SOURCE_DIR}/examples/tool/plot_raster.cpp
+  ${PROJECT_SOURCE_DIR}/examples/tool/png_writer.cpp
+  ${PROJECT_SOURCE_DIR}/examples/tool/trajectory_metrics.cpp)
+foreach(t test_trajectory_metrics test_engine_config test_run_plot)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/examples/tool)
 endforeach()
 

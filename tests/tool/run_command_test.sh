@@ -36,6 +36,11 @@ grep -q '^ATE SE(3) ' "${out}/summary.txt" || fail "summary.txt has no ATE"
 grep -q '^r histogram' "${work}/short.stdout" || fail "stdout has no r histogram"
 head -c 4 "${out}/trajectory.svg" | grep -q '<svg' || fail "trajectory.svg does not start with <svg"
 tail -n 1 "${out}/trajectory.svg" | grep -q '</svg>' || fail "trajectory.svg is not closed"
+[ "$(head -c 4 "${out}/run.png" | tail -c 3)" = PNG ] || fail "run.png is not a PNG"
+didslam plot --run "${out}" --out "${work}/replot.png" > /dev/null || fail "plot --run exited $?"
+[ "$(head -c 4 "${work}/replot.png" | tail -c 3)" = PNG ] || fail "plot --run wrote no PNG"
+didslam plot > /dev/null 2>&1; st=$?
+[ "${st}" = 2 ] || fail "plot without --run exited ${st}, want 2"
 
 # 2. Bad usage: exit 2 and one line naming the reason.
 expect_usage_error() {  # <what the message must contain> <args…>
