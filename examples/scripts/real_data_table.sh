@@ -3,7 +3,7 @@
 # sequence in a data folder, with each validator, and prints one Markdown
 # table row per run: ATE without alignment (m, % of path), after SE(3), the
 # Sim(3) scale, RPE over 1 s, the frames tracked ("ok"), and the median
-# matches and features per frame. The table of the README's "Real video".
+# matches and features per frame. The table of docs/results.md, "Real video".
 #   examples/scripts/real_data_table.sh [<didslam> [<data dir> [<validators>]]]
 # Defaults: build/examples/tool/didslam, ../shared/data, "hohct jcbb ic none".
 set -euo pipefail

@@ -79,7 +79,7 @@ namespace {
 // matches as much is pulled off. Per seed (scene and noise) HOHCT must beat
 // no validation; seeds 1-3 keep a lucky scene from deciding it. Measured
 // also with `didslam run --noise 2 --seed N --moving-object-start S
-// --validator V` (README, "Engine").
+// --validator V` (docs/engine.md, "The synthetic study").
 //
 // A study of the validators, not of the target: ctest runs it on the host
 // Release build only (tests/engine/CMakeLists.txt); HOHCT and none see one

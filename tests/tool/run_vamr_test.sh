@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `didslam run` on the real hand-held checkerboard sequence (README, "Real
+# `didslam run` on the real hand-held checkerboard sequence (docs/results.md, "Real
 # video") with the library defaults (no config file), HOHCT, metric start
 # alone: the absolute trajectory error with no alignment must stay under 1 %
 # of the path length (the real-video issue's target).
@@ -13,7 +13,7 @@ set -u
 tool="$1" data="$2"
 IFS=';' read -r -a emu <<< "${3:-}"
 if [ ! -f "${data}/rgb.txt" ]; then
-  echo "SKIP: no real data at ${data} (see the README's 'Real data')"
+  echo "SKIP: no real data at ${data} (see docs/results.md, 'Real video')"
   exit 77
 fi
 if ! "${emu[@]}" "${tool}" --help | grep -q '^  eval '; then
