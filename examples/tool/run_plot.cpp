@@ -149,13 +149,18 @@ void trajectoryPanel(Canvas* canvas, const RunPlotData& d) {
       ys.push_back(q.r_WC(b));
     }
     p.polyline(canvas, xs, ys, c, 3);
-    if (!poses.empty()) {  // the start
-      const int x = int(std::lround(p.px(xs[0]))), y = int(std::lround(p.py(ys[0])));
+  };
+  auto start = [&](const std::vector<StampedPose>& poses, std::uint8_t c) {
+    if (poses.empty()) return;
+    const int x = int(std::lround(p.px(poses[0].r_WC(a))));
+    const int y = int(std::lround(p.py(poses[0].r_WC(b))));
+    if (x >= p.left && x <= p.right && y >= p.top && y <= p.bottom)
       canvas->fillRect(x - 5, y - 5, x + 5, y + 5, c);
-    }
   };
   draw(d.ground_truth, kBlack);
   draw(d.estimate, kBlue);
+  start(d.ground_truth, kBlack);  // over the lines
+  start(d.estimate, kBlue);
   // Legend, above the panel.
   int x = p.left;
   canvas->fillRect(x, 42, x + 24, 44, kBlack);
