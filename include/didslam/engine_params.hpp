@@ -14,8 +14,9 @@ namespace didslam {
 template <typename S>
 struct EngineParams {
   // Motion model (SPEC §2). The paper: sigma² = 4 at 15 fps on a smooth
-  // hand-held path; real hand-held and drone footage turns harder (README,
-  // "Real video": chosen over the three real sequences).
+  // hand-held path; real hand-held and drone footage turns harder (chosen
+  // over the real sequences: docs/engine.md, "What the defaults do on real
+  // footage").
   S sigma_a = S(2);         ///< m/s²
   S sigma_alpha = S(4.5);   ///< rad/s²
   S sigma_px = S(1);      ///< R_uv = diag(sigma_px²), pixels
@@ -44,7 +45,8 @@ struct EngineParams {
   // DI-D (SPEC §7).
   S alpha_min = S(0.0873);   ///< rad (paper: 5°)
   /// m: the least baseline of a parallax promotion, a floor against pose
-  /// noise (the paper's 0.15 m suits one room; the parallax is the test).
+  /// noise only: an absolute length suits one scene, so the parallax
+  /// alpha_min is the test.
   S b_min = S(0.01);
   /// A candidate tracked this long while the map is short of visible
   /// features is promoted whatever its parallax, its inverse depth fused

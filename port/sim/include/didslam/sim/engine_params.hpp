@@ -19,7 +19,7 @@ namespace didslam::sim {
 ///   (they include the prediction error). With 1 px, wrong pairs a few
 ///   pixels off hid in every joint test. Tighter is not better: at 0.3 and
 ///   0.2 px the 20 000-frame benchmark run diverged at a rail turnaround
-///   (frame ~1650) and lost its map, at 0.5 px it did not (README, "Engine").
+///   (frame ~1650) and lost its map, at 0.5 px it did not (docs/engine.md).
 /// - max_promotions_per_frame = 2: candidates detected in one frame reach
 ///   the parallax in one frame, and a burst of promotions distorted the map.
 /// - sigma_alpha = 2 rad/s²: the synthetic trajectories turn as smoothly as
@@ -29,7 +29,7 @@ namespace didslam::sim {
 ///   moving panel's look-alikes out of the map (panel from 4 s, seeds 1-3,
 ///   HOHCT / none: 22.6 / 46.7, 22.4 / 79.8, 27.0 / 67.6 mm; with the
 ///   library's 0.85: 285.6 / 369.7, 44.6 / 78.3, 52.1 / 76.7 mm). Real
-///   footage needs 0.85 (README, "Real video").
+///   footage needs 0.85 (docs/engine.md).
 template <typename S>
 EngineParams<S> syntheticEngineParams() {
   EngineParams<S> p;
