@@ -5,6 +5,7 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/build_config.hpp.in
 
 add_library(didslam_core STATIC
   status.cpp
+  camera_port.cpp
   sinks.cpp
   rotation.cpp
   camera_model.cpp

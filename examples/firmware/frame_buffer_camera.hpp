@@ -16,9 +16,8 @@
 
 namespace didslam::firmware {
 
-/// Life cycle as CameraPort: open -> configure -> start -> (acquire ->
-/// release)* -> stop -> close; a call out of order returns kBadState and
-/// changes nothing.
+/// The call order and its statuses are CameraPort's (camera_port.hpp); this
+/// port's hooks add:
 /// - The sensor mode is fixed: configure() grants the buffer's width, height
 ///   and fps; a request for anything else (0 means "the default") is
 ///   kUnsupportedFormat.
@@ -41,19 +40,6 @@ class FrameBufferCamera final : public CameraPort {
   FrameBufferCamera(std::uint8_t* buffer, int width, int height, double fps);
   ~FrameBufferCamera() = default;
 
-  /// kInvalidArgument: null buffer, size not positive, fps not positive.
-  Status open() override;
-  /// kInvalidArgument: null `granted` or a negative request;
-  /// kUnsupportedFormat: a size or fps other than the sensor's.
-  Status configure(const CameraRequest& request, CameraFormat* granted) override;
-  Status start() override;
-  /// kInvalidArgument: null `frame` or a negative timeout.
-  Status acquire(int timeout_ms, Frame* frame) override;
-  Status release() override;
-  /// Disarms the DMA; a held frame is released, a finished one dropped.
-  Status stop() override;
-  void close() override;
-
   // ---- Driver side (the DMA interrupt) ----
 
   /// Where the DMA may write now: the whole buffer while armed, an invalid
@@ -65,20 +51,24 @@ class FrameBufferCamera final : public CameraPort {
   Status transferComplete(int rows, std::int64_t timestamp_ns);
 
  private:
-  enum class State : std::uint8_t { kClosed, kOpen, kConfigured, kStreaming };
+  Status doOpen() override;
+  Status doConfigure(const CameraRequest& request, CameraFormat* granted) override;
+  Status doStart() override;
+  Status doAcquire(int timeout_ms, Frame* frame) override;
+  Status doRelease() override;
+  Status doStop() override;
+  void doClose() override;
 
   std::uint8_t* buffer_;
   int width_;
   int height_;
   double fps_;
-  State state_ = State::kClosed;
   // Written by the interrupt, read by the application: volatile, so the
   // compiler neither caches nor reorders them across the two sides.
   volatile bool armed_ = false;
   volatile bool ready_ = false;
   volatile int rows_ = 0;
   volatile std::int64_t timestamp_ns_ = 0;
-  bool holding_ = false;
   std::uint32_t sequence_ = 0;  ///< of the next finished transfer
 };
 

@@ -29,8 +29,7 @@ Status FileSequence::fail(Status s, std::string message) {
   return s;
 }
 
-Status FileSequence::open() {
-  if (state_ != State::kClosed) return fail(Status::kBadState, "open: the sequence is already open");
+Status FileSequence::doOpen() {
   if (paths_.empty()) return fail(Status::kNotFound, "open: the dataset index has no frames");
   // The first frame that decodes fixes the size of the sequence; frames
   // before it are reported by acquire() in their turn.
@@ -45,7 +44,6 @@ Status FileSequence::open() {
       next_ = 0;
       bad_frames_ = 0;
       last_error_.clear();
-      state_ = State::kOpen;
       return Status::kOk;
     }
     if (first_failure == Status::kOk) {
@@ -59,10 +57,7 @@ Status FileSequence::open() {
                      first_error);
 }
 
-Status FileSequence::configure(const CameraRequest& request, CameraFormat* granted) {
-  if (state_ != State::kOpen && state_ != State::kConfigured)
-    return fail(Status::kBadState, "configure: open the sequence first (and not while started)");
-  if (granted == nullptr) return fail(Status::kInvalidArgument, "configure: no output format given");
+Status FileSequence::doConfigure(const CameraRequest& request, CameraFormat* granted) {
   if ((request.width != 0 && request.width != width_) || (request.height != 0 && request.height != height_))
     return fail(Status::kUnsupportedFormat, "configure: the dataset's frames are " + std::to_string(width_) + "x" +
                                                 std::to_string(height_) + ", not the " +
@@ -73,21 +68,13 @@ Status FileSequence::configure(const CameraRequest& request, CameraFormat* grant
   const std::size_t n = times_ns_.size();
   const std::int64_t span = n >= 2 ? times_ns_[n - 1] - times_ns_[0] : 0;
   granted->fps = span > 0 ? double(n - 1) * 1e9 / double(span) : 0.0;
-  state_ = State::kConfigured;
   return Status::kOk;
 }
 
-Status FileSequence::start() {
-  if (state_ != State::kConfigured) return fail(Status::kBadState, "start: configure the sequence first");
-  state_ = State::kStarted;
-  return Status::kOk;
-}
+// Nothing to start: frames are read on demand.
+Status FileSequence::doStart() { return Status::kOk; }
 
-Status FileSequence::acquire(int /*timeout_ms: files never wait*/, Frame* frame) {
-  if (state_ != State::kStarted)
-    return fail(Status::kBadState, state_ == State::kHolding ? "acquire: release the previous frame first"
-                                                             : "acquire: start the sequence first");
-  if (frame == nullptr) return fail(Status::kInvalidArgument, "acquire: no output frame given");
+Status FileSequence::doAcquire(int /*timeout_ms: files never wait*/, Frame* frame) {
   if (next_ >= paths_.size()) return Status::kEndOfStream;
   const std::size_t i = next_++;
   if (i != decoded_index_) {
@@ -110,27 +97,15 @@ Status FileSequence::acquire(int /*timeout_ms: files never wait*/, Frame* frame)
   frame->image = image_.view();
   frame->timestamp_ns = times_ns_[i];
   frame->sequence = static_cast<std::uint32_t>(i);
-  state_ = State::kHolding;
   return Status::kOk;
 }
 
-Status FileSequence::release() {
-  if (state_ != State::kHolding) return fail(Status::kBadState, "release: no frame is held");
-  state_ = State::kStarted;
-  return Status::kOk;
-}
+// The frame's pixels live in image_ until the next decode: nothing to give back.
+Status FileSequence::doRelease() { return Status::kOk; }
 
-Status FileSequence::stop() {
-  if (state_ != State::kStarted && state_ != State::kHolding)
-    return fail(Status::kBadState, "stop: the sequence is not started");
-  // A held frame's pixels stay valid (nothing is decoded until the next
-  // acquire), so stopping while holding one is allowed and releases it.
-  state_ = State::kConfigured;
-  return Status::kOk;
-}
+Status FileSequence::doStop() { return Status::kOk; }
 
-void FileSequence::close() {
-  state_ = State::kClosed;
+void FileSequence::doClose() {
   next_ = 0;
   decoded_index_ = SIZE_MAX;
   width_ = height_ = 0;

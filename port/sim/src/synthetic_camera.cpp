@@ -1,4 +1,4 @@
-// The simulation port: CameraPort's state machine over the renderer.
+// The simulation port: CameraPort's hooks over the renderer.
 #include <didslam/rotation.hpp>
 #include <didslam/sim/synthetic_camera.hpp>
 
@@ -49,8 +49,7 @@ SyntheticCamera::SyntheticCamera(const SyntheticCameraConfig& config, std::uint8
                                                : config.intrinsics),
       fps_(config.fps) {}
 
-Status SyntheticCamera::open() {
-  if (state_ != State::kClosed) return Status::kBadState;
+Status SyntheticCamera::doOpen() {
   const SyntheticCameraConfig& c = config_;
   if (buffer_ == nullptr || !sizeInRange(c.width, c.height) || !(c.fps > 0.0) || !std::isfinite(c.fps) ||
       c.frame_count < 1 || !(c.noise_sigma >= 0.0) || !std::isfinite(c.noise_sigma))
@@ -62,16 +61,10 @@ Status SyntheticCamera::open() {
   intrinsics_ = k;
   fps_ = c.fps;
   next_frame_ = 0;
-  holding_ = false;
-  state_ = State::kOpen;
   return Status::kOk;
 }
 
-Status SyntheticCamera::configure(const CameraRequest& request, CameraFormat* granted) {
-  if (state_ != State::kOpen && state_ != State::kConfigured) return Status::kBadState;
-  if (granted == nullptr || request.width < 0 || request.height < 0 || !(request.fps >= 0.0) ||
-      !std::isfinite(request.fps))
-    return Status::kInvalidArgument;
+Status SyntheticCamera::doConfigure(const CameraRequest& request, CameraFormat* granted) {
   const int w = request.width == 0 ? intrinsics_.width : request.width;
   const int h = request.height == 0 ? intrinsics_.height : request.height;
   CameraIntrinsics<double> k = intrinsics_;
@@ -88,19 +81,14 @@ Status SyntheticCamera::configure(const CameraRequest& request, CameraFormat* gr
   granted->width = w;
   granted->height = h;
   granted->fps = fps_;
-  state_ = State::kConfigured;
   return Status::kOk;
 }
 
-Status SyntheticCamera::start() {
-  if (state_ != State::kConfigured) return Status::kBadState;
-  state_ = State::kStreaming;
-  return Status::kOk;
-}
+// Frames are rendered on demand: starting, releasing and stopping move
+// nothing but CameraPort's state.
+Status SyntheticCamera::doStart() { return Status::kOk; }
 
-Status SyntheticCamera::acquire(int timeout_ms, Frame* frame) {
-  if (state_ != State::kStreaming || holding_) return Status::kBadState;
-  if (frame == nullptr || timeout_ms < 0) return Status::kInvalidArgument;
+Status SyntheticCamera::doAcquire(int /*timeout_ms: rendering never waits*/, Frame* frame) {
   if (next_frame_ >= config_.frame_count) return Status::kEndOfStream;
   const int index = next_frame_;
   Pose<double> T_WC;
@@ -120,27 +108,14 @@ Status SyntheticCamera::acquire(int timeout_ms, Frame* frame) {
   frame->image = image.view();
   frame->timestamp_ns = frameTime(index);
   frame->sequence = static_cast<std::uint32_t>(index);
-  holding_ = true;
   return Status::kOk;
 }
 
-Status SyntheticCamera::release() {
-  if (state_ != State::kStreaming || !holding_) return Status::kBadState;
-  holding_ = false;
-  return Status::kOk;
-}
+Status SyntheticCamera::doRelease() { return Status::kOk; }
 
-Status SyntheticCamera::stop() {
-  if (state_ != State::kStreaming) return Status::kBadState;
-  holding_ = false;
-  state_ = State::kConfigured;
-  return Status::kOk;
-}
+Status SyntheticCamera::doStop() { return Status::kOk; }
 
-void SyntheticCamera::close() {
-  holding_ = false;
-  state_ = State::kClosed;
-}
+void SyntheticCamera::doClose() {}
 
 int SyntheticCamera::referencePoints(ReferencePoint<double>* out, int max) const {
   CameraModel<double> model;

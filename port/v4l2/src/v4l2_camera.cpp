@@ -55,7 +55,6 @@ Status V4l2Camera::fail(Status status, const char* call, int err) {
   const std::size_t n = formatErrno(message, sizeof message, options_.device.c_str(), call, err,
                                     fd_ >= 0 ? ErrnoContext::kDevice : ErrnoContext::kOpen);
   last_error_.assign(message, n);
-  if (status == Status::kDeviceLost && fd_ >= 0) lost_ = true;
   return status;
 }
 
@@ -63,7 +62,6 @@ Status V4l2Camera::failText(Status status, const char* call, const char* text) {
   char message[kMessageCapacity];
   const std::size_t n = formatText(message, sizeof message, options_.device.c_str(), call, text);
   last_error_.assign(message, n);
-  if (status == Status::kDeviceLost && fd_ >= 0) lost_ = true;
   return status;
 }
 
@@ -80,8 +78,7 @@ int V4l2Camera::xioctl(unsigned long request, void* arg) {
 
 // ---------------------------------------------------------------- open
 
-Status V4l2Camera::open() {
-  if (state_ != State::kClosed) return failText(Status::kBadState, "open", "already open");
+Status V4l2Camera::doOpen() {
   if (options_.device.empty()) return failText(Status::kInvalidArgument, "open", "empty device path");
   if (options_.buffer_count < 2 || options_.buffer_count > kMaxBuffers)
     return failText(Status::kInvalidArgument, "open", "buffer_count must be in 2..16");
@@ -115,8 +112,7 @@ Status V4l2Camera::open() {
     return s;
   }
 
-  state_ = State::kOpen;
-  lost_ = false;
+  streaming_ = false;
   grey_source_ = GreySource::kNone;
   camera_fourcc_ = 0;
   bad_frames_ = 0;
@@ -126,19 +122,13 @@ Status V4l2Camera::open() {
 
 // ---------------------------------------------------------------- configure
 
-Status V4l2Camera::configure(const CameraRequest& request, CameraFormat* granted) {
-  if (lost_) return Status::kDeviceLost;
-  if (state_ != State::kOpen && state_ != State::kConfigured)
-    return failText(Status::kBadState, "configure", "not open, or streaming (stop first)");
-  if (granted == nullptr || request.width < 0 || request.height < 0 ||
-      (request.width == 0) != (request.height == 0) || !std::isfinite(request.fps) ||
-      request.fps < 0.0)
-    return failText(Status::kInvalidArgument, "configure",
-                    "bad request (null granted, negative size or rate, or only one of width/height)");
+Status V4l2Camera::doConfigure(const CameraRequest& request, CameraFormat* granted) {
+  // CameraPort has refused null, negative and non-finite requests.
+  if ((request.width == 0) != (request.height == 0))
+    return failText(Status::kInvalidArgument, "configure", "bad request (only one of width/height)");
 
-  // A failed configure leaves the port open but unconfigured: the device may
-  // already hold a new format.
-  state_ = State::kOpen;
+  // A failed configure leaves the port open but unconfigured (CameraPort):
+  // the device may already hold a new format.
   Status s = chooseGreySource();
   if (s == Status::kOk) s = setFormat(request.width, request.height);
   if (s == Status::kOk) s = setFrameRate(request.fps);
@@ -150,7 +140,6 @@ Status V4l2Camera::configure(const CameraRequest& request, CameraFormat* granted
   granted->width = width_;
   granted->height = height_;
   granted->fps = fps_;
-  state_ = State::kConfigured;
   return Status::kOk;
 }
 
@@ -298,10 +287,7 @@ Status V4l2Camera::setFrameRate(double fps) {
 
 // ---------------------------------------------------------------- start / stop
 
-Status V4l2Camera::start() {
-  if (lost_) return Status::kDeviceLost;
-  if (state_ != State::kConfigured)
-    return failText(Status::kBadState, "start", state_ == State::kStreaming ? "already streaming" : "not configured");
+Status V4l2Camera::doStart() {
 
   v4l2_requestbuffers req{};
   req.count = std::uint32_t(options_.buffer_count);
@@ -318,9 +304,10 @@ Status V4l2Camera::start() {
   // A driver may grant more than asked; the extra ones stay with it, unqueued.
   buffer_count_ = req.count < std::uint32_t(kMaxBuffers) ? int(req.count) : kMaxBuffers;
 
+  // After kDeviceLost the buffers stay for close() (doClose) to free.
   const Status s = mapAndQueueBuffers();
   if (s != Status::kOk) {
-    if (!lost_) {
+    if (s != Status::kDeviceLost) {
       unmapBuffers();
       freeBuffers();
     }
@@ -330,17 +317,16 @@ Status V4l2Camera::start() {
   if (xioctl(VIDIOC_STREAMON, &type) == -1) {
     const int err = errno;
     const Status st = fail(statusOfErrno(err, ErrnoContext::kDevice), "VIDIOC_STREAMON", err);
-    if (!lost_) {
+    if (st != Status::kDeviceLost) {
       unmapBuffers();
       freeBuffers();
     }
     return st;
   }
-  holding_ = false;
+  streaming_ = true;
   have_sequence_ = false;
   last_timestamp_ns_ = 0;
   dropped_frames_ = 0;
-  state_ = State::kStreaming;
   return Status::kOk;
 }
 
@@ -395,24 +381,23 @@ void V4l2Camera::freeBuffers() {
   buffer_count_ = 0;
 }
 
-Status V4l2Camera::stop() {
-  if (lost_) return Status::kDeviceLost;
-  if (state_ != State::kStreaming) return failText(Status::kBadState, "stop", "not streaming");
+Status V4l2Camera::doStop() {
   v4l2_buf_type type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
   if (xioctl(VIDIOC_STREAMOFF, &type) == -1) {
     const int err = errno;
     return lose("VIDIOC_STREAMOFF", err);
   }
-  holding_ = false;  // STREAMOFF takes back every buffer, held or queued
+  streaming_ = false;  // STREAMOFF takes back every buffer, held or queued
   unmapBuffers();
   freeBuffers();
-  state_ = State::kConfigured;
   return Status::kOk;
 }
 
-void V4l2Camera::close() {
+// Called from any state: after kDeviceLost, CameraPort skips stop and
+// release, so this frees whatever the lost device left behind.
+void V4l2Camera::doClose() {
   if (fd_ >= 0) {
-    if (state_ == State::kStreaming) {
+    if (streaming_) {
       v4l2_buf_type type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
       (void)xioctl(VIDIOC_STREAMOFF, &type);
     }
@@ -423,21 +408,14 @@ void V4l2Camera::close() {
     v4l2_close(fd_);
   }
   fd_ = -1;
-  state_ = State::kClosed;
-  lost_ = false;
-  holding_ = false;
+  streaming_ = false;
   buffer_count_ = 0;
   grey_source_ = GreySource::kNone;
 }
 
 // ---------------------------------------------------------------- frames
 
-Status V4l2Camera::acquire(int timeout_ms, Frame* frame) {
-  if (lost_) return Status::kDeviceLost;
-  if (frame == nullptr || timeout_ms < 0)
-    return failText(Status::kInvalidArgument, "acquire", "null frame or negative timeout");
-  if (state_ != State::kStreaming) return failText(Status::kBadState, "acquire", "not streaming");
-  if (holding_) return failText(Status::kBadState, "acquire", "a frame is still held (release it first)");
+Status V4l2Camera::doAcquire(int timeout_ms, Frame* frame) {
 
   // poll first, DQBUF when it says a buffer is done: libv4l2 prints a line
   // on stderr for every failed DQBUF, EAGAIN included, so the port does not
@@ -528,13 +506,10 @@ Status V4l2Camera::acquire(int timeout_ms, Frame* frame) {
     // GREY, or the Y plane that starts a YUV 4:2:0 frame.
     frame->image = GreyImageView{pixels, width_, height_, bytes_per_line_};
   }
-  holding_ = true;
   return Status::kOk;
 }
 
-Status V4l2Camera::release() {
-  if (lost_) return Status::kDeviceLost;
-  if (state_ != State::kStreaming || !holding_) return failText(Status::kBadState, "release", "no frame held");
+Status V4l2Camera::doRelease() {
   v4l2_buffer q{};
   q.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
   q.memory = V4L2_MEMORY_MMAP;
@@ -543,7 +518,6 @@ Status V4l2Camera::release() {
     const int err = errno;
     return lose("VIDIOC_QBUF", err);
   }
-  holding_ = false;
   return Status::kOk;
 }
 

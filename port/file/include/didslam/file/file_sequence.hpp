@@ -7,7 +7,8 @@
 // time is the index's time in nanoseconds; Frame::sequence is the frame's
 // position in the index.
 //
-// Statuses beyond the contract's:
+// The call order is CameraPort's (camera_port.hpp); the hooks below add what
+// is particular to files. Statuses beyond the contract's:
 // - open(): kNotFound when the index has no frames; it decodes frames until
 //   one succeeds, to learn the sequence's size (the size every frame must
 //   have); kBadData (or kUnsupportedFormat, e.g. PNG in a build without
@@ -16,13 +17,16 @@
 //   another non-zero width/height is kUnsupportedFormat. granted->fps is the
 //   index's mean rate. request.fps is ignored (frames come as fast as they
 //   are acquired; their times are the recorded ones).
-// - acquire(): never waits (timeout_ms is ignored). A frame that cannot be
+// - acquire(): never waits (timeout_ms is only checked, >= 0). A frame that cannot be
 //   read or decoded, or whose size differs from the sequence's, gives
 //   kBadData: it is skipped, counted (badFrames()), lastError() says why
 //   ("path: reason"), and the next acquire continues with the next frame.
-//   kEndOfStream after the last frame, and on every acquire after that.
+//   kEndOfStream after the last frame (and, by the contract, on every
+//   acquire after that until close()).
 // - start() after stop() continues where the sequence stopped; close() then
 //   open() starts it from the first frame again.
+// - lastError() is not touched by a call CameraPort refuses (kBadState,
+//   kInvalidArgument); lastRefusal() says why it was refused.
 #pragma once
 
 #include <didslam/camera_port.hpp>
@@ -43,14 +47,6 @@ class FileSequence final : public CameraPort {
   FileSequence(std::vector<std::string> paths, std::vector<std::int64_t> times_ns);
   ~FileSequence() = default;
 
-  Status open() override;
-  Status configure(const CameraRequest& request, CameraFormat* granted) override;
-  Status start() override;
-  Status acquire(int timeout_ms, Frame* frame) override;
-  Status release() override;
-  Status stop() override;
-  void close() override;
-
   /// Frames skipped as bad since open().
   int badFrames() const { return bad_frames_; }
   /// The last error, one line ("path: reason"); empty when there was none.
@@ -63,7 +59,13 @@ class FileSequence final : public CameraPort {
   ImageDecoder& decoder() { return decoder_; }
 
  private:
-  enum class State : std::uint8_t { kClosed, kOpen, kConfigured, kStarted, kHolding };
+  Status doOpen() override;
+  Status doConfigure(const CameraRequest& request, CameraFormat* granted) override;
+  Status doStart() override;
+  Status doAcquire(int timeout_ms, Frame* frame) override;
+  Status doRelease() override;
+  Status doStop() override;
+  void doClose() override;
 
   Status fail(Status s, std::string message);
 
@@ -78,7 +80,6 @@ class FileSequence final : public CameraPort {
   int width_ = 0;
   int height_ = 0;
   int bad_frames_ = 0;
-  State state_ = State::kClosed;
 };
 
 }  // namespace didslam::file

@@ -39,9 +39,8 @@ struct SyntheticCameraConfig {
 /// is exercised.
 CameraIntrinsics<double> defaultIntrinsics(int width, int height);
 
-/// Life cycle as CameraPort: open -> configure -> start -> (acquire ->
-/// release)* -> stop -> close. A call out of order returns kBadState and
-/// changes nothing. Sim specifics:
+/// The call order and its statuses are CameraPort's (camera_port.hpp). Sim
+/// specifics:
 /// - open(): kInvalidArgument for a null buffer or a bad config (size not in
 ///   1..kMaxRender*, fps <= 0, frame_count < 1, invalid intrinsics or of
 ///   another size, noise_sigma < 0 or NaN, intrinsics whose distortion cannot
@@ -50,28 +49,19 @@ CameraIntrinsics<double> defaultIntrinsics(int width, int height);
 /// - configure(): a request of 0 keeps the configured value; another size is
 ///   granted when the buffer holds it and the calibration is the default one
 ///   (it is recomputed for the size), else kUnsupportedFormat; any fps > 0 is
-///   granted. Only before start (or after stop).
+///   granted.
 /// - acquire(): renders the next frame into the buffer (stride = width) and
 ///   returns kOk, or kEndOfStream after frame_count frames; never kTimeout
-///   (timeout_ms is ignored, a negative one is kInvalidArgument). kBadState
-///   while a frame is held or when not started. Time stamps are exactly
-///   round(k * 1e9 / fps) ns, sequence = k.
-/// - stop() while a frame is held releases it. start() after stop()
-///   continues with the next frame, as a paused camera would.
+///   (timeout_ms is ignored). Time stamps are exactly round(k * 1e9 / fps)
+///   ns, sequence = k.
+/// - start() after stop() continues with the next frame, as a paused camera
+///   would.
 class SyntheticCamera final : public CameraPort {
  public:
   /// Keeps the config and the buffer (which must outlive the camera);
   /// validation happens in open().
   SyntheticCamera(const SyntheticCameraConfig& config, std::uint8_t* buffer, std::size_t capacity_bytes);
   ~SyntheticCamera() = default;
-
-  Status open() override;
-  Status configure(const CameraRequest& request, CameraFormat* granted) override;
-  Status start() override;
-  Status acquire(int timeout_ms, Frame* frame) override;
-  Status release() override;
-  Status stop() override;
-  void close() override;
 
   /// The calibration of the frames delivered (after open/configure; before,
   /// the configured one).
@@ -91,7 +81,13 @@ class SyntheticCamera final : public CameraPort {
   int framesDelivered() const { return next_frame_; }
 
  private:
-  enum class State : std::uint8_t { kClosed, kOpen, kConfigured, kStreaming };
+  Status doOpen() override;
+  Status doConfigure(const CameraRequest& request, CameraFormat* granted) override;
+  Status doStart() override;
+  Status doAcquire(int timeout_ms, Frame* frame) override;
+  Status doRelease() override;
+  Status doStop() override;
+  void doClose() override;
 
   SyntheticCameraConfig config_;
   std::uint8_t* buffer_;
@@ -99,8 +95,6 @@ class SyntheticCamera final : public CameraPort {
   Scene scene_;
   CameraIntrinsics<double> intrinsics_;
   double fps_;
-  State state_ = State::kClosed;
-  bool holding_ = false;
   int next_frame_ = 0;
 };
 

@@ -32,17 +32,15 @@ enum class GreySource : std::uint8_t {
             ///< YUV 4:2:0; the frame is a view of its Y plane
 };
 
-/// Life cycle and order rules as CameraPort (open -> configure -> start ->
-/// (acquire -> release)* -> stop -> close; start again after stop). The
+/// Life cycle, order rules and the statuses they give are CameraPort's
+/// (camera_port.hpp): kBadState for a call out of order (lastError() is not
+/// touched, lastRefusal() says why), kDeviceLost sticky until close(). The
 /// device is opened non-blocking; waits happen only in acquire(), in poll().
 ///
-/// Statuses (every call):
-/// - kBadState: the call is out of order; nothing changes but lastError().
-/// - kDeviceLost: the device vanished (ENODEV, ENXIO, EIO, a hang-up), is held
-///   by another program (EBUSY), or failed in a way the port cannot recover
-///   from. It is sticky: every call but close() returns it until close();
-///   after close(), open() works again once the device is back (replugged,
-///   freed). lastError() says which.
+/// kDeviceLost here: the device vanished (ENODEV, ENXIO, EIO, a hang-up), is
+/// held by another program (EBUSY), or failed in a way the port cannot
+/// recover from; after close(), open() works again once the device is back
+/// (replugged, freed). lastError() says which.
 /// Per call, besides those two:
 /// - open(): kOk; kInvalidArgument (empty device path, buffer_count not in
 ///   2..kMaxBuffers); kNotFound (no such file or device, or permission
@@ -51,14 +49,13 @@ enum class GreySource : std::uint8_t {
 /// - configure(): kOk, *granted = the size the driver chose (its nearest to
 ///   the request; 0 keeps the current size) and the frame rate it reports
 ///   (0 when it reports none; a request of 0 keeps the current rate);
-///   kInvalidArgument (granted null, a negative or non-finite request, only
-///   one of width/height given); kUnsupportedFormat (the camera offers no
-///   format that becomes grey: not GREY, not YUYV, nothing libv4lconvert
-///   converts — found at VIDIOC_S_FMT, since libv4l2 lists its emulated
-///   formats whatever the camera has; or an empty size). Valid after open()
-///   and after stop(). A size the camera lacks is not an error: the driver's
-///   nearest is granted, so the caller compares *granted with its request.
-///   A failed configure() leaves the port open but unconfigured.
+///   kInvalidArgument (CameraPort's cases, and only one of width/height
+///   given); kUnsupportedFormat (the camera offers no format that becomes
+///   grey: not GREY, not YUYV, nothing libv4lconvert converts — found at
+///   VIDIOC_S_FMT, since libv4l2 lists its emulated formats whatever the
+///   camera has; or an empty size). A size the camera lacks is not an error:
+///   the driver's nearest is granted, so the caller compares *granted with
+///   its request.
 /// - start(): kOk (buffers requested, mapped once, queued; streaming on);
 ///   kUnsupportedFormat (the driver grants fewer than 2 buffers, or a buffer
 ///   smaller than a frame).
@@ -75,8 +72,7 @@ enum class GreySource : std::uint8_t {
 ///   itself drops a frame libv4lconvert cannot convert (a short one, say):
 ///   it never reaches the port, and droppedFrames() counts it from the gap.
 /// - release(): kOk (the buffer is queued again).
-/// - stop(): kOk (streaming off, buffers unmapped and freed; a held frame is
-///   released).
+/// - stop(): kOk (streaming off, buffers unmapped and freed).
 /// - close(): always succeeds, from any state; the destructor calls it.
 ///
 /// No heap allocation per frame: buffers are mapped once in start(), the
@@ -88,14 +84,6 @@ class V4l2Camera final : public CameraPort {
   ~V4l2Camera();
   V4l2Camera(const V4l2Camera&) = delete;
   V4l2Camera& operator=(const V4l2Camera&) = delete;
-
-  Status open() override;
-  Status configure(const CameraRequest& request, CameraFormat* granted) override;
-  Status start() override;
-  Status acquire(int timeout_ms, Frame* frame) override;
-  Status release() override;
-  Status stop() override;
-  void close() override;
 
   /// One line about the last failure: the device, the call and the errno
   /// text with its name, e.g. "/dev/video0: VIDIOC_DQBUF: No such device
@@ -115,7 +103,13 @@ class V4l2Camera final : public CameraPort {
   std::uint32_t droppedFrames() const { return dropped_frames_; }
 
  private:
-  enum class State : std::uint8_t { kClosed, kOpen, kConfigured, kStreaming };
+  Status doOpen() override;
+  Status doConfigure(const CameraRequest& request, CameraFormat* granted) override;
+  Status doStart() override;
+  Status doAcquire(int timeout_ms, Frame* frame) override;
+  Status doRelease() override;
+  Status doStop() override;
+  void doClose() override;
 
   struct MappedBuffer {
     void* start = nullptr;
@@ -136,8 +130,7 @@ class V4l2Camera final : public CameraPort {
   V4l2Options options_;
   std::string last_error_;
   int fd_ = -1;
-  State state_ = State::kClosed;
-  bool lost_ = false;
+  bool streaming_ = false;  ///< STREAMON succeeded and no STREAMOFF since
 
   // Negotiated format.
   GreySource grey_source_ = GreySource::kNone;
@@ -152,7 +145,6 @@ class V4l2Camera final : public CameraPort {
   // Streaming.
   MappedBuffer buffers_[kMaxBuffers];
   int buffer_count_ = 0;
-  bool holding_ = false;
   std::uint32_t held_index_ = 0;
   std::int64_t last_timestamp_ns_ = 0;
   bool have_sequence_ = false;
