@@ -81,8 +81,9 @@ endif()
 
 add_subdirectory(core)
 # One folder per area of src/ (plus proofs/); each has its own CMakeLists.txt.
-# A port's tests exist only where the port was built (port/CMakeLists.txt).
-foreach(area validation proofs frontend pnp sim engine port_file port_v4l2 tool)
+# A port's tests exist only where the port was built (port/CMakeLists.txt);
+# port/ (the contract of all ports) comes after them, as it uses the V4L2 fake.
+foreach(area validation proofs frontend pnp sim engine port_file port_v4l2 port tool)
   if(area MATCHES "^port_(file|v4l2)$" AND NOT TARGET didslam_${area})
     continue()
   endif()
