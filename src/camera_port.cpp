@@ -15,32 +15,32 @@ Status CameraPort::refuse(const char* why) {
 
 // The state after a hook: kDeviceLost is sticky whatever the call, so it is
 // handled here once instead of in each port.
-Status CameraPort::track(Status s, CameraState on_ok, CameraState on_failure) {
+Status CameraPort::track(Status s, State on_ok, State on_failure) {
   if (s == Status::kOk)
     state_ = on_ok;
   else if (s == Status::kDeviceLost)
-    state_ = CameraState::kLost;
+    state_ = State::kLost;
   else
     state_ = on_failure;
   return s;
 }
 
 Status CameraPort::open() {
-  if (state_ == CameraState::kLost) return Status::kDeviceLost;
-  if (state_ != CameraState::kClosed) return refuse("open: already open (close first)");
+  if (state_ == State::kLost) return Status::kDeviceLost;
+  if (state_ != State::kClosed) return refuse("open: already open (close first)");
   const Status s = doOpen();
   // A failed open leaves the port closed, kDeviceLost included: the hook
   // closed what it opened, so open may simply be tried again.
   if (s != Status::kOk) return s;
   ended_ = false;
-  state_ = CameraState::kOpen;
+  state_ = State::kOpen;
   return s;
 }
 
 Status CameraPort::configure(const CameraRequest& request, CameraFormat* granted) {
-  if (state_ == CameraState::kLost) return Status::kDeviceLost;
-  if (state_ != CameraState::kOpen && state_ != CameraState::kConfigured)
-    return refuse(state_ == CameraState::kClosed ? "configure: not open" : "configure: streaming (stop first)");
+  if (state_ == State::kLost) return Status::kDeviceLost;
+  if (state_ != State::kOpen && state_ != State::kConfigured)
+    return refuse(state_ == State::kClosed ? "configure: not open" : "configure: streaming (stop first)");
   if (granted == nullptr || request.width < 0 || request.height < 0 || !std::isfinite(request.fps) ||
       request.fps < 0.0)
     return Status::kInvalidArgument;
@@ -49,52 +49,52 @@ Status CameraPort::configure(const CameraRequest& request, CameraFormat* granted
   // any other failure may have left a device half set up, so the port is no
   // longer configured.
   if (s == Status::kInvalidArgument) return s;
-  return track(s, CameraState::kConfigured, CameraState::kOpen);
+  return track(s, State::kConfigured, State::kOpen);
 }
 
 Status CameraPort::start() {
-  if (state_ == CameraState::kLost) return Status::kDeviceLost;
-  if (state_ != CameraState::kConfigured)
-    return refuse(state_ == CameraState::kStarted || state_ == CameraState::kHolding ? "start: already started"
+  if (state_ == State::kLost) return Status::kDeviceLost;
+  if (state_ != State::kConfigured)
+    return refuse(state_ == State::kStarted || state_ == State::kHolding ? "start: already started"
                                                                                       : "start: not configured");
-  return track(doStart(), CameraState::kStarted, CameraState::kConfigured);
+  return track(doStart(), State::kStarted, State::kConfigured);
 }
 
 Status CameraPort::acquire(int timeout_ms, Frame* frame) {
-  if (state_ == CameraState::kLost) return Status::kDeviceLost;
-  if (state_ == CameraState::kHolding) return refuse("acquire: a frame is held (release it first)");
-  if (state_ != CameraState::kStarted) return refuse("acquire: not started");
+  if (state_ == State::kLost) return Status::kDeviceLost;
+  if (state_ == State::kHolding) return refuse("acquire: a frame is held (release it first)");
+  if (state_ != State::kStarted) return refuse("acquire: not started");
   if (frame == nullptr || timeout_ms < 0) return Status::kInvalidArgument;
   if (ended_) return Status::kEndOfStream;
   const Status s = doAcquire(timeout_ms, frame);
   if (s == Status::kEndOfStream) ended_ = true;
-  return track(s, CameraState::kHolding, CameraState::kStarted);
+  return track(s, State::kHolding, State::kStarted);
 }
 
 Status CameraPort::release() {
-  if (state_ == CameraState::kLost) return Status::kDeviceLost;
-  if (state_ != CameraState::kHolding) return refuse("release: no frame is held");
-  return track(doRelease(), CameraState::kStarted, CameraState::kHolding);
+  if (state_ == State::kLost) return Status::kDeviceLost;
+  if (state_ != State::kHolding) return refuse("release: no frame is held");
+  return track(doRelease(), State::kStarted, State::kHolding);
 }
 
 Status CameraPort::stop() {
-  if (state_ == CameraState::kLost) return Status::kDeviceLost;
-  if (state_ != CameraState::kStarted && state_ != CameraState::kHolding) return refuse("stop: not started");
-  if (state_ == CameraState::kHolding) {
-    const Status s = track(doRelease(), CameraState::kStarted, CameraState::kHolding);
+  if (state_ == State::kLost) return Status::kDeviceLost;
+  if (state_ != State::kStarted && state_ != State::kHolding) return refuse("stop: not started");
+  if (state_ == State::kHolding) {
+    const Status s = track(doRelease(), State::kStarted, State::kHolding);
     if (s != Status::kOk) return s;
   }
-  return track(doStop(), CameraState::kConfigured, CameraState::kStarted);
+  return track(doStop(), State::kConfigured, State::kStarted);
 }
 
 void CameraPort::close() {
-  if (state_ == CameraState::kClosed) return;
+  if (state_ == State::kClosed) return;
   // Unwind in order while the source answers; once it is lost, doClose
   // alone frees what is left (its calls would fail anyway).
-  if (state_ == CameraState::kHolding && doRelease() == Status::kOk) state_ = CameraState::kStarted;
-  if (state_ == CameraState::kStarted) (void)doStop();
+  if (state_ == State::kHolding && doRelease() == Status::kOk) state_ = State::kStarted;
+  if (state_ == State::kStarted) (void)doStop();
   doClose();
-  state_ = CameraState::kClosed;
+  state_ = State::kClosed;
   ended_ = false;
 }
 

@@ -33,16 +33,6 @@ struct CameraFormat {
   double fps = 0.0;
 };
 
-/// Where a port is in its life cycle.
-enum class CameraState : std::uint8_t {
-  kClosed,      ///< constructed, or after close() (or a failed open())
-  kOpen,        ///< opened, not (or no longer) configured
-  kConfigured,  ///< a format is granted; also after stop()
-  kStarted,     ///< streaming, no frame held
-  kHolding,     ///< streaming, one frame held until release()
-  kLost,        ///< a call returned kDeviceLost; only close() does anything
-};
-
 /// Life cycle: open -> configure -> start -> (acquire -> release)* -> stop
 /// -> close. configure may be repeated before start and after stop; start
 /// may follow stop again; open may follow close again.
@@ -79,6 +69,16 @@ enum class CameraState : std::uint8_t {
 /// its own destructor.
 class CameraPort {
  public:
+  /// Where a port is in its life cycle.
+  enum class State : std::uint8_t {
+    kClosed,      ///< constructed, or after close() (or a failed open())
+    kOpen,        ///< opened, not (or no longer) configured
+    kConfigured,  ///< a format is granted; also after stop()
+    kStarted,     ///< streaming, no frame held
+    kHolding,     ///< streaming, one frame held until release()
+    kLost,        ///< a call returned kDeviceLost; only close() does anything
+  };
+
   /// kOk -> kOpen. The port's: kNotFound (no such device or dataset),
   /// kInvalidArgument (its construction parameters are unusable),
   /// kUnsupportedFormat, kBadData, kDeviceLost (busy). kBadState unless closed.
@@ -112,7 +112,7 @@ class CameraPort {
   /// state (a no-op when closed). -> kClosed.
   void close();
 
-  CameraState state() const { return state_; }
+  State state() const { return state_; }
   /// Why the last call was refused with kBadState (a static string); empty
   /// when none was.
   const char* lastRefusal() const { return refusal_; }
@@ -148,9 +148,9 @@ class CameraPort {
 
  private:
   Status refuse(const char* why);
-  Status track(Status s, CameraState on_ok, CameraState on_failure);
+  Status track(Status s, State on_ok, State on_failure);
 
-  CameraState state_ = CameraState::kClosed;
+  State state_ = State::kClosed;
   bool ended_ = false;  ///< kEndOfStream was returned since open()
   const char* refusal_ = "";
 };

@@ -34,14 +34,14 @@
 namespace didslam {
 namespace {
 
-const char* stateName(CameraState s) {
+const char* stateName(CameraPort::State s) {
   switch (s) {
-    case CameraState::kClosed: return "closed";
-    case CameraState::kOpen: return "open";
-    case CameraState::kConfigured: return "configured";
-    case CameraState::kStarted: return "started";
-    case CameraState::kHolding: return "holding";
-    case CameraState::kLost: return "lost";
+    case CameraPort::State::kClosed: return "closed";
+    case CameraPort::State::kOpen: return "open";
+    case CameraPort::State::kConfigured: return "configured";
+    case CameraPort::State::kStarted: return "started";
+    case CameraPort::State::kHolding: return "holding";
+    case CameraPort::State::kLost: return "lost";
   }
   return "?";
 }
@@ -231,11 +231,11 @@ const char* callName(Call c) {
 struct Step {
   Call call;
   Status expected;  ///< kOk for close (it returns nothing)
-  CameraState after;
+  CameraPort::State after;
 };
 
 using S = Status;
-using St = CameraState;
+using St = CameraPort::State;
 
 // Every state, every call in it, and the ways back: the same for all ports.
 // It acquires 6 frames before close/open rewinds, and 1 after.
@@ -396,7 +396,7 @@ void runEndOfStream(Rig& rig, int frames) {
     REQUIRE(port.release() == Status::kOk);
   }
   CHECK(port.acquire(0, &frame) == Status::kEndOfStream);
-  CHECK(port.state() == CameraState::kStarted);
+  CHECK(port.state() == CameraPort::State::kStarted);
   CHECK(port.release() == Status::kBadState);
   CHECK(port.acquire(0, &frame) == Status::kEndOfStream);
   CHECK(port.acquire(0, nullptr) == Status::kInvalidArgument);  // arguments are still checked
@@ -426,7 +426,7 @@ void runLost(Rig& rig) {
   REQUIRE(port.release() == Status::kOk);
   REQUIRE(rig.lose());
   CHECK(port.acquire(1000, &frame) == Status::kDeviceLost);
-  CHECK(port.state() == CameraState::kLost);
+  CHECK(port.state() == CameraPort::State::kLost);
   CHECK(port.acquire(1000, &frame) == Status::kDeviceLost);
   CHECK(port.acquire(1000, nullptr) == Status::kDeviceLost);
   CHECK(port.release() == Status::kDeviceLost);
@@ -434,9 +434,9 @@ void runLost(Rig& rig) {
   CHECK(port.start() == Status::kDeviceLost);
   CHECK(port.configure(CameraRequest{}, &granted) == Status::kDeviceLost);
   CHECK(port.open() == Status::kDeviceLost);
-  CHECK(port.state() == CameraState::kLost);
+  CHECK(port.state() == CameraPort::State::kLost);
   port.close();
-  CHECK(port.state() == CameraState::kClosed);
+  CHECK(port.state() == CameraPort::State::kClosed);
   rig.restore();
   REQUIRE(port.open() == Status::kOk);
   REQUIRE(port.configure(CameraRequest{}, &granted) == Status::kOk);
@@ -501,10 +501,10 @@ TEST_CASE("camera contract: what CameraPort decides from a port's failures") {
   SUBCASE("a failed open leaves the port closed, kDeviceLost included; open may be retried") {
     port.next = Status::kNotFound;
     CHECK(port.open() == Status::kNotFound);
-    CHECK(port.state() == CameraState::kClosed);
+    CHECK(port.state() == CameraPort::State::kClosed);
     port.next = Status::kDeviceLost;  // busy
     CHECK(port.open() == Status::kDeviceLost);
-    CHECK(port.state() == CameraState::kClosed);
+    CHECK(port.state() == CameraPort::State::kClosed);
     CHECK(port.open() == Status::kOk);
     port.close();
     CHECK(port.calls[H::kClose] == 1);  // failed opens are not closed
@@ -514,10 +514,10 @@ TEST_CASE("camera contract: what CameraPort decides from a port's failures") {
     REQUIRE(port.configure(CameraRequest{}, &granted) == Status::kOk);
     port.next = Status::kInvalidArgument;
     CHECK(port.configure(CameraRequest{}, &granted) == Status::kInvalidArgument);
-    CHECK(port.state() == CameraState::kConfigured);
+    CHECK(port.state() == CameraPort::State::kConfigured);
     port.next = Status::kUnsupportedFormat;
     CHECK(port.configure(CameraRequest{}, &granted) == Status::kUnsupportedFormat);
-    CHECK(port.state() == CameraState::kOpen);
+    CHECK(port.state() == CameraPort::State::kOpen);
     CHECK(port.start() == Status::kBadState);
     CHECK(port.calls[H::kStart] == 0);
   }
@@ -526,7 +526,7 @@ TEST_CASE("camera contract: what CameraPort decides from a port's failures") {
     REQUIRE(port.configure(CameraRequest{}, &granted) == Status::kOk);
     port.next = Status::kUnsupportedFormat;
     CHECK(port.start() == Status::kUnsupportedFormat);
-    CHECK(port.state() == CameraState::kConfigured);
+    CHECK(port.state() == CameraPort::State::kConfigured);
     CHECK(port.start() == Status::kOk);
   }
   SUBCASE("kTimeout and kBadData leave the port started; kEndOfStream is sticky without asking the port") {
@@ -535,10 +535,10 @@ TEST_CASE("camera contract: what CameraPort decides from a port's failures") {
     REQUIRE(port.start() == Status::kOk);
     port.next = Status::kTimeout;
     CHECK(port.acquire(0, &frame) == Status::kTimeout);
-    CHECK(port.state() == CameraState::kStarted);
+    CHECK(port.state() == CameraPort::State::kStarted);
     port.next = Status::kBadData;
     CHECK(port.acquire(0, &frame) == Status::kBadData);
-    CHECK(port.state() == CameraState::kStarted);
+    CHECK(port.state() == CameraPort::State::kStarted);
     port.next = Status::kEndOfStream;
     CHECK(port.acquire(0, &frame) == Status::kEndOfStream);
     CHECK(port.acquire(0, &frame) == Status::kEndOfStream);
@@ -590,7 +590,7 @@ TEST_CASE("camera contract: what CameraPort decides from a port's failures") {
         s = where == 2 ? p.release() : p.stop();
       }
       CHECK(s == Status::kDeviceLost);
-      CHECK(p.state() == CameraState::kLost);
+      CHECK(p.state() == CameraPort::State::kLost);
       CHECK(p.acquire(0, &frame) == Status::kDeviceLost);
       const int releases = p.calls[H::kRelease];
       const int stops = p.calls[H::kStop];
@@ -598,7 +598,7 @@ TEST_CASE("camera contract: what CameraPort decides from a port's failures") {
       CHECK(p.calls[H::kRelease] == releases);
       CHECK(p.calls[H::kStop] == stops);
       CHECK(p.calls[H::kClose] == 1);
-      CHECK(p.state() == CameraState::kClosed);
+      CHECK(p.state() == CameraPort::State::kClosed);
       CHECK(p.open() == Status::kOk);
     }
   }
