@@ -288,7 +288,6 @@ Status V4l2Camera::setFrameRate(double fps) {
 // ---------------------------------------------------------------- start / stop
 
 Status V4l2Camera::doStart() {
-
   v4l2_requestbuffers req{};
   req.count = std::uint32_t(options_.buffer_count);
   req.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
