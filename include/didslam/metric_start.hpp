@@ -3,6 +3,7 @@
 // reference points as features of known world position.
 #pragma once
 
+#include <didslam/camera_model.hpp>
 #include <didslam/config.hpp>
 #include <didslam/engine_params.hpp>
 #include <didslam/feature_map.hpp>
@@ -55,5 +56,18 @@ Status addReferenceFeatures(Filter<Config>& filter, FeatureMap<Config>& map,
                             const ReferencePoint<typename Config::Scalar>* refs, int n,
                             const GreyImageView& first_image,
                             typename Config::Scalar sigma_reference_m);
+
+/// Algorithm 2: the pose T_WC from the reference points in the first frame
+/// (solvePnP), the filter restarted around it (cameraStateAtRest,
+/// initialCameraCovariance) and each reference point a feature of the
+/// emptied map (addReferenceFeatures); *T_WC receives the pose. PnP's
+/// statuses (kDegenerate, kOutsideImage, kNotConverged, …), the filter's
+/// and addReferenceFeatures'.
+template <typename Config>
+Status startMetric(const CameraModel<typename Config::Scalar>& camera,
+                   const EngineParams<typename Config::Scalar>& params,
+                   const ReferencePoint<typename Config::Scalar>* refs, int n,
+                   const GreyImageView& first_image, Filter<Config>& filter,
+                   FeatureMap<Config>& map, Pose<typename Config::Scalar>* T_WC);
 
 }  // namespace didslam

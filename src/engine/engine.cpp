@@ -8,8 +8,6 @@ namespace didslam {
 
 namespace {
 
-using L = StateLayout;
-
 double microseconds(std::int64_t a_ns, std::int64_t b_ns) { return double(b_ns - a_ns) * 1e-3; }
 
 }  // namespace
@@ -45,22 +43,11 @@ Status Engine<C>::init(const CameraIntrinsics<S>& calibration, const EngineParam
   st = candidates_.init(params);
   if (st != Status::kOk) return st;
 
-  // Algorithm 2: the pose from the reference points, the state around it,
-  // and each point a feature anchored at the camera.
-  PnPParams<S> pnp_params;
-  pnp_params.max_rms_px = S(3) * params.sigma_px + S(1);
-  PnPResult<S> pnp;
-  st = solvePnP<S>(camera_, refs, n, pnp_params, &pnp);
-  if (st != Status::kOk) return st;
-  st = filter_.reset(cameraStateAtRest(pnp.T_WC), initialCameraCovariance<S>(pnp.T_WC, params));
-  if (st != Status::kOk) return st;
+  st = startMetric(camera_, params, refs, n, first_frame.image, filter_, map_, &prev_pose_);
+  if (st != Status::kOk) return st;  // Algorithm 2
   frame_index_ = 0;
   frames_without_match_ = 0;
-  map_.clear();
-  st = addReferenceFeatures(filter_, map_, refs, n, first_frame.image, params.sigma_reference_m);
-  if (st != Status::kOk) return st;
   last_timestamp_ns_ = first_frame.timestamp_ns;
-  prev_pose_ = pnp.T_WC;
   FrameResult<S> scratch;
   candidates_.detect(first_frame.image, frameContext(S(0)), filter_, map_, scratch);
   initialised_ = true;
@@ -202,8 +189,8 @@ void Engine<C>::fillResult(FrameResult<S>& out) const {
   out.pose = filter_.pose();
   out.pose_covariance = filter_.poseCovariance();
   const CameraState<S> xv = filter_.cameraState();
-  out.v_W = xv.template segment<3>(L::kV);
-  out.w_C = xv.template segment<3>(L::kW);
+  out.v_W = xv.template segment<3>(StateLayout::kV);
+  out.w_C = xv.template segment<3>(StateLayout::kW);
   out.features = filter_.featureCount();
   out.candidates = candidates_.count();
   out.frame_index = frame_index_;

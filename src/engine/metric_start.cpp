@@ -1,6 +1,7 @@
 // SPEC §9: the initial state's covariance and the reference features.
 #include <didslam/inverse_depth.hpp>
 #include <didslam/metric_start.hpp>
+#include <didslam/pnp.hpp>
 #include <didslam/rotation.hpp>
 
 #include <cmath>
@@ -100,6 +101,35 @@ Status addReferenceFeatures(Filter<Config>& filter, FeatureMap<Config>& map,
   }
   return Status::kOk;
 }
+
+template <typename Config>
+Status startMetric(const CameraModel<typename Config::Scalar>& camera,
+                   const EngineParams<typename Config::Scalar>& params,
+                   const ReferencePoint<typename Config::Scalar>* refs, int n,
+                   const GreyImageView& first_image, Filter<Config>& filter,
+                   FeatureMap<Config>& map, Pose<typename Config::Scalar>* T_WC) {
+  using S = typename Config::Scalar;
+  // PnP's pixel residual bound follows the match noise (SPEC §9).
+  PnPParams<S> pnp_params;
+  pnp_params.max_rms_px = S(3) * params.sigma_px + S(1);
+  PnPResult<S> pnp;
+  Status st = solvePnP<S>(camera, refs, n, pnp_params, &pnp);
+  if (st != Status::kOk) return st;
+  st = filter.reset(cameraStateAtRest(pnp.T_WC), initialCameraCovariance<S>(pnp.T_WC, params));
+  if (st != Status::kOk) return st;
+  map.clear();
+  st = addReferenceFeatures(filter, map, refs, n, first_image, params.sigma_reference_m);
+  if (st != Status::kOk) return st;
+  *T_WC = pnp.T_WC;
+  return Status::kOk;
+}
+
+template Status startMetric<ConfigF>(const CameraModel<float>&, const EngineParams<float>&,
+                                     const ReferencePoint<float>*, int, const GreyImageView&,
+                                     Filter<ConfigF>&, FeatureMap<ConfigF>&, Pose<float>*);
+template Status startMetric<ConfigD>(const CameraModel<double>&, const EngineParams<double>&,
+                                     const ReferencePoint<double>*, int, const GreyImageView&,
+                                     Filter<ConfigD>&, FeatureMap<ConfigD>&, Pose<double>*);
 
 template Status addReferenceFeatures<ConfigF>(Filter<ConfigF>&, FeatureMap<ConfigF>&,
                                               const ReferencePoint<float>*, int,

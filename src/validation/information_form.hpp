@@ -1,0 +1,127 @@
+// The information form of a factored joint innovation covariance, private
+// to HOHCT (SPEC §5): from S = C C^T, A = C^-1 in place; w = S^-1 g and the
+// 2x2 diagonal blocks of L = S^-1 (level 1); the full L (levels 2 and
+// deeper, and the greedy fallback); and the removal of one pair from the
+// active set by a Schur complement. Every routine works on views of the
+// validator's workspace: no allocation.
+#pragma once
+
+#include <cstdint>
+
+#include "dense.hpp"
+#include "validation/validation_detail.hpp"
+
+namespace didslam::validation::detail {
+
+// A <- A^-1 for lower-triangular A (n x n), in place, column by column from
+// the right. Column j below the diagonal becomes -A22^-1 a21 / a_jj, where
+// A22^-1 (columns j+1..) is already final; the triangular product is done as
+// axpys over contiguous columns, processing k downwards so that every entry
+// is read before it is overwritten.
+template <typename S>
+void invertLowerInPlace(MatrixView<S> A) {
+  const int n = A.rows;
+  for (int j = n - 1; j >= 0; --j) {
+    const S djj = S(1) / A(j, j);
+    A(j, j) = djj;
+    S* __restrict col = &A(0, j);  // columns j and k > j never overlap
+    for (int k = n - 1; k > j; --k) {
+      const S t = col[k];
+      const S* __restrict ak = &A(0, k);
+      col[k] = ak[k] * t;
+      for (int i = k + 1; i < n; ++i) col[i] += ak[i] * t;
+    }
+    for (int i = j + 1; i < n; ++i) col[i] *= -djj;
+  }
+}
+
+// From A = C^-1 (lower): w = C^-T y (= S^-1 g, since y = C^-1 g) and the 2x2
+// diagonal blocks of L = S^-1 = C^-T C^-1, L(p, q) = sum_{k >= max(p,q)}
+// A(k, p) A(k, q): contiguous column dot products, O(m^2).
+template <typename S>
+void levelOneTerms(ConstMatrixView<S> A, const S* y, S* w, S* pairBlocks, int m) {
+  const int n = 2 * m;
+  for (int p = 0; p < n; ++p) {
+    const S* ap = &A(0, p);
+    S s = S(0);
+    for (int k = p; k < n; ++k) s += ap[k] * y[k];
+    w[p] = s;
+  }
+  for (int j = 0; j < m; ++j) {
+    const S* a0 = &A(0, 2 * j);
+    const S* a1 = &A(0, 2 * j + 1);
+    S s00 = a0[2 * j] * a0[2 * j], s10 = S(0), s11 = S(0);
+    for (int k = 2 * j + 1; k < n; ++k) {
+      s00 += a0[k] * a0[k];
+      s10 += a0[k] * a1[k];
+      s11 += a1[k] * a1[k];
+    }
+    pairBlocks[3 * j + 0] = s00;
+    pairBlocks[3 * j + 1] = s10;
+    pairBlocks[3 * j + 2] = s11;
+  }
+}
+
+// A = C^-1 (lower) becomes the full symmetric L = C^-T C^-1. U = C^-T is
+// first moved into the strict upper triangle (its diagonal into diagU), which
+// frees the lower triangle for L: column j of L is sum_{k >= j} U(j, k) U(:, k)
+// restricted to rows j..k, an axpy over a contiguous column of U, so reads
+// (strict upper, diagU) and writes (lower, diagonal) never overlap.
+template <typename S>
+void buildInformation(MatrixView<S> A, S* diagU) {
+  const int n = A.rows;
+  for (int c = 0; c < n; ++c) {
+    diagU[c] = A(c, c);
+    for (int r = 0; r < c; ++r) A(r, c) = A(c, r);
+  }
+  for (int j = 0; j < n; ++j) {
+    S* __restrict lj = &A(0, j);
+    for (int i = j; i < n; ++i) lj[i] = S(0);
+    lj[j] = diagU[j] * diagU[j];
+    for (int k = j + 1; k < n; ++k) {
+      const S* __restrict uk = &A(0, k);  // k > j: a different column
+      const S ujk = uk[j];
+      for (int i = j; i < k; ++i) lj[i] += ujk * uk[i];
+      lj[k] += ujk * diagU[k];
+    }
+  }
+  dense::mirrorLowerToUpper(A);
+}
+
+// Remove pair j from the active set of the information form (L, w, D²) by a
+// Schur complement: L' = L - L_:J L_JJ^-1 L_J:, w' = w - L_:J L_JJ^-1 w_J,
+// D²' = D² - w_J^T L_JJ^-1 w_J — the same identity as the level search, one
+// pair at a time. Rows of inactive pairs are updated too (harmless, never
+// read) so the inner loop stays branch-free. v0, v1 are n-vectors of scratch.
+template <typename S>
+bool removePair(MatrixView<S> L, S* w, S* d2, const std::uint8_t* active, int m, int j, S* v0,
+                S* v1) {
+  const int n = 2 * m;
+  const int p0 = 2 * j, p1 = 2 * j + 1;
+  const S a00 = L(p0, p0), a10 = L(p1, p0), a11 = L(p1, p1);
+  const S det = a00 * a11 - a10 * a10;
+  if (!(a00 > S(0)) || !(det > S(0))) return false;
+  const S i00 = a11 / det, i10 = -a10 / det, i11 = a00 / det;  // L_JJ^-1
+  const S* c0 = &L(0, p0);
+  const S* c1 = &L(0, p1);
+  for (int p = 0; p < n; ++p) {
+    v0[p] = c0[p] * i00 + c1[p] * i10;
+    v1[p] = c0[p] * i10 + c1[p] * i11;
+  }
+  const S wj0 = w[p0], wj1 = w[p1];
+  S q = S(0);
+  if (!detail::quadForm2(a00, a10, a11, wj0, wj1, &q)) return false;
+  *d2 -= q;
+  for (int p = 0; p < n; ++p) w[p] -= v0[p] * wj0 + v1[p] * wj1;
+  for (int b = 0; b < m; ++b) {
+    if (!active[b] || b == j) continue;
+    for (int c = 2 * b; c < 2 * b + 2; ++c) {
+      const S l0 = L(c, p0), l1 = L(c, p1);
+      S* col = &L(0, c);
+      for (int p = 0; p < n; ++p) col[p] -= v0[p] * l0 + v1[p] * l1;
+    }
+  }
+  return true;
+}
+
+}  // namespace didslam::validation::detail
