@@ -44,24 +44,29 @@ function(didslam_poison_link name library)
   add_dependencies(${name} ${library})
 endfunction()
 
+# The proofs' names say the core they were built for (the toolchain file's
+# DIDSLAM_CORE_NAME: cortex_m7, cortex_m4).
+if(NOT DIDSLAM_CORE_NAME)
+  set(DIDSLAM_CORE_NAME bare_metal)
+endif()
 didslam_poison_link(didslam_poison_link didslam_core)
 list(LENGTH _didslam_poison_symbols _n)
 find_program(DIDSLAM_SIZE NAMES ${CMAKE_CXX_COMPILER_TARGET}-size arm-none-eabi-size)
-add_test(NAME proof_m7_poison_link
+add_test(NAME proof_${DIDSLAM_CORE_NAME}_poison_link
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DTARGET=didslam_poison_link
           -DMAP=${CMAKE_CURRENT_BINARY_DIR}/didslam_poison_link.map
           -DELF=$<TARGET_FILE:didslam_poison_link> -DSIZE=${DIDSLAM_SIZE}
           -P ${PROJECT_SOURCE_DIR}/cmake/check_poison_link.cmake)
 # Both tests drive the build tool in this build tree: never at the same time.
-set_tests_properties(proof_m7_poison_link PROPERTIES RESOURCE_LOCK didslam_build_tree)
-message(STATUS "didslam: Cortex-M7 poison link wraps ${_n} heap/exception symbols")
+set_tests_properties(proof_${DIDSLAM_CORE_NAME}_poison_link PROPERTIES RESOURCE_LOCK didslam_build_tree)
+message(STATUS "didslam: ${DIDSLAM_CORE_NAME} poison link wraps ${_n} heap/exception symbols")
 
 # Negative control: the same link over a library that mallocs, news and
 # throws must fail, naming a wrapped symbol. Not part of `all`.
 didslam_poison_link(didslam_poison_negative didslam_negative_heap)
 set_target_properties(didslam_poison_negative PROPERTIES EXCLUDE_FROM_ALL ON)
-add_test(NAME proof_m7_poison_link_negative_control
+add_test(NAME proof_${DIDSLAM_CORE_NAME}_poison_link_negative_control
   COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target didslam_poison_negative)
-set_tests_properties(proof_m7_poison_link_negative_control PROPERTIES
+set_tests_properties(proof_${DIDSLAM_CORE_NAME}_poison_link_negative_control PROPERTIES
   PASS_REGULAR_EXPRESSION "undefined reference to `__wrap_malloc'"
   RESOURCE_LOCK didslam_build_tree)
