@@ -1,5 +1,6 @@
 // Batch validation of a frame's data association (SPEC §5, paper Section 3):
-// HOHCT (Algorithm 8, Eq. 15–16), JCBB (Neira & Tardós 2001, Eq. 17), and the
+// HOHCT (Algorithm 8, Eq. 15–16), JCBB (Neira & Tardós 2001, Eq. 17), 1-point
+// RANSAC (Civera et al. 2010) in its linearised form, and the
 // individual-compatibility and no-validation baselines.
 //
 // Input of every method: m matched pairs, the joint innovation g = z - h
@@ -23,9 +24,10 @@ enum class ValidationMethod : std::uint8_t {
   kIndividual,  ///< each pair alone against chi2(2, tau)
   kHohct,       ///< Highest Order Hypothesis Compatibility Test (Algorithm 8)
   kJcbb,        ///< Joint Compatibility Branch and Bound
+  kOnePointRansac,  ///< 1-point RANSAC with rescue (Civera et al. 2010), linearised
 };
 
-/// "none", "ic", "hohct", "jcbb" (static strings).
+/// "none", "ic", "hohct", "jcbb", "onepoint" (static strings).
 const char* toString(ValidationMethod method);
 
 /// Bounds and confidence of the validators. Plain values; checked by
@@ -43,6 +45,26 @@ struct ValidationOptions {
   /// JCBB: interpretation-tree nodes allowed; at the limit it returns the best
   /// jointly compatible hypothesis found so far (flagged). >= 1.
   std::int64_t nodeBudget = 100000;
+  /// 1-point RANSAC: a pair supports the hypothesis of pair i when its
+  /// residual after the partial update with pair i alone,
+  /// |g_j - S_ji S_ii^-1 g_i|, is at most this many pixels (> 0). Supporters
+  /// are accepted untested, the rest face a chi-square rescue. Default 3 px,
+  /// three times the engine's default sigma_px: under a right hypothesis an
+  /// inlier's residual keeps at least the noise R = sigma_px² I, and falls
+  /// within 3 sigma_px with probability 1 - exp(-4.5) = 98.9 %; a wider gate
+  /// lets outliers in untested (see onepoint_ransac.cpp for the measured
+  /// trade-off). Scale it with sigma_px.
+  double onePointThreshold_px = 3.0;
+  /// 1-point RANSAC: the probability p that at least one hypothesis is drawn
+  /// from an inlier, in (0, 1); n_hyp = log(1 - p) / log(1 - epsilon) with
+  /// epsilon the best support ratio so far.
+  double onePointSuccess = 0.99;
+  /// 1-point RANSAC: hypotheses allowed (>= 1); at the cap it keeps its best
+  /// so far (flagged). Never more than the individually compatible pairs.
+  int onePointMaxHypotheses = 100;
+  /// 1-point RANSAC: seed of its generator, applied afresh on every call, so
+  /// the same problem always gets the same answer.
+  std::uint64_t onePointSeed = 0x1f0e5eedULL;
 };
 
 /// Deepest exact HOHCT level supported (the bound of options.maxRejected).
@@ -57,19 +79,22 @@ struct ValidationResult {
   S d2 = S(0);           ///< D² of the accepted set (Eq. 15)
   /// The gate applied: chi2(2(m - r), tau) for HOHCT, JCBB and none (none
   /// applies nothing; it reports the gate the full set would face), chi2(2,
-  /// tau) for individual compatibility.
+  /// tau) for individual compatibility and for 1-point RANSAC (its rescue).
   S threshold = S(0);
   /// HOHCT: hypotheses whose D² was computed, the full set included, so an
   /// exact answer at level r costs 1 + sum_{i<=r} C(m, i) (Eq. 16 + 1), plus
   /// one per pair tried by greedy removal. JCBB: interpretation-tree nodes
-  /// visited, root included. IC: m. None: 0.
+  /// visited, root included. IC: m. 1-point RANSAC: hypotheses drawn. None: 0.
   std::int64_t evaluated = 0;
   /// Complete hypotheses reached: HOHCT the level hypotheses (Eq. 16 counts
-  /// these), JCBB the leaves of the interpretation tree (Eq. 17).
+  /// these), JCBB the leaves of the interpretation tree (Eq. 17); 0 for the
+  /// other methods.
   std::int64_t leaves = 0;
   /// A bound (r_max, a hypothesis or node budget) cut the exact search short:
   /// HOHCT then answered by greedy removal, JCBB with its best so far. The
-  /// accepted set is jointly compatible either way.
+  /// accepted set is jointly compatible either way. 1-point RANSAC: the
+  /// hypothesis cap stopped it before the adaptive count was reached (its
+  /// accepted set is not guaranteed jointly compatible in any case).
   bool budgetHit = false;
 };
 
@@ -104,7 +129,7 @@ struct Problem {
   ConstMatrixView<S> S_joint;
 };
 
-/// The four methods over views; `thresholds[d]` = chi2(d, tau) for
+/// The five methods over views; `thresholds[d]` = chi2(d, tau) for
 /// d = 0 .. 2 * ws.capacity. `accepted` receives m flags (1 = accepted).
 /// kInvalidArgument (shape), kCapacityExceeded (m > ws.capacity), kNonFinite,
 /// kNotPositiveDefinite (S or a sub-block of it fails its factorisation); on
@@ -117,6 +142,15 @@ template <typename S>
 [[nodiscard]] Status validateJcbb(const Problem<S>& problem, const ValidationOptions& options,
                                   const S* thresholds, const Workspace<S>& ws,
                                   std::uint8_t* accepted, ValidationResult<S>* result);
+/// 1-point RANSAC: kNotPositiveDefinite when a diagonal block S_jj, S_AA of
+/// the low-innovation inliers A, or a conditional S_j|A fails its
+/// factorisation; like individual compatibility it does not factor the
+/// whole S, so it need not detect every indefinite S.
+template <typename S>
+[[nodiscard]] Status validateOnePointRansac(const Problem<S>& problem,
+                                            const ValidationOptions& options, const S* thresholds,
+                                            const Workspace<S>& ws, std::uint8_t* accepted,
+                                            ValidationResult<S>* result);
 template <typename S>
 [[nodiscard]] Status validateIndividual(const Problem<S>& problem, const S* thresholds,
                                         const Workspace<S>& ws, std::uint8_t* accepted,
@@ -161,7 +195,8 @@ class BatchValidator {
 
   /// Replace the options and recompute the thresholds. kInvalidArgument (and
   /// nothing changed) for a confidence outside (0, 1), r_max outside
-  /// 0..kMaxRejectDepth or a budget below 1.
+  /// 0..kMaxRejectDepth, a budget below 1, or a 1-point RANSAC threshold not
+  /// > 0, success probability outside (0, 1) or hypothesis cap below 1.
   [[nodiscard]] Status configure(const ValidationOptions& options);
   const ValidationOptions& options() const { return options_; }
   /// chi2(dof, tau), dof in 0 .. 2 M_max.

@@ -1,9 +1,12 @@
 // BatchValidator: the validators with their scratch and chi-square gates,
 // sized by a Config. The methods themselves live in hohct.cpp, jcbb.cpp,
-// individual_compatibility.cpp and no_validation.cpp, over views.
+// onepoint_ransac.cpp, individual_compatibility.cpp and no_validation.cpp,
+// over views.
 #include <didslam/chi_square.hpp>
 #include <didslam/sinks.hpp>
 #include <didslam/validation.hpp>
+
+#include <cmath>
 
 namespace didslam {
 
@@ -13,6 +16,7 @@ const char* toString(ValidationMethod method) {
     case ValidationMethod::kIndividual: return "ic";
     case ValidationMethod::kHohct: return "hohct";
     case ValidationMethod::kJcbb: return "jcbb";
+    case ValidationMethod::kOnePointRansac: return "onepoint";
   }
   return "unknown";
 }
@@ -47,7 +51,9 @@ template <typename ConfigT>
 Status BatchValidator<ConfigT>::configure(const ValidationOptions& options) {
   if (!(options.confidence > 0.0) || !(options.confidence < 1.0) || options.maxRejected < 0 ||
       options.maxRejected > kMaxRejectDepth || options.hypothesisBudget < 1 ||
-      options.nodeBudget < 1)
+      options.nodeBudget < 1 || !(options.onePointThreshold_px > 0.0) ||
+      !std::isfinite(options.onePointThreshold_px) || !(options.onePointSuccess > 0.0) ||
+      !(options.onePointSuccess < 1.0) || options.onePointMaxHypotheses < 1)
     return Status::kInvalidArgument;
   // Recompute the gates only when tau changes: ~2 M_max quantiles.
   if (options.confidence != options_.confidence || thresholds_[1] == Scalar(0)) {
@@ -102,6 +108,9 @@ Status BatchValidator<ConfigT>::validate(ValidationMethod method, ConstMatrixVie
       return validation::validateHohct(problem, options_, thresholds_, ws, accepted, result);
     case ValidationMethod::kJcbb:
       return validation::validateJcbb(problem, options_, thresholds_, ws, accepted, result);
+    case ValidationMethod::kOnePointRansac:
+      return validation::validateOnePointRansac(problem, options_, thresholds_, ws, accepted,
+                                                result);
   }
   return Status::kInvalidArgument;
 }

@@ -1,8 +1,10 @@
 # Validation tests (SPEC §5): chi-square gates, HOHCT against brute force,
-# JCBB against HOHCT, budgets, no allocation, the problem format and tool.
+# JCBB against HOHCT, 1-point RANSAC against both, budgets, no allocation,
+# the problem format and tool.
 didslam_add_test(test_chi_square test_chi_square.cpp)
 didslam_add_test(test_hohct LONG test_hohct.cpp)
 didslam_add_test(test_jcbb LONG test_jcbb.cpp)
+didslam_add_test(test_onepoint_ransac LONG test_onepoint_ransac.cpp)
 didslam_add_test(test_validation_budgets test_validation_budgets.cpp)
 # Zero allocations, by the run-time counter (absent in sanitizer builds).
 if(TARGET didslam_alloc_counter)

@@ -126,7 +126,8 @@ TEST_CASE("bad input and bad options are reported, never crash") {
   std::uint8_t acc[ConfigD::kMaxPairs];
   ValidationResult<double> res;
   const ValidationMethod all[] = {ValidationMethod::kNone, ValidationMethod::kIndividual,
-                                  ValidationMethod::kHohct, ValidationMethod::kJcbb};
+                                  ValidationMethod::kHohct, ValidationMethod::kJcbb,
+                                  ValidationMethod::kOnePointRansac};
   // m over capacity.
   const int mBig = ConfigD::kMaxPairs + 1;
   Eigen::MatrixXd Sbig = Eigen::MatrixXd::Identity(2 * mBig, 2 * mBig);

@@ -1,6 +1,7 @@
 // The validators allocate nothing (SPEC §11): the run-time allocation counter
-// (tests/support/alloc_counter.hpp) reads 0 over every method, scalar, budget
-// path and configure(), on problems generated beforehand.
+// (tests/support/alloc_counter.hpp) reads 0 over every method (1-point RANSAC
+// included), scalar, budget path and configure(), on problems generated
+// beforehand.
 #include <didslam/validation.hpp>
 #include <doctest/doctest.h>
 
@@ -46,10 +47,12 @@ TEST_CASE("validators allocate nothing") {
   tight.maxRejected = 1;
   tight.hypothesisBudget = 10;
   tight.nodeBudget = 20;
+  tight.onePointMaxHypotheses = 1;
   ValidationOptions wide;
   wide.confidence = 0.99;
   const ValidationMethod methods[] = {ValidationMethod::kNone, ValidationMethod::kIndividual,
-                                      ValidationMethod::kHohct, ValidationMethod::kJcbb};
+                                      ValidationMethod::kHohct, ValidationMethod::kJcbb,
+                                      ValidationMethod::kOnePointRansac};
   std::uint8_t accepted[ConfigD::kMaxPairs];
   ValidationResult<float> rf;
   ValidationResult<double> rd;
@@ -78,6 +81,6 @@ TEST_CASE("validators allocate nothing") {
 
   CHECK(allocations == 0);
   CHECK(failures == 0);
-  CHECK(calls == 3 * 40 * 4 * 2);
+  CHECK(calls == 3 * 40 * 5 * 2);
   CHECK(flagged > 0);  // the greedy and best-so-far paths were measured too
 }
