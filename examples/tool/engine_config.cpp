@@ -116,10 +116,11 @@ bool apply(const Key& k, std::string_view value, P& p, std::string* why) {
   if (k.kind == Kind::kMethod) {
     if (value == "hohct") p.validator = ValidationMethod::kHohct;
     else if (value == "jcbb") p.validator = ValidationMethod::kJcbb;
+    else if (value == "onepoint") p.validator = ValidationMethod::kOnePointRansac;
     else if (value == "ic") p.validator = ValidationMethod::kIndividual;
     else if (value == "none") p.validator = ValidationMethod::kNone;
     else {
-      *why = "validator takes hohct, jcbb, ic or none";
+      *why = "validator takes hohct, jcbb, onepoint, ic or none";
       return false;
     }
     return true;

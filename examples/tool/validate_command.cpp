@@ -34,8 +34,9 @@ using didslam::ValidationMethod;
 
 void usage(std::FILE* out) {
   std::fprintf(out,
-               "usage: didslam validate [--method hohct|jcbb|ic|none|all] [--confidence 0.95]\n"
-               "                        [--r-max 3] [--hypothesis-budget N] [--node-budget N] FILE\n"
+               "usage: didslam validate [--method hohct|jcbb|onepoint|ic|none|all]\n"
+               "                        [--confidence 0.95] [--r-max 3] [--hypothesis-budget N]\n"
+               "                        [--node-budget N] FILE\n"
                "Replays each association problem of FILE ('-' for stdin) through the chosen\n"
                "validator(s) (default hohct) and prints one line per problem and method.\n");
 }
@@ -70,12 +71,14 @@ int validateCommand(int argc, char** argv) {
       if (v == nullptr) return bad("--method needs a value");
       if (std::strcmp(v, "hohct") == 0) methods = {ValidationMethod::kHohct};
       else if (std::strcmp(v, "jcbb") == 0) methods = {ValidationMethod::kJcbb};
+      else if (std::strcmp(v, "onepoint") == 0) methods = {ValidationMethod::kOnePointRansac};
       else if (std::strcmp(v, "ic") == 0) methods = {ValidationMethod::kIndividual};
       else if (std::strcmp(v, "none") == 0) methods = {ValidationMethod::kNone};
       else if (std::strcmp(v, "all") == 0)
         methods = {ValidationMethod::kHohct, ValidationMethod::kJcbb,
-                   ValidationMethod::kIndividual, ValidationMethod::kNone};
-      else return bad("--method is one of hohct, jcbb, ic, none, all");
+                   ValidationMethod::kIndividual, ValidationMethod::kNone,
+                   ValidationMethod::kOnePointRansac};
+      else return bad("--method is one of hohct, jcbb, onepoint, ic, none, all");
     } else if (std::strcmp(a, "--confidence") == 0) {
       const char* v = value();
       char* end = nullptr;

@@ -69,6 +69,14 @@ TEST_CASE("comments, blank lines and spacing; unset keys keep their values") {
   CHECK(p.sigma_px == 2.0f);
 }
 
+TEST_CASE("validator = onepoint selects 1-point RANSAC") {
+  EngineParams<float> p;
+  std::string error;
+  REQUIRE(parseEngineConfig("validator = onepoint\n", "onepoint.conf", &p, &error));
+  CHECK(p.validator == ValidationMethod::kOnePointRansac);
+  CHECK(EngineParams<float>{}.validator == ValidationMethod::kHohct);  // the default is unchanged
+}
+
 TEST_CASE("each bad line is an error naming file and line, and nothing is applied") {
   struct Case {
     const char* text;
