@@ -86,16 +86,8 @@ Status validateJcbb(const Problem<S>& problem, const ValidationOptions& options,
       ++nodes;
       // Accept child: grow D²_K by pair j (Eq. 15, incrementally).
       const int rows = 2 * k;
-      for (int a = 0; a < k; ++a) {
-        const int pa = 2 * K[a];
-        t0[2 * a] = detail::lowerSym(Sj, pa, 2 * j);
-        t0[2 * a + 1] = detail::lowerSym(Sj, pa + 1, 2 * j);
-        t1[2 * a] = detail::lowerSym(Sj, pa, 2 * j + 1);
-        t1[2 * a + 1] = detail::lowerSym(Sj, pa + 1, 2 * j + 1);
-      }
       detail::PairExtension<S> e;
-      if (!detail::extendByPair<S>(C, rows, t0, t1, Sj(2 * j, 2 * j), Sj(2 * j + 1, 2 * j),
-                                   Sj(2 * j + 1, 2 * j + 1), yK, g[2 * j], g[2 * j + 1], &e))
+      if (!detail::joinPair<S>(Sj, g, C, K, k, j, yK, t0, t1, &e))
         return Status::kNotPositiveDefinite;  // S_KK is a principal block of S: S is not SPD
       const S d2 = nodeD2[j] + e.d2Increment;
       if (!(d2 <= thresholds[rows + 2])) continue;  // not jointly compatible

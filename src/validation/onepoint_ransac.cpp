@@ -6,8 +6,8 @@
 // the candidates here are the individually compatible pairs
 // (g_j^T S_jj^-1 g_j <= chi2(2, tau)); the others can only be rescued.
 //
-// Hypotheses (the paper's Algorithm 1). The EKF update with pair i alone has
-// gain K_i = P H_i^T S_ii^-1 and moves the prediction of pair j by
+// Hypotheses, from one pair each. The EKF update with pair i alone has gain
+// K_i = P H_i^T S_ii^-1 and moves the prediction of pair j by
 // H_j K_i g_i = S_ji S_ii^-1 g_i: R is block-diagonal, so the off-diagonal
 // block S_ji = H_j P H_i^T. Pair j's residual under hypothesis i is then
 //     e_j|i = g_j - S_ji S_ii^-1 g_i,
@@ -27,20 +27,20 @@
 // it never exceeds the candidates, and onePointMaxHypotheses caps it
 // (budgetHit when the cap stops the search early).
 //
-// Rescue (the paper's Section 3.3, linearised). The supporters A of the best
-// hypothesis, the low-innovation inliers, are accepted. Every other pair j is
-// tested conditioned on them:
+// Rescue of the high-innovation inliers, linearised. The supporters A of the
+// best hypothesis, the low-innovation inliers, are accepted. Every other pair
+// j is tested conditioned on them:
 //     g_j|A = g_j - S_jA S_AA^-1 g_A,   S_j|A = S_jj - S_jA S_AA^-1 S_Aj,
 // accepted when g_j|A^T S_j|A^-1 g_j|A <= chi2(2, tau). S_AA = C C^T is
 // factored once; with y = C^-1 g_A and t = C^-1 S_Aj both terms are inner
 // products, and the distance is exactly the growth of D² when pair j joins A
-// — detail::extendByPair, which JCBB grows its branches with (STYLE 11: no
+// — detail::joinPair, which JCBB grows its branches with (STYLE 11: no
 // inverse).
 //
 // Each rescued pair is tested alone against A, not with the other rescued
 // pairs, so (as in the paper) the accepted set is not guaranteed jointly
 // compatible; the reported D² is that of the accepted set, as for
-// individual compatibility, so a replay can hold it against chi2(2|A|).
+// individual compatibility, so a replay can hold it against chi2(2 (m - r)).
 // Cost: O(m) per hypothesis, O(|A|^3 + m |A|^2) for the rescue.
 //
 // The gate onePointThreshold_px (default 3 px = 3 sigma_px), measured on 3000
@@ -254,17 +254,9 @@ Status validateOnePointRansac(const Problem<S>& problem, const ValidationOptions
       ++kept;
       continue;
     }
-    for (int a = 0; a < nA; ++a) {
-      const int pa = 2 * A[a];
-      t0[2 * a] = detail::lowerSym(Sj, pa, 2 * j);
-      t0[2 * a + 1] = detail::lowerSym(Sj, pa + 1, 2 * j);
-      t1[2 * a] = detail::lowerSym(Sj, pa, 2 * j + 1);
-      t1[2 * a + 1] = detail::lowerSym(Sj, pa + 1, 2 * j + 1);
-    }
     // g_j|A^T S_j|A^-1 g_j|A, the growth of D² when j joins A.
     detail::PairExtension<S> e;
-    if (!detail::extendByPair<S>(C, rows, t0, t1, Sj(2 * j, 2 * j), Sj(2 * j + 1, 2 * j),
-                                 Sj(2 * j + 1, 2 * j + 1), y, g[2 * j], g[2 * j + 1], &e))
+    if (!detail::joinPair<S>(Sj, g, C, A, nA, j, y, t0, t1, &e))
       return Status::kNotPositiveDefinite;  // S_{A+j} is a principal block: S is not SPD
     accepted[j] = e.d2Increment <= thresholds[2] ? 1 : 0;
     kept += accepted[j];

@@ -75,6 +75,24 @@ inline bool extendByPair(ConstMatrixView<S> C, int rows, S* t0, S* t1, S a00, S 
   return true;
 }
 
+/// The growth of D² when pair j joins the pairs K[0..k): C is the factor of
+/// S_KK (2k x 2k) and y = C^-1 g_K. Gathers the columns S_{K,j} into t0, t1
+/// (2k each; on exit the new factor rows, as extendByPair) and extends by
+/// pair j. False when S restricted to K and j is not positive definite.
+template <typename S>
+inline bool joinPair(ConstMatrixView<S> Sj, const S* g, ConstMatrixView<S> C, const int* K, int k,
+                     int j, const S* y, S* t0, S* t1, PairExtension<S>* out) {
+  for (int a = 0; a < k; ++a) {
+    const int pa = 2 * K[a];
+    t0[2 * a] = lowerSym(Sj, pa, 2 * j);
+    t0[2 * a + 1] = lowerSym(Sj, pa + 1, 2 * j);
+    t1[2 * a] = lowerSym(Sj, pa, 2 * j + 1);
+    t1[2 * a + 1] = lowerSym(Sj, pa + 1, 2 * j + 1);
+  }
+  return extendByPair<S>(C, 2 * k, t0, t1, Sj(2 * j, 2 * j), Sj(2 * j + 1, 2 * j),
+                         Sj(2 * j + 1, 2 * j + 1), y, g[2 * j], g[2 * j + 1], out);
+}
+
 /// Write the extension into C at rows/cols `rows`, `rows + 1`.
 template <typename S>
 inline void storeExtension(MatrixView<S> C, int rows, const S* t0, const S* t1,
