@@ -25,10 +25,12 @@
 #include <cstring>
 #include <limits>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <system_error>
 
 #include "commands.hpp"
+#include "option_parser.hpp"
 #include "option_values.hpp"
 
 namespace {
@@ -38,6 +40,7 @@ using didslam::CameraRequest;
 using didslam::Frame;
 using didslam::Status;
 using didslam::v4l2::V4l2Camera;
+using didslam::tool::OptionParser;
 
 void printUsage(std::FILE* out) {
   std::fprintf(out,
@@ -63,13 +66,8 @@ void printUsage(std::FILE* out) {
                "far stay a valid folder).\n");
 }
 
-int usageError(const char* reason, const char* arg = nullptr) {
-  if (arg != nullptr)
-    std::fprintf(stderr, "didslam record: %s '%s' (try 'didslam record --help')\n", reason, arg);
-  else
-    std::fprintf(stderr, "didslam record: %s (try 'didslam record --help')\n", reason);
-  return 2;
-}
+const char* const kCommand = "didslam record";
+const char* const kHint = "try 'didslam record --help'";
 
 double monotonicSeconds() {
   timespec t{};
@@ -116,9 +114,7 @@ Status openCamera(V4l2Camera& camera, const CameraRequest& request, CameraFormat
   return s;
 }
 
-}  // namespace
-
-int recordCommand(int argc, char** argv) {
+struct RecordOptions {
   const char* device = nullptr;
   const char* out_dir = nullptr;
   long frames = 0;
@@ -128,170 +124,238 @@ int recordCommand(int argc, char** argv) {
   double fps = 0.0;
   double reconnect_s = 5.0;
   double stall_s = 5.0;
-  for (int i = 1; i < argc; ++i) {
-    const char* a = argv[i];
-    if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0) {
-      printUsage(stdout);
-      return 0;
-    }
-    const bool has_value = i + 1 < argc;
-    const char* v = has_value ? argv[i + 1] : nullptr;
-    if (std::strcmp(a, "--camera") == 0) {
-      if (!has_value || *v == '\0') return usageError("--camera needs a device path");
-      device = v;
-    } else if (std::strcmp(a, "--out") == 0) {
-      if (!has_value || *v == '\0') return usageError("--out needs a folder");
-      out_dir = v;
-    } else if (std::strcmp(a, "--frames") == 0) {
-      if (!didslam::tool::parseWholeNumber(v, 0, 100000000, &frames)) return usageError("--frames needs a count >= 0, got", v ? v : "");
-    } else if (std::strcmp(a, "--width") == 0) {
-      if (!didslam::tool::parseWholeNumber(v, 1, 100000, &width)) return usageError("--width needs a positive number, got", v ? v : "");
-    } else if (std::strcmp(a, "--height") == 0) {
-      if (!didslam::tool::parseWholeNumber(v, 1, 100000, &height)) return usageError("--height needs a positive number, got", v ? v : "");
-    } else if (std::strcmp(a, "--buffers") == 0) {
-      if (!didslam::tool::parseWholeNumber(v, 2, didslam::v4l2::kMaxBuffers, &buffers))
-        return usageError("--buffers needs a count in 2..16, got", v ? v : "");
-    } else if (std::strcmp(a, "--fps") == 0) {
-      if (!didslam::tool::parseRealNumber(v, 0.0, std::numeric_limits<double>::max(), &fps) || !(fps > 0.0)) return usageError("--fps needs a rate > 0, got", v ? v : "");
-    } else if (std::strcmp(a, "--reconnect-s") == 0) {
-      if (!didslam::tool::parseRealNumber(v, 0.0, std::numeric_limits<double>::max(), &reconnect_s)) return usageError("--reconnect-s needs seconds >= 0, got", v ? v : "");
-    } else if (std::strcmp(a, "--stall-s") == 0) {
-      if (!didslam::tool::parseRealNumber(v, 0.0, std::numeric_limits<double>::max(), &stall_s) || !(stall_s > 0.0))
-        return usageError("--stall-s needs seconds > 0, got", v ? v : "");
-    } else {
-      return usageError("unknown option", a);
-    }
-    ++i;  // every option takes one value
-  }
-  if (device == nullptr) return usageError("missing --camera /dev/videoN");
-  if (out_dir == nullptr) return usageError("missing --out DIR");
-  if ((width == 0) != (height == 0)) return usageError("give both --width and --height, or neither");
+};
 
-  // A folder that holds a recording is not mixed into.
-  const std::string dir = out_dir;
-  const std::string times_path = dir + "/times.txt";
-  std::error_code ec;
-  if (std::filesystem::exists(times_path, ec) || std::filesystem::exists(dir + "/frame_000001.pgm", ec)) {
-    std::fprintf(stderr, "didslam record: %s: already holds a recording (times.txt or frame_000001.pgm); "
-                 "choose an empty folder\n", out_dir);
-    return 2;
+// A whole number in [lo, hi] into *dst; a real number > 0 (or >= 0).
+std::function<bool(const char*)> whole(long lo, long hi, long* dst) {
+  return [=](const char* v) { return didslam::tool::parseWholeNumber(v, lo, hi, dst); };
+}
+std::function<bool(const char*)> seconds(bool zero_ok, double* dst) {
+  return [=](const char* v) {
+    return didslam::tool::parseRealNumber(v, 0.0, std::numeric_limits<double>::max(), dst) &&
+           (zero_ok || *dst > 0.0);
+  };
+}
+
+OptionParser::Parsed parseRecordOptions(int argc, char** argv, RecordOptions* o) {
+  OptionParser p(kCommand, kHint, printUsage);
+  const auto path = [](const char** dst) {
+    return [dst](const char* v) {
+      *dst = v;
+      return *v != '\0';
+    };
+  };
+  p.value("--camera", "--camera needs a device path", path(&o->device));
+  p.value("--out", "--out needs a folder", path(&o->out_dir));
+  p.quotedValue("--frames", "--frames needs a count >= 0, got", whole(0, 100000000, &o->frames));
+  p.quotedValue("--width", "--width needs a positive number, got", whole(1, 100000, &o->width));
+  p.quotedValue("--height", "--height needs a positive number, got", whole(1, 100000, &o->height));
+  p.quotedValue("--buffers", "--buffers needs a count in 2..16, got",
+                whole(2, didslam::v4l2::kMaxBuffers, &o->buffers));
+  p.quotedValue("--fps", "--fps needs a rate > 0, got", seconds(false, &o->fps));
+  p.quotedValue("--reconnect-s", "--reconnect-s needs seconds >= 0, got", seconds(true, &o->reconnect_s));
+  p.quotedValue("--stall-s", "--stall-s needs seconds > 0, got", seconds(false, &o->stall_s));
+  OptionParser::Parsed parsed = p.parse(argc, argv);
+  if (parsed != OptionParser::Parsed::kOk) return parsed;
+  const char* missing = o->device == nullptr    ? "missing --camera /dev/videoN"
+                        : o->out_dir == nullptr ? "missing --out DIR"
+                        : (o->width == 0) != (o->height == 0) ? "give both --width and --height, or neither"
+                                                              : nullptr;
+  if (missing == nullptr) return parsed;
+  p.usageError(missing);
+  return OptionParser::Parsed::kBad;
+}
+
+// One recording: the camera, the folder and what has been written.
+class Recording {
+ public:
+  explicit Recording(const RecordOptions& o) : o_(o), dir_(o.out_dir), camera_(v4l2Options(o)) {
+    request_ = CameraRequest{int(o.width), int(o.height), o.fps};
+  }
+  ~Recording() {
+    if (times_ != nullptr) std::fclose(times_);
   }
 
-  didslam::v4l2::V4l2Options options;
-  options.device = device;
-  options.buffer_count = int(buffers);
-  V4l2Camera camera(options);
-  const CameraRequest request{int(width), int(height), fps};
-  CameraFormat granted;
-  Status s = openCamera(camera, request, &granted);
-  if (s != Status::kOk) {
-    std::fprintf(stderr, "didslam record: %s\n", camera.lastError().c_str());
-    return 1;
+  // The folder is fresh, the camera started, the folder and times.txt
+  // created: 0, else the exit status (reason printed).
+  int start() {
+    const std::string times_path = dir_ + "/times.txt";
+    std::error_code ec;
+    // A folder that holds a recording is not mixed into.
+    if (std::filesystem::exists(times_path, ec) || std::filesystem::exists(dir_ + "/frame_000001.pgm", ec)) {
+      std::fprintf(stderr, "didslam record: %s: already holds a recording (times.txt or frame_000001.pgm); "
+                   "choose an empty folder\n", o_.out_dir);
+      return 2;
+    }
+    if (openCamera(camera_, request_, &granted_) != Status::kOk) {
+      std::fprintf(stderr, "didslam record: %s\n", camera_.lastError().c_str());
+      return 1;
+    }
+    // Created only once the camera works, so a failed start leaves nothing behind.
+    std::filesystem::create_directories(dir_, ec);
+    if (ec || !std::filesystem::is_directory(dir_, ec)) {
+      std::fprintf(stderr, "didslam record: %s: cannot create the folder: %s\n", o_.out_dir,
+                   ec ? ec.message().c_str() : "not a folder");
+      return 1;
+    }
+    printFormat();
+    times_ = std::fopen(times_path.c_str(), "w");
+    if (times_ == nullptr) {
+      std::fprintf(stderr, "didslam record: %s: cannot write: %s\n", times_path.c_str(), std::strerror(errno));
+      return 1;
+    }
+    std::fprintf(times_, "# didslam record %s, %d x %d: time of each frame in seconds (camera monotonic clock)\n",
+                 o_.device, granted_.width, granted_.height);
+    std::fflush(times_);
+    first_width_ = granted_.width;
+    first_height_ = granted_.height;
+    return 0;
   }
-  // Created only once the camera works, so a failed start leaves nothing behind.
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir, ec)) {
-    std::fprintf(stderr, "didslam record: %s: cannot create the folder: %s\n", out_dir,
-                 ec ? ec.message().c_str() : "not a folder");
-    return 1;
-  }
-  std::fprintf(stderr, "didslam record: %s: %d x %d", device, granted.width, granted.height);
-  if (granted.fps > 0.0) std::fprintf(stderr, " at %.3g fps", granted.fps);
-  if (width != 0 && (granted.width != width || granted.height != height))
-    std::fprintf(stderr, " (asked for %ld x %ld: the camera's nearest size)", width, height);
-  std::fprintf(stderr, "\n");
 
-  std::FILE* times = std::fopen(times_path.c_str(), "w");
-  if (times == nullptr) {
-    std::fprintf(stderr, "didslam record: %s: cannot write: %s\n", times_path.c_str(), std::strerror(errno));
-    return 1;
+  // Frames until --frames, Ctrl-C or a failure; the exit status.
+  int run() {
+    last_frame_s_ = monotonicSeconds();
+    while ((o_.frames == 0 || written_ < o_.frames) && g_interrupted == 0) {
+      Frame f;
+      // A short wait keeps Ctrl-C responsive; stalls are judged over many.
+      const Status s = camera_.acquire(200, &f);
+      const Next next = s == Status::kTimeout      ? onTimeout()
+                        : s == Status::kBadData    ? onBadFrame()
+                        : s == Status::kDeviceLost ? reconnect()
+                        : s != Status::kOk         ? onFailure()
+                                                   : save(f);
+      if (next == Next::kStop) break;
+    }
+    return status_;
   }
-  std::fprintf(times, "# didslam record %s, %d x %d: time of each frame in seconds (camera monotonic clock)\n",
-               device, granted.width, granted.height);
-  std::fflush(times);
 
-  InterruptGuard interrupt_guard;
-  long written = 0;
-  long bad = 0;
-  int reconnects = 0;
-  int status = 0;
-  int first_width = granted.width;
-  int first_height = granted.height;
-  double last_frame_s = monotonicSeconds();
-  while ((frames == 0 || written < frames) && g_interrupted == 0) {
-    Frame f;
-    // A short wait keeps Ctrl-C responsive; stalls are judged over many.
-    s = camera.acquire(200, &f);
-    if (s == Status::kTimeout) {
-      if (monotonicSeconds() - last_frame_s > stall_s) {
-        std::fprintf(stderr, "didslam record: %s: no frame for %.3g s; giving up\n", device, stall_s);
-        status = 1;
-        break;
-      }
-      continue;
+  void finish() {
+    std::fclose(times_);
+    times_ = nullptr;
+    camera_.close();
+    std::printf("recorded %ld frames into %s (%d x %d; %ld bad frames skipped, %d reconnects%s)\n", written_,
+                o_.out_dir, first_width_, first_height_, bad_, reconnects_,
+                g_interrupted != 0 ? "; interrupted" : "");
+  }
+
+ private:
+  enum class Next { kGoOn, kStop };
+
+  static didslam::v4l2::V4l2Options v4l2Options(const RecordOptions& o) {
+    didslam::v4l2::V4l2Options options;
+    options.device = o.device;
+    options.buffer_count = int(o.buffers);
+    return options;
+  }
+
+  void printFormat() const {
+    std::fprintf(stderr, "didslam record: %s: %d x %d", o_.device, granted_.width, granted_.height);
+    if (granted_.fps > 0.0) std::fprintf(stderr, " at %.3g fps", granted_.fps);
+    if (o_.width != 0 && (granted_.width != o_.width || granted_.height != o_.height))
+      std::fprintf(stderr, " (asked for %ld x %ld: the camera's nearest size)", o_.width, o_.height);
+    std::fprintf(stderr, "\n");
+  }
+
+  Next stop(int status) {
+    status_ = status;
+    return Next::kStop;
+  }
+
+  Next onTimeout() {
+    if (monotonicSeconds() - last_frame_s_ <= o_.stall_s) return Next::kGoOn;
+    std::fprintf(stderr, "didslam record: %s: no frame for %.3g s; giving up\n", o_.device, o_.stall_s);
+    return stop(1);
+  }
+
+  Next onBadFrame() {
+    ++bad_;
+    std::fprintf(stderr, "didslam record: %s (skipped)\n", camera_.lastError().c_str());
+    return Next::kGoOn;
+  }
+
+  Next onFailure() {
+    std::fprintf(stderr, "didslam record: %s\n", camera_.lastError().c_str());
+    return stop(1);
+  }
+
+  // Policy on a lost camera: reopen it every half second until
+  // --reconnect-s has passed; it must come back at the same size.
+  Next reconnect() {
+    std::fprintf(stderr, "didslam record: %s; reopening for up to %.3g s\n", camera_.lastError().c_str(),
+                 o_.reconnect_s);
+    camera_.close();
+    const double give_up = monotonicSeconds() + o_.reconnect_s;
+    Status r = Status::kDeviceLost;
+    while (g_interrupted == 0) {
+      r = openCamera(camera_, request_, &granted_);
+      if (r == Status::kOk || monotonicSeconds() >= give_up) break;
+      timespec half{0, 500000000};
+      nanosleep(&half, nullptr);
     }
-    if (s == Status::kBadData) {
-      ++bad;
-      std::fprintf(stderr, "didslam record: %s (skipped)\n", camera.lastError().c_str());
-      continue;
+    if (r != Status::kOk) {
+      if (g_interrupted != 0) return Next::kStop;
+      std::fprintf(stderr, "didslam record: %s: the camera did not come back (%s)\n", o_.device,
+                   camera_.lastError().c_str());
+      return stop(1);
     }
-    if (s == Status::kDeviceLost) {
-      std::fprintf(stderr, "didslam record: %s; reopening for up to %.3g s\n", camera.lastError().c_str(),
-                   reconnect_s);
-      camera.close();
-      const double give_up = monotonicSeconds() + reconnect_s;
-      Status r = Status::kDeviceLost;
-      while (g_interrupted == 0) {
-        r = openCamera(camera, request, &granted);
-        if (r == Status::kOk || monotonicSeconds() >= give_up) break;
-        timespec half{0, 500000000};
-        nanosleep(&half, nullptr);
-      }
-      if (r != Status::kOk) {
-        if (g_interrupted != 0) break;
-        std::fprintf(stderr, "didslam record: %s: the camera did not come back (%s)\n", device,
-                     camera.lastError().c_str());
-        status = 1;
-        break;
-      }
-      if (granted.width != first_width || granted.height != first_height) {
-        std::fprintf(stderr, "didslam record: %s came back at %d x %d, not %d x %d; stopping\n", device,
-                     granted.width, granted.height, first_width, first_height);
-        status = 1;
-        break;
-      }
-      ++reconnects;
-      std::fprintf(stderr, "didslam record: %s is back\n", device);
-      last_frame_s = monotonicSeconds();
-      continue;
+    if (granted_.width != first_width_ || granted_.height != first_height_) {
+      std::fprintf(stderr, "didslam record: %s came back at %d x %d, not %d x %d; stopping\n", o_.device,
+                   granted_.width, granted_.height, first_width_, first_height_);
+      return stop(1);
     }
-    if (s != Status::kOk) {
-      std::fprintf(stderr, "didslam record: %s\n", camera.lastError().c_str());
-      status = 1;
-      break;
-    }
-    last_frame_s = monotonicSeconds();
+    ++reconnects_;
+    std::fprintf(stderr, "didslam record: %s is back\n", o_.device);
+    last_frame_s_ = monotonicSeconds();
+    return Next::kGoOn;
+  }
+
+  // The frame to its .pgm (through a .part file), then its time.
+  Next save(const Frame& f) {
+    last_frame_s_ = monotonicSeconds();
     char name[32];
-    std::snprintf(name, sizeof name, "frame_%06ld.pgm", written + 1);
-    const std::string path = dir + "/" + name;
+    std::snprintf(name, sizeof name, "frame_%06ld.pgm", written_ + 1);
+    const std::string path = dir_ + "/" + name;
     const std::string part = path + ".part";
     const bool saved = writePgm(part, f);
     const double t_s = double(f.timestamp_ns) * 1e-9;
-    const Status released = camera.release();
+    // kDeviceLost from release: the next acquire says so and reopens.
+    static_cast<void>(camera_.release());
     if (!saved || std::rename(part.c_str(), path.c_str()) != 0) {
       std::fprintf(stderr, "didslam record: %s: cannot write: %s\n", path.c_str(), std::strerror(errno));
       std::remove(part.c_str());
-      status = 1;
-      break;
+      return stop(1);
     }
-    std::fprintf(times, "%.9f\n", t_s);
-    std::fflush(times);
-    ++written;
-    if (released != Status::kOk) continue;  // kDeviceLost: the next acquire says so and reopens
+    std::fprintf(times_, "%.9f\n", t_s);
+    std::fflush(times_);
+    ++written_;
+    return Next::kGoOn;
   }
-  std::fclose(times);
-  camera.close();
-  std::printf("recorded %ld frames into %s (%d x %d; %ld bad frames skipped, %d reconnects%s)\n", written, out_dir,
-              first_width, first_height, bad, reconnects, g_interrupted != 0 ? "; interrupted" : "");
+
+  const RecordOptions& o_;
+  const std::string dir_;
+  V4l2Camera camera_;
+  CameraRequest request_;
+  CameraFormat granted_;
+  std::FILE* times_ = nullptr;
+  long written_ = 0;
+  long bad_ = 0;
+  int reconnects_ = 0;
+  int status_ = 0;
+  int first_width_ = 0;
+  int first_height_ = 0;
+  double last_frame_s_ = 0;
+};
+
+}  // namespace
+
+int recordCommand(int argc, char** argv) {
+  RecordOptions o;
+  if (const auto parsed = parseRecordOptions(argc, argv, &o); parsed != OptionParser::Parsed::kOk)
+    return didslam::tool::exitStatusOf(parsed);
+  Recording recording(o);
+  if (const int st = recording.start(); st != 0) return st;
+  InterruptGuard interrupt_guard;
+  const int status = recording.run();
+  recording.finish();
   return status;
 }

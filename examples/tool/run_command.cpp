@@ -4,6 +4,7 @@
 // printing frames, time per frame, the r histogram (paper Table 1) and, with
 // ground truth, ATE and RPE (SPEC §13).
 #include <didslam/engine.hpp>
+#include <didslam/frame_loop.hpp>
 #include <didslam/inverse_depth.hpp>
 #include <didslam/sim/engine_params.hpp>
 #include <didslam/sim/synthetic_camera.hpp>
@@ -22,6 +23,7 @@
 #include "association_problem.hpp"
 #include "commands.hpp"
 #include "engine_config.hpp"
+#include "option_parser.hpp"
 #include "option_values.hpp"
 #include "run_outputs.hpp"
 #include "run_sources.hpp"
@@ -87,87 +89,86 @@ struct RunOptions {
   bool synthetic_switch = false;  // a synthetic-only option was given
 };
 
-// 0: parsed; 1: --help done; 2: bad usage (reason printed).
-int parseRunOptions(int argc, char** argv, RunOptions* o) {
-  o->synthetic.frame_count = 300;
-  auto bad = [](const std::string& why) {
-    std::fprintf(stderr, "didslam run: %s (try --help)\n", why.c_str());
-    return 2;
-  };
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const char* value = i + 1 < argc ? argv[i + 1] : nullptr;
-    auto takeString = [&](std::string* dst) {
-      if (!value) return false;
-      *dst = value;
-      ++i;
-      return true;
+// The options of a path and of the engine's source and budget.
+void addSourceOptions(OptionParser& p, RunOptions* o) {
+  const auto path = [](std::string* dst) {
+    return [dst](const char* v) {
+      *dst = v;
+      return !dst->empty();
     };
-    long v = 0;
-    if (a == "--help" || a == "-h") {
-      runHelp(stdout);
-      return 1;
-    } else if (a == "--help-config") {
-      o->help_config = true;
-    } else if (a == "--dataset" || a == "--camera" || a == "--calib" || a == "--refs" ||
-               a == "--config" || a == "--out" || a == "--dump-problems") {
-      std::string* dst = a == "--dataset" ? &o->dataset
-                         : a == "--camera" ? &o->camera
-                         : a == "--calib"  ? &o->calib
-                         : a == "--refs"   ? &o->refs
-                         : a == "--config" ? &o->config
-                         : a == "--out"    ? &o->out
-                                           : &o->dump_problems;
-      if (!takeString(dst) || dst->empty()) return bad(a + " needs a path");
-    } else if (a == "--validator") {
-      if (!value) return bad("--validator needs hohct, jcbb, ic or none");
-      o->validator = argv[++i];
-    } else if (a == "--max-frames") {
-      if (!value || !parseWholeNumber(argv[++i], 2, 100000000L, &o->max_frames))
-        return bad("--max-frames takes a whole number from 2 to 100000000");
-      o->synthetic.frame_count = int(std::min(o->max_frames, 1000000L));
-    } else if (a == "--fps") {
-      if (!value || !parseRealNumber(argv[++i], 0.1, 1000.0, &o->fps))
-        return bad("--fps takes a number from 0.1 to 1000");
-    } else if (a == "--trajectory") {
-      const std::string t = value ? argv[++i] : "";
-      if (t == "rail") o->synthetic.trajectory = sim::TrajectoryKind::kRail;
-      else if (t == "handheld") o->synthetic.trajectory = sim::TrajectoryKind::kHandHeld;
-      else return bad("--trajectory takes rail or handheld");
-      o->synthetic_switch = true;
-    } else if (a == "--seed") {
-      if (!value || !parseWholeNumber(argv[++i], 0, 2147483647L, &v))
-        return bad("--seed takes a whole number from 0 to 2147483647");
-      o->synthetic.seed = std::uint64_t(v);
-      o->synthetic_switch = true;
-    } else if (a == "--moving-object") {
-      o->synthetic.switches.moving_object = o->synthetic_switch = true;
-    } else if (a == "--moving-object-start") {
-      double start_s = 0;
-      if (!value || !parseRealNumber(argv[++i], 0.0, 1e6, &start_s))
-        return bad("--moving-object-start takes seconds from 0 to 1000000");
-      o->synthetic.switches.moving_object = o->synthetic_switch = true;
-      o->synthetic.switches.moving_object_start_s = start_s;
-    } else if (a == "--noise") {
-      if (!value || !parseRealNumber(argv[++i], 0.0, 100.0, &o->synthetic.noise_sigma))
-        return bad("--noise takes grey levels from 0 to 100");
-      o->synthetic_switch = true;
-    } else if (a == "--repeated-pattern") {
-      o->synthetic.switches.repeated_pattern = o->synthetic_switch = true;
-    } else if (a == "--flicker") {
-      o->synthetic.switches.specular_flicker = o->synthetic_switch = true;
-    } else if (a == "--quiet") {
-      o->quiet = true;
-    } else {
-      return bad("unknown option '" + a + "'");
-    }
-  }
-  if (!o->dataset.empty() && !o->camera.empty()) return bad("--dataset and --camera exclude each other");
-  if ((!o->dataset.empty() || !o->camera.empty()) && o->synthetic_switch)
-    return bad("--trajectory, --seed, --noise, --moving-object(-start), --repeated-pattern and --flicker are for the synthetic sequence");
-  if (o->dataset.empty() && o->camera.empty() && (!o->calib.empty() || !o->refs.empty()))
-    return bad("--calib and --refs need --dataset or --camera");
-  return 0;
+  };
+  p.value("--dataset", "--dataset needs a path", path(&o->dataset));
+  p.value("--camera", "--camera needs a path", path(&o->camera));
+  p.value("--calib", "--calib needs a path", path(&o->calib));
+  p.value("--refs", "--refs needs a path", path(&o->refs));
+  p.value("--config", "--config needs a path", path(&o->config));
+  p.value("--out", "--out needs a path", path(&o->out));
+  p.value("--dump-problems", "--dump-problems needs a path", path(&o->dump_problems));
+  p.value("--validator", "--validator needs hohct, jcbb, ic or none", [o](const char* v) {
+    o->validator = v;  // checked with the engine parameters (buildParams)
+    return true;
+  });
+  p.value("--max-frames", "--max-frames takes a whole number from 2 to 100000000", [o](const char* v) {
+    if (!parseWholeNumber(v, 2, 100000000L, &o->max_frames)) return false;
+    o->synthetic.frame_count = int(std::min(o->max_frames, 1000000L));
+    return true;
+  });
+  p.value("--fps", "--fps takes a number from 0.1 to 1000",
+          [o](const char* v) { return parseRealNumber(v, 0.1, 1000.0, &o->fps); });
+  p.flag("--quiet", [o] { o->quiet = true; });
+  p.flag("--help-config", [o] { o->help_config = true; });
+}
+
+// The options of the built-in synthetic sequence only.
+void addSyntheticOptions(OptionParser& p, RunOptions* o) {
+  sim::SyntheticCameraConfig& c = o->synthetic;
+  bool& given = o->synthetic_switch;
+  p.value("--trajectory", "--trajectory takes rail or handheld", [&c, &given](const char* v) {
+    given = true;
+    if (std::strcmp(v, "rail") == 0) c.trajectory = sim::TrajectoryKind::kRail;
+    else if (std::strcmp(v, "handheld") == 0) c.trajectory = sim::TrajectoryKind::kHandHeld;
+    else return false;
+    return true;
+  });
+  p.value("--seed", "--seed takes a whole number from 0 to 2147483647", [&c, &given](const char* v) {
+    long seed = 0;
+    if (!parseWholeNumber(v, 0, 2147483647L, &seed)) return false;
+    c.seed = std::uint64_t(seed);
+    return given = true;
+  });
+  p.flag("--moving-object", [&c, &given] { c.switches.moving_object = given = true; });
+  p.value("--moving-object-start", "--moving-object-start takes seconds from 0 to 1000000",
+          [&c, &given](const char* v) {
+            double start_s = 0;
+            if (!parseRealNumber(v, 0.0, 1e6, &start_s)) return false;
+            c.switches.moving_object = given = true;
+            c.switches.moving_object_start_s = start_s;
+            return true;
+          });
+  p.value("--noise", "--noise takes grey levels from 0 to 100", [&c, &given](const char* v) {
+    return given = parseRealNumber(v, 0.0, 100.0, &c.noise_sigma);
+  });
+  p.flag("--repeated-pattern", [&c, &given] { c.switches.repeated_pattern = given = true; });
+  p.flag("--flicker", [&c, &given] { c.switches.specular_flicker = given = true; });
+}
+
+OptionParser::Parsed parseRunOptions(int argc, char** argv, RunOptions* o) {
+  o->synthetic.frame_count = 300;
+  OptionParser p("didslam run", "try --help", runHelp);
+  addSourceOptions(p, o);
+  addSyntheticOptions(p, o);
+  const OptionParser::Parsed parsed = p.parse(argc, argv);
+  if (parsed != OptionParser::Parsed::kOk) return parsed;
+  const bool real = !o->dataset.empty() || !o->camera.empty();
+  const char* conflict = nullptr;
+  if (!o->dataset.empty() && !o->camera.empty()) conflict = "--dataset and --camera exclude each other";
+  else if (real && o->synthetic_switch)
+    conflict = "--trajectory, --seed, --noise, --moving-object(-start), --repeated-pattern and --flicker are for the synthetic sequence";
+  else if (!real && (!o->calib.empty() || !o->refs.empty()))
+    conflict = "--calib and --refs need --dataset or --camera";
+  if (conflict == nullptr) return parsed;
+  p.usageError(conflict);
+  return OptionParser::Parsed::kBad;
 }
 
 // Defaults, then the source's own defaults, then --config, then --validator.
@@ -244,36 +245,45 @@ void showProgress(long done, long total, double mean_us) {
   std::fflush(stderr);
 }
 
-// One acquire with the live camera's recovery policy (STYLE 3: the port is
-// mechanism, this is the application's policy). kOk: *frame is held.
-Status acquireFrame(RunSource& src, Frame* frame, RunTally* tally) {
-  const int kTimeoutMs = 1000;
-  const int kMaxTimeouts = 10;     // a camera silent for 10 s is given up
-  const int kMaxReopenTries = 30;  // one a second
-  int timeouts = 0;
-  for (;;) {
-    if (g_interrupted) return Status::kEndOfStream;
-    const Status st = src.port->acquire(kTimeoutMs, frame);
-    if (st == Status::kTimeout && src.live && ++timeouts < kMaxTimeouts) {
-      ++tally->timeouts;
-      continue;
-    }
-    if (st == Status::kDeviceLost && src.reopen) {
-      std::fprintf(stderr, "\ndidslam run: camera lost (%s); waiting for it to come back\n",
-                   src.last_error ? src.last_error().c_str() : "");
-      for (int k = 0; k < kMaxReopenTries && !g_interrupted; ++k) {
-        std::this_thread::sleep_for(std::chrono::seconds(1));
-        if (src.reopen() == Status::kOk) {
-          ++tally->reopened;
-          std::fprintf(stderr, "didslam run: camera back\n");
-          break;
-        }
+// The source as runFrameLoop sees it: the port with the live camera's
+// recovery policy around acquire (STYLE 3: the port is mechanism, this is the
+// application's policy). Ctrl-C ends the stream.
+struct PolicySource {
+  RunSource& src;
+  RunTally* tally;
+
+  Status acquire(int timeout_ms, Frame* frame) {
+    const int kMaxTimeouts = 10;  // a camera silent for 10 s is given up
+    int timeouts = 0;
+    for (;;) {
+      if (g_interrupted) return Status::kEndOfStream;
+      const Status st = src.port->acquire(timeout_ms, frame);
+      if (st == Status::kTimeout && src.live && ++timeouts < kMaxTimeouts) {
+        ++tally->timeouts;
+        continue;
       }
-      if (tally->reopened > 0 && !g_interrupted) continue;
+      if (st == Status::kDeviceLost && src.reopen && reopen()) continue;
+      return st;
     }
-    return st;
   }
-}
+  Status release() { return src.port->release(); }
+
+  // True to acquire again: the camera came back (now or before).
+  bool reopen() {
+    const int kMaxReopenTries = 30;  // one a second
+    std::fprintf(stderr, "\ndidslam run: camera lost (%s); waiting for it to come back\n",
+                 src.last_error ? src.last_error().c_str() : "");
+    for (int k = 0; k < kMaxReopenTries && !g_interrupted; ++k) {
+      std::this_thread::sleep_for(std::chrono::seconds(1));
+      if (src.reopen() == Status::kOk) {
+        ++tally->reopened;
+        std::fprintf(stderr, "didslam run: camera back\n");
+        break;
+      }
+    }
+    return tally->reopened > 0 && !g_interrupted;
+  }
+};
 
 std::string percent(long n, long of) {
   char b[32];
@@ -327,208 +337,239 @@ std::string summarise(const RunOptions& o, const RunSource& src, const EnginePar
   return s;
 }
 
-}  // namespace
-
-int runCommand(int argc, char** argv) {
-  RunOptions o;
-  if (const int st = parseRunOptions(argc, argv, &o); st != 0) return st == 1 ? 0 : 2;
-  std::string error;
-  EngineParams<S> params;
-  if (!buildParams(o, &params, &error)) {
-    std::fprintf(stderr, "didslam run: %s\n", error.c_str());
-    return 2;
-  }
-  if (o.help_config) {
-    writeEngineConfig(stdout, params);
-    return 0;
-  }
-
-  RunSource src;
-  bool opened = false;
-  if (!o.dataset.empty()) {
-    opened = openDatasetSource(o.dataset, o.calib, o.refs, o.fps > 0 ? o.fps : 30.0, &src, &error);
-  } else if (!o.camera.empty()) {
-    CameraRequest req;
-    req.fps = o.fps;
-    opened = openCameraSource(o.camera, o.calib, o.refs, req, &src, &error);
-  } else {
-    opened = openSyntheticSource(o.synthetic, &src, &error);
-    if (opened) {
-      const sim::SyntheticCameraConfig& c = o.synthetic;
-      src.description = std::string("built-in synthetic sequence, ") +
-                        (c.trajectory == sim::TrajectoryKind::kRail ? "rail" : "hand-held") +
-                        ", " + std::to_string(c.width) + "x" + std::to_string(c.height) + ", " +
-                        std::to_string(c.frame_count) + " frames" +
-                        (c.switches.moving_object ? ", moving object" : "") +
-                        (c.switches.repeated_pattern ? ", repeated pattern" : "") +
-                        (c.switches.specular_flicker ? ", flicker" : "");
+// What happens to each frame of the run: the engine's metric start and
+// results go to the output files, the tally and the progress line.
+class RunSink {
+ public:
+  RunSink(const RunOptions& o, const RunSource& src, const EngineParams<S>& params,
+          Engine<Cfg>& engine, RunOutputs& out, ProblemDump& dump, RunTally* tally)
+      : o_(o), src_(src), params_(params), engine_(engine), out_(out), dump_(dump), tally_(*tally) {
+    for (const ReferencePoint<double>& r : src.references) {
+      ReferencePoint<S> p;
+      p.X_W = r.X_W.cast<S>();
+      p.uv = r.uv.cast<S>();
+      refs_.push_back(p);
     }
+    progress_ = !o.quiet && isatty(STDERR_FILENO);
+    total_ = o.max_frames > 0 && src.total_frames > 0 ? std::min<long>(o.max_frames, src.total_frames)
+                                                       : (o.max_frames > 0 ? o.max_frames : src.total_frames);
   }
-  if (!opened) {
-    std::fprintf(stderr, "didslam run: %s\n", error.c_str());
-    return 1;
+  bool progress() const { return progress_; }
+
+  // The metric start (Algorithm 2) and the first rows of the files.
+  Status init(const Frame& frame) {
+    ++tally_.acquired;
+    const Status st = engine_.init(castIntrinsics<S>(src_.calibration), params_, frame, refs_.data(),
+                                   int(refs_.size()));
+    if (st != Status::kOk) return st;
+    const double t0 = double(frame.timestamp_ns) * 1e-9;
+    if (dump_.file) engine_.setProblemSink(&ProblemDump::sink, &dump_);
+    tally_.estimate.push_back(stampedPose<S>(t0, engine_.filter().pose().template head<3>(),
+                                             engine_.filter().pose().template tail<4>()));
+    out_.writePose(tally_.estimate.back());
+    FrameRow init_row;
+    init_row.t = t0;
+    init_row.status = toString(Status::kOk);
+    init_row.state = "init";
+    init_row.features = engine_.filter().featureCount();
+    init_row.candidates = engine_.candidateCount();
+    out_.writeFrame(init_row);
+    recordMapPoints(engine_, &tally_);
+    started_ = true;
+    return Status::kOk;
   }
 
-  RunOutputs out;
-  if (!out.open(o.out, &error)) {
-    std::fprintf(stderr, "didslam run: %s\n", error.c_str());
-    return 1;
-  }
-  if (o.dataset.empty() && o.camera.empty() &&
-      !out.writeTum("groundtruth.tum", src.ground_truth, &error)) {
-    std::fprintf(stderr, "didslam run: %s\n", error.c_str());
-    return 1;
-  }
-  ProblemDump dump;
-  if (!o.dump_problems.empty()) {
-    dump.file = std::fopen(o.dump_problems.c_str(), "w");
-    if (!dump.file) {
-      std::fprintf(stderr, "didslam run: %s: cannot write: %s\n", o.dump_problems.c_str(),
-                   std::strerror(errno));
-      return 1;
+  bool wantFrame() const { return !g_interrupted && (o_.max_frames < 0 || tally_.acquired < o_.max_frames); }
+
+  // A corrupt frame is skipped and counted; anything else stops the run.
+  bool acquireFailed(Status st) {
+    if (!started_) {
+      if (st != Status::kBadData) return false;
+      ++tally_.acquired;
+      ++tally_.skipped;
+      std::fprintf(stderr, "didslam run: bad frame skipped: %s\n", src_.last_error().c_str());
+      return true;
     }
-  }
-
-  std::vector<ReferencePoint<S>> refs;
-  for (const ReferencePoint<double>& r : src.references) {
-    ReferencePoint<S> p;
-    p.X_W = r.X_W.cast<S>();
-    p.uv = r.uv.cast<S>();
-    refs.push_back(p);
-  }
-  static Engine<Cfg> engine;  // about a megabyte: not on the stack
-  RunTally tally;
-  g_interrupted = 0;
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
-  const bool progress = !o.quiet && isatty(STDERR_FILENO);
-  const long total = o.max_frames > 0 && src.total_frames > 0
-                         ? std::min<long>(o.max_frames, src.total_frames)
-                         : (o.max_frames > 0 ? o.max_frames : src.total_frames);
-  std::printf("didslam run: %s; validator %s; output %s/\n", src.description.c_str(),
-              toString(params.validator), out.dir().c_str());
-
-  // The metric start (Algorithm 2) on the first good frame.
-  Frame frame;
-  Status st = Status::kOk;
-  for (;;) {
-    st = acquireFrame(src, &frame, &tally);
-    if (st != Status::kBadData) break;
-    ++tally.acquired;
-    ++tally.skipped;
-    std::fprintf(stderr, "didslam run: bad frame skipped: %s\n", src.last_error().c_str());
-  }
-  if (st != Status::kOk) {
-    std::fprintf(stderr, "didslam run: no first frame: %s%s%s\n", toString(st),
-                 src.last_error().empty() ? "" : ": ", src.last_error().c_str());
-    return 1;
-  }
-  ++tally.acquired;
-  st = engine.init(castIntrinsics<S>(src.calibration), params, frame, refs.data(), int(refs.size()));
-  const double t0 = double(frame.timestamp_ns) * 1e-9;
-  static_cast<void>(src.port->release());
-  if (st != Status::kOk) {
-    std::fprintf(stderr, "didslam run: metric start failed on the first frame: %s "
-                         "(check --refs and --calib)\n", toString(st));
-    return 1;
-  }
-  if (dump.file) engine.setProblemSink(&ProblemDump::sink, &dump);
-  tally.estimate.push_back(stampedPose<S>(t0, engine.filter().pose().template head<3>(),
-                                               engine.filter().pose().template tail<4>()));
-  out.writePose(tally.estimate.back());
-  FrameRow init_row;
-  init_row.t = t0;
-  init_row.status = toString(Status::kOk);
-  init_row.state = "init";
-  init_row.features = engine.filter().featureCount();
-  init_row.candidates = engine.candidateCount();
-  out.writeFrame(init_row);
-  recordMapPoints(engine, &tally);
-
-  while (!g_interrupted && (o.max_frames < 0 || tally.acquired < o.max_frames)) {
-    st = acquireFrame(src, &frame, &tally);
-    if (st == Status::kEndOfStream) break;
     FrameRow row;
-    row.index = tally.acquired++;
-    if (st != Status::kOk) {
-      row.status = toString(st);
-      out.writeFrame(row);
-      if (st == Status::kBadData) {  // a corrupt file: skipped and counted
-        ++tally.skipped;
-        if (!o.quiet) std::fprintf(stderr, "\ndidslam run: bad frame skipped: %s\n", src.last_error().c_str());
-        continue;
-      }
-      tally.stop_reason = std::string("source: ") + toString(st) +
-                          (src.last_error().empty() ? "" : ": " + src.last_error());
-      break;
+    row.index = tally_.acquired++;
+    row.status = toString(st);
+    out_.writeFrame(row);
+    if (st == Status::kBadData) {
+      ++tally_.skipped;
+      if (!o_.quiet) std::fprintf(stderr, "\ndidslam run: bad frame skipped: %s\n", src_.last_error().c_str());
+      return true;
     }
-    const FrameResult<S> r = engine.processFrame(frame);
-    static_cast<void>(src.port->release());
+    tally_.stop_reason = std::string("source: ") + toString(st) +
+                         (src_.last_error().empty() ? "" : ": " + src_.last_error());
+    return false;
+  }
+
+  void processed(const Frame& frame, const FrameResult<S>& r) {
+    FrameRow row;
+    row.index = tally_.acquired++;
     row.t = double(frame.timestamp_ns) * 1e-9;
     row.status = toString(r.status);
     if (r.status != Status::kOk) {  // refused (wrong size, time backwards): engine unchanged
-      ++tally.refused;
-      out.writeFrame(row);
-      continue;
+      ++tally_.refused;
+      out_.writeFrame(row);
+      return;
     }
-    row.state = toString(r.state);
-    row.predicted = r.predicted;
-    row.searched = r.searched;
-    row.matched = r.matched;
-    row.rejected = r.rejected;
-    row.features = r.features;
-    row.candidates = r.candidates;
-    row.initialised = r.initialised;
-    row.removed = r.removed;
-    row.evaluated = r.validator_evaluated;
-    row.times = r.times;
-    out.writeFrame(row);
+    fillRow(r, &row);
+    out_.writeFrame(row);
     const StampedPose p = stampedPose<S>(row.t, r.pose.r_WC, r.pose.q_WC);
-    tally.estimate.push_back(p);
-    out.writePose(p);
-    recordMapPoints(engine, &tally);
+    tally_.estimate.push_back(p);
+    out_.writePose(p);
+    recordMapPoints(engine_, &tally_);
+    count(r);
+    report(row.index, r);
+  }
 
-    ++tally.processed;
-    tally.sum_t += r.times.total_us;
-    tally.sum_t2 += r.times.total_us * r.times.total_us;
-    tally.max_t = std::max(tally.max_t, r.times.total_us);
-    tally.matched += r.matched;
-    tally.features += r.features;
-    if (r.matched > 0) ++tally.r_hist[r.rejected < 3 ? r.rejected : 3];
-    if (progress) {
-      if (tally.acquired % 5 == 0) showProgress(tally.acquired, total, tally.sum_t / double(tally.processed));
-    } else if (!o.quiet && row.index % 50 == 0) {
+ private:
+  static void fillRow(const FrameResult<S>& r, FrameRow* row) {
+    row->state = toString(r.state);
+    row->predicted = r.predicted;
+    row->searched = r.searched;
+    row->matched = r.matched;
+    row->rejected = r.rejected;
+    row->features = r.features;
+    row->candidates = r.candidates;
+    row->initialised = r.initialised;
+    row->removed = r.removed;
+    row->evaluated = r.validator_evaluated;
+    row->times = r.times;
+  }
+
+  void count(const FrameResult<S>& r) {
+    RunTally& t = tally_;
+    ++t.processed;
+    t.sum_t += r.times.total_us;
+    t.sum_t2 += r.times.total_us * r.times.total_us;
+    t.max_t = std::max(t.max_t, r.times.total_us);
+    t.matched += r.matched;
+    t.features += r.features;
+    if (r.matched > 0) ++t.r_hist[r.rejected < 3 ? r.rejected : 3];
+  }
+
+  // The progress bar on a terminal, else a line every 50 frames.
+  void report(long index, const FrameResult<S>& r) const {
+    if (progress_) {
+      if (tally_.acquired % 5 == 0) showProgress(tally_.acquired, total_, tally_.sum_t / double(tally_.processed));
+    } else if (!o_.quiet && index % 50 == 0) {
       std::printf("frame %5ld  %-8s features %2d candidates %2d matched %2d rejected %d  %7.0f us\n",
-                  row.index, toString(r.state), r.features, r.candidates, r.matched, r.rejected,
+                  index, toString(r.state), r.features, r.candidates, r.matched, r.rejected,
                   r.times.total_us);
     }
   }
-  tally.interrupted = g_interrupted != 0;
+
+  const RunOptions& o_;
+  const RunSource& src_;
+  const EngineParams<S>& params_;
+  Engine<Cfg>& engine_;
+  RunOutputs& out_;
+  ProblemDump& dump_;
+  RunTally& tally_;
+  std::vector<ReferencePoint<S>> refs_;
+  bool progress_ = false;
+  long total_ = -1;
+  bool started_ = false;  // the metric start is done
+};
+
+std::string syntheticDescription(const sim::SyntheticCameraConfig& c) {
+  return std::string("built-in synthetic sequence, ") +
+         (c.trajectory == sim::TrajectoryKind::kRail ? "rail" : "hand-held") + ", " +
+         std::to_string(c.width) + "x" + std::to_string(c.height) + ", " +
+         std::to_string(c.frame_count) + " frames" +
+         (c.switches.moving_object ? ", moving object" : "") +
+         (c.switches.repeated_pattern ? ", repeated pattern" : "") +
+         (c.switches.specular_flicker ? ", flicker" : "");
+}
+
+// The source the options name, started.
+bool openRunSource(const RunOptions& o, RunSource* src, std::string* error) {
+  if (!o.dataset.empty())
+    return openDatasetSource(o.dataset, o.calib, o.refs, o.fps > 0 ? o.fps : 30.0, src, error);
+  if (!o.camera.empty()) {
+    CameraRequest req;
+    req.fps = o.fps;
+    return openCameraSource(o.camera, o.calib, o.refs, req, src, error);
+  }
+  if (!openSyntheticSource(o.synthetic, src, error)) return false;
+  src->description = syntheticDescription(o.synthetic);
+  return true;
+}
+
+// The files of --out (and the synthetic ground truth) and --dump-problems.
+bool openRunFiles(const RunOptions& o, const RunSource& src, RunOutputs* out, ProblemDump* dump,
+                  std::string* error) {
+  if (!out->open(o.out, error)) return false;
+  if (o.dataset.empty() && o.camera.empty() && !out->writeTum("groundtruth.tum", src.ground_truth, error))
+    return false;
+  if (o.dump_problems.empty()) return true;
+  dump->file = std::fopen(o.dump_problems.c_str(), "w");
+  if (dump->file) return true;
+  *error = o.dump_problems + ": cannot write: " + std::strerror(errno);
+  return false;
+}
+
+// The frames, from the metric start to the end of the source, Ctrl-C or
+// --max-frames. 0, or 1 when the run could not start (reason printed).
+int runFrames(const RunOptions& o, RunSource& src, const EngineParams<S>& params, RunOutputs& out,
+              ProblemDump& dump, RunTally* tally) {
+  static Engine<Cfg> engine;  // about a megabyte: not on the stack
+  RunSink sink(o, src, params, engine, out, dump, tally);
+  PolicySource source{src, tally};
+  g_interrupted = 0;
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  std::printf("didslam run: %s; validator %s; output %s/\n", src.description.c_str(),
+              toString(params.validator), out.dir().c_str());
+  const FrameLoopOutcome end = runFrameLoop(source, engine, sink, 1000);
+  tally->interrupted = g_interrupted != 0;
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  if (progress) std::fprintf(stderr, "\n");
-  if (dump.file) std::fclose(dump.file);
-
-  bool files_ok = out.close(&error);
-  if (!files_ok) std::fprintf(stderr, "didslam run: %s\n", error.c_str());
-
-  TrajectoryErrors errors;
-  std::string eval_error;
-  bool evaluated = false;
-  if (!src.ground_truth.empty())
-    evaluated = evaluateTrajectory(src.ground_truth, tally.estimate, 0.02, 1.0, &errors, &eval_error);
-  std::string summary = summarise(o, src, params, tally, evaluated ? &errors : nullptr, eval_error);
-  std::fputs(summary.c_str(), stdout);
-  if (!out.writeText("summary.txt", summary, &error)) {
-    std::fprintf(stderr, "didslam run: %s\n", error.c_str());
-    files_ok = false;
+  if (end.end == FrameLoopEnd::kNoFirstFrame) {
+    std::fprintf(stderr, "didslam run: no first frame: %s%s%s\n", toString(end.status),
+                 src.last_error().empty() ? "" : ": ", src.last_error().c_str());
+    return 1;
   }
+  if (end.end == FrameLoopEnd::kInitFailed) {
+    std::fprintf(stderr, "didslam run: metric start failed on the first frame: %s "
+                         "(check --refs and --calib)\n", toString(end.status));
+    return 1;
+  }
+  if (sink.progress()) std::fprintf(stderr, "\n");
+  return 0;
+}
+
+// The plot of trajectory.svg: the estimate, the ground truth, the map.
+bool writePlot(const RunSource& src, const EngineParams<S>& params, const RunTally& tally,
+               const RunOutputs& out, std::string* error) {
   TrajectoryPlot plot;
   plot.title = src.description + ", " + toString(params.validator);
   for (const StampedPose& p : tally.estimate) plot.estimate.push_back(p.r_WC);
   for (const StampedPose& p : src.ground_truth) plot.ground_truth.push_back(p.r_WC);
   for (const auto& kv : tally.map_points) plot.map_points.push_back(kv.second);
-  if (!writeTrajectorySvg(out.path("trajectory.svg"), plot, &error)) {
+  return writeTrajectorySvg(out.path("trajectory.svg"), plot, error);
+}
+
+// The summary on stdout and in summary.txt, the plot; the exit status.
+int reportRun(const RunOptions& o, const RunSource& src, const EngineParams<S>& params,
+              const RunTally& tally, RunOutputs& out) {
+  std::string error;
+  bool files_ok = out.close(&error);
+  if (!files_ok) std::fprintf(stderr, "didslam run: %s\n", error.c_str());
+  TrajectoryErrors errors;
+  std::string eval_error;
+  bool evaluated = false;
+  if (!src.ground_truth.empty())
+    evaluated = evaluateTrajectory(src.ground_truth, tally.estimate, 0.02, 1.0, &errors, &eval_error);
+  const std::string summary = summarise(o, src, params, tally, evaluated ? &errors : nullptr, eval_error);
+  std::fputs(summary.c_str(), stdout);
+  if (!out.writeText("summary.txt", summary, &error)) {
+    std::fprintf(stderr, "didslam run: %s\n", error.c_str());
+    files_ok = false;
+  }
+  if (!writePlot(src, params, tally, out, &error)) {
     std::fprintf(stderr, "didslam run: %s\n", error.c_str());
     files_ok = false;
   }
@@ -541,4 +582,34 @@ int runCommand(int argc, char** argv) {
     return 1;
   }
   return files_ok ? 0 : 1;
+}
+
+}  // namespace
+
+int runCommand(int argc, char** argv) {
+  RunOptions o;
+  if (const auto parsed = parseRunOptions(argc, argv, &o); parsed != OptionParser::Parsed::kOk)
+    return exitStatusOf(parsed);
+  std::string error;
+  EngineParams<S> params;
+  if (!buildParams(o, &params, &error)) {
+    std::fprintf(stderr, "didslam run: %s\n", error.c_str());
+    return 2;
+  }
+  if (o.help_config) {
+    writeEngineConfig(stdout, params);
+    return 0;
+  }
+  RunSource src;
+  RunOutputs out;
+  ProblemDump dump;
+  if (!openRunSource(o, &src, &error) || !openRunFiles(o, src, &out, &dump, &error)) {
+    std::fprintf(stderr, "didslam run: %s\n", error.c_str());
+    return 1;
+  }
+  RunTally tally;
+  const int started = runFrames(o, src, params, out, dump, &tally);
+  if (dump.file) std::fclose(dump.file);
+  if (started != 0) return started;
+  return reportRun(o, src, params, tally, out);
 }

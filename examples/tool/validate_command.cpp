@@ -12,10 +12,12 @@
 #include <Eigen/Core>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <iterator>
 #include <memory>
@@ -25,12 +27,14 @@
 
 #include "association_problem.hpp"
 #include "commands.hpp"
+#include "option_parser.hpp"
 
 namespace {
 
 using didslam::BatchValidator;
 using didslam::ConfigD;
 using didslam::ValidationMethod;
+using didslam::tool::OptionParser;
 
 void usage(std::FILE* out) {
   std::fprintf(out,
@@ -40,10 +44,17 @@ void usage(std::FILE* out) {
                "validator(s) (default hohct) and prints one line per problem and method.\n");
 }
 
-int bad(const char* reason) {
-  std::fprintf(stderr, "didslam validate: %s (try 'didslam validate --help')\n", reason);
-  return 2;
-}
+const char* const kCommand = "didslam validate";
+const char* const kHint = "try 'didslam validate --help'";
+
+// "didslam validate: <reason> (try ...)"; 2, the exit status of bad input.
+int usageError(const std::string& reason) { return didslam::tool::usageError(kCommand, kHint, reason); }
+
+struct ValidateOptions {
+  std::vector<ValidationMethod> methods{ValidationMethod::kHohct};
+  didslam::ValidationOptions validation;
+  const char* path = nullptr;
+};
 
 bool parseLong(const char* s, long long* out) {
   char* end = nullptr;
@@ -53,128 +64,144 @@ bool parseLong(const char* s, long long* out) {
   return true;
 }
 
+bool parseMethods(const char* v, std::vector<ValidationMethod>* methods) {
+  if (std::strcmp(v, "hohct") == 0) *methods = {ValidationMethod::kHohct};
+  else if (std::strcmp(v, "jcbb") == 0) *methods = {ValidationMethod::kJcbb};
+  else if (std::strcmp(v, "ic") == 0) *methods = {ValidationMethod::kIndividual};
+  else if (std::strcmp(v, "none") == 0) *methods = {ValidationMethod::kNone};
+  else if (std::strcmp(v, "all") == 0)
+    *methods = {ValidationMethod::kHohct, ValidationMethod::kJcbb, ValidationMethod::kIndividual,
+                ValidationMethod::kNone};
+  else return false;
+  return true;
+}
+
+// A budget (--hypothesis-budget, --node-budget): an integer >= 1.
+std::function<bool(const char*)> budget(std::int64_t* dst) {
+  return [dst](const char* v) {
+    long long b = 0;
+    if (!parseLong(v, &b) || b < 1) return false;
+    *dst = b;
+    return true;
+  };
+}
+
+OptionParser::Parsed parseValidateOptions(int argc, char** argv, ValidateOptions* o) {
+  OptionParser p(kCommand, kHint, usage);
+  p.value("--method", "--method is one of hohct, jcbb, ic, none, all",
+          [o](const char* v) { return parseMethods(v, &o->methods); });
+  p.value("--confidence", "--confidence needs a number in (0, 1)", [o](const char* v) {
+    char* end = nullptr;
+    const double c = std::strtod(v, &end);
+    if (*end != '\0' || !(c > 0.0 && c < 1.0)) return false;
+    o->validation.confidence = c;
+    return true;
+  });
+  p.value("--r-max", "--r-max needs an integer in 0..16", [o](const char* v) {
+    long long r = 0;
+    if (!parseLong(v, &r) || r < 0 || r > didslam::kMaxRejectDepth) return false;
+    o->validation.maxRejected = int(r);
+    return true;
+  });
+  p.value("--hypothesis-budget", "a budget needs an integer >= 1", budget(&o->validation.hypothesisBudget));
+  p.value("--node-budget", "a budget needs an integer >= 1", budget(&o->validation.nodeBudget));
+  p.positional("exactly one FILE", [o](const char* v) {
+    if (o->path != nullptr) return false;
+    o->path = v;
+    return true;
+  });
+  const OptionParser::Parsed parsed = p.parse(argc, argv);
+  if (parsed == OptionParser::Parsed::kOk && o->path == nullptr) {
+    p.usageError("missing FILE");
+    return OptionParser::Parsed::kBad;
+  }
+  return parsed;
+}
+
+// The whole of FILE, or of stdin for '-'.
+bool readInput(const char* path, std::string* text) {
+  if (std::strcmp(path, "-") == 0) {
+    text->assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+    return true;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  *text = ss.str();
+  return true;
+}
+
+// A problem the parser accepted may still have an S that is not symmetric
+// positive definite (the parser checked symmetry).
+bool positiveDefinite(const didslam::tool::AssociationProblem& p) {
+  const int n = 2 * p.m;
+  if (n == 0) return true;
+  const Eigen::Map<const Eigen::MatrixXd> S(p.S.data(), n, n);
+  return Eigen::LLT<Eigen::MatrixXd>(S).info() == Eigen::Success;
+}
+
+// One method's line for one problem; false (reason printed) when the
+// validator failed.
+bool validateLine(BatchValidator<ConfigD>& validator, ValidationMethod method, const char* path,
+                  const didslam::tool::AssociationProblem& p, std::string* lines) {
+  const int n = 2 * p.m;
+  std::uint8_t accepted[ConfigD::kMaxPairs];
+  didslam::ValidationResult<double> res;
+  const didslam::ConstMatrixView<double> view(p.S.data(), n, n, n > 0 ? n : 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  const didslam::Status s = validator.validate(method, view, p.g.data(), accepted, &res);
+  const auto t1 = std::chrono::steady_clock::now();
+  if (!didslam::ok(s)) {
+    std::fprintf(stderr, "%s:%d: problem %d: %s: %s\n", path, p.line, p.index,
+                 didslam::toString(method), didslam::toString(s));
+    return false;
+  }
+  std::string flags(size_t(p.m), '0');
+  for (int j = 0; j < p.m; ++j) flags[j] = accepted[j] ? '1' : '0';
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                " r=%d d2=%.9g threshold=%.9g evaluated=%lld budget_hit=%d time_us=%.2f\n",
+                res.r, res.d2, res.threshold, static_cast<long long>(res.evaluated),
+                res.budgetHit ? 1 : 0, std::chrono::duration<double, std::micro>(t1 - t0).count());
+  *lines += std::to_string(p.index) + " " + didslam::toString(method) + " accepted=" + flags + buf;
+  return true;
+}
+
+// One problem through every method, printed only when every one succeeded;
+// false (reason printed) when the problem is malformed or a method failed.
+bool validateProblem(BatchValidator<ConfigD>& validator, const ValidateOptions& o,
+                     const didslam::tool::AssociationProblem& p) {
+  if (!p.valid) {
+    if (p.index < 0)
+      std::fprintf(stderr, "%s:%d: %s\n", o.path, p.errorLine, p.error.c_str());
+    else
+      std::fprintf(stderr, "%s:%d: problem %d: %s\n", o.path, p.errorLine, p.index, p.error.c_str());
+    return false;
+  }
+  if (!positiveDefinite(p)) {
+    std::fprintf(stderr, "%s:%d: problem %d: S is not positive definite\n", o.path, p.line, p.index);
+    return false;
+  }
+  std::string lines;
+  for (ValidationMethod method : o.methods)
+    if (!validateLine(validator, method, o.path, p, &lines)) return false;
+  std::fputs(lines.c_str(), stdout);
+  return true;
+}
+
 }  // namespace
 
 int validateCommand(int argc, char** argv) {
-  std::vector<ValidationMethod> methods{ValidationMethod::kHohct};
-  didslam::ValidationOptions options;
-  const char* path = nullptr;
-  for (int i = 1; i < argc; ++i) {
-    const char* a = argv[i];
-    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0) {
-      usage(stdout);
-      return 0;
-    } else if (std::strcmp(a, "--method") == 0) {
-      const char* v = value();
-      if (v == nullptr) return bad("--method needs a value");
-      if (std::strcmp(v, "hohct") == 0) methods = {ValidationMethod::kHohct};
-      else if (std::strcmp(v, "jcbb") == 0) methods = {ValidationMethod::kJcbb};
-      else if (std::strcmp(v, "ic") == 0) methods = {ValidationMethod::kIndividual};
-      else if (std::strcmp(v, "none") == 0) methods = {ValidationMethod::kNone};
-      else if (std::strcmp(v, "all") == 0)
-        methods = {ValidationMethod::kHohct, ValidationMethod::kJcbb,
-                   ValidationMethod::kIndividual, ValidationMethod::kNone};
-      else return bad("--method is one of hohct, jcbb, ic, none, all");
-    } else if (std::strcmp(a, "--confidence") == 0) {
-      const char* v = value();
-      char* end = nullptr;
-      const double c = v ? std::strtod(v, &end) : 0.0;
-      if (v == nullptr || *end != '\0' || !(c > 0.0 && c < 1.0))
-        return bad("--confidence needs a number in (0, 1)");
-      options.confidence = c;
-    } else if (std::strcmp(a, "--r-max") == 0) {
-      const char* v = value();
-      long long r = 0;
-      if (v == nullptr || !parseLong(v, &r) || r < 0 || r > didslam::kMaxRejectDepth)
-        return bad("--r-max needs an integer in 0..16");
-      options.maxRejected = int(r);
-    } else if (std::strcmp(a, "--hypothesis-budget") == 0 || std::strcmp(a, "--node-budget") == 0) {
-      const char* v = value();
-      long long b = 0;
-      if (v == nullptr || !parseLong(v, &b) || b < 1) return bad("a budget needs an integer >= 1");
-      (a[2] == 'h' ? options.hypothesisBudget : options.nodeBudget) = b;
-    } else if (a[0] == '-' && a[1] != '\0') {
-      return bad((std::string("unknown option ") + a).c_str());
-    } else if (path != nullptr) {
-      return bad("exactly one FILE");
-    } else {
-      path = a;
-    }
-  }
-  if (path == nullptr) return bad("missing FILE");
-
+  ValidateOptions o;
+  if (const auto parsed = parseValidateOptions(argc, argv, &o); parsed != OptionParser::Parsed::kOk)
+    return didslam::tool::exitStatusOf(parsed);
   std::string text;
-  if (std::strcmp(path, "-") == 0) {
-    text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
-  } else {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return bad((std::string("cannot read ") + path).c_str());
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    text = ss.str();
-  }
-
+  if (!readInput(o.path, &text)) return usageError(std::string("cannot read ") + o.path);
   auto validator = std::make_unique<BatchValidator<ConfigD>>();  // large: not on the stack
-  if (!didslam::ok(validator->configure(options))) return bad("invalid validator options");
-
-  const std::vector<didslam::tool::AssociationProblem> problems =
-      didslam::tool::parseAssociationProblems(text, ConfigD::kMaxPairs);
+  if (!didslam::ok(validator->configure(o.validation))) return usageError("invalid validator options");
   int status = 0;
-  for (const auto& p : problems) {
-    if (!p.valid) {
-      if (p.index < 0)
-        std::fprintf(stderr, "%s:%d: %s\n", path, p.errorLine, p.error.c_str());
-      else
-        std::fprintf(stderr, "%s:%d: problem %d: %s\n", path, p.errorLine, p.index,
-                     p.error.c_str());
-      status = 2;
-      continue;
-    }
-    const int n = 2 * p.m;
-    // S must be symmetric positive definite (the parser checked symmetry).
-    if (n > 0) {
-      const Eigen::Map<const Eigen::MatrixXd> S(p.S.data(), n, n);
-      if (Eigen::LLT<Eigen::MatrixXd>(S).info() != Eigen::Success) {
-        std::fprintf(stderr, "%s:%d: problem %d: S is not positive definite\n", path, p.line,
-                     p.index);
-        status = 2;
-        continue;
-      }
-    }
-    // All methods first, printing only when every one succeeded.
-    std::string lines;
-    bool failed = false;
-    for (ValidationMethod method : methods) {
-      std::uint8_t accepted[ConfigD::kMaxPairs];
-      didslam::ValidationResult<double> res;
-      const didslam::ConstMatrixView<double> view(p.S.data(), n, n, n > 0 ? n : 1);
-      const auto t0 = std::chrono::steady_clock::now();
-      const didslam::Status s =
-          validator->validate(method, view, p.g.data(), accepted, &res);
-      const auto t1 = std::chrono::steady_clock::now();
-      if (!didslam::ok(s)) {
-        std::fprintf(stderr, "%s:%d: problem %d: %s: %s\n", path, p.line, p.index,
-                     didslam::toString(method), didslam::toString(s));
-        failed = true;
-        break;
-      }
-      std::string flags(size_t(p.m), '0');
-      for (int j = 0; j < p.m; ++j) flags[j] = accepted[j] ? '1' : '0';
-      char buf[256];
-      std::snprintf(buf, sizeof buf,
-                    " r=%d d2=%.9g threshold=%.9g evaluated=%lld budget_hit=%d time_us=%.2f\n",
-                    res.r, res.d2, res.threshold, static_cast<long long>(res.evaluated),
-                    res.budgetHit ? 1 : 0,
-                    std::chrono::duration<double, std::micro>(t1 - t0).count());
-      lines += std::to_string(p.index) + " " + didslam::toString(method) + " accepted=" + flags +
-               buf;
-    }
-    if (failed) {
-      status = 2;
-      continue;
-    }
-    std::fputs(lines.c_str(), stdout);
-  }
+  for (const auto& p : didslam::tool::parseAssociationProblems(text, ConfigD::kMaxPairs))
+    if (!validateProblem(*validator, o, p)) status = 2;  // the other problems still run
   return status;
 }
