@@ -12,6 +12,7 @@
 #include <cstring>
 
 #include "commands.hpp"
+#include "option_parser.hpp"
 #include "option_values.hpp"
 
 using namespace didslam;
@@ -118,33 +119,17 @@ int demoCommand(int argc, char** argv) {
   long frames = 150, points = 24, seed = 1;
   bool use_double = false;
   const long max_points = Config::kMaxFeatures < kMaxPoints ? Config::kMaxFeatures : kMaxPoints;
-  for (int i = 1; i < argc; ++i) {
-    const char* a = argv[i];
-    if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0) {
-      demoHelp(stdout);
-      return 0;
-    } else if (std::strcmp(a, "--double") == 0) {
-      use_double = true;
-    } else if (std::strcmp(a, "--frames") == 0 && i + 1 < argc) {
-      if (!didslam::tool::parseWholeNumber(argv[++i], 1, 1000000, &frames)) {
-        std::fprintf(stderr, "didslam demo: --frames takes a whole number from 1 to 1000000\n");
-        return 2;
-      }
-    } else if (std::strcmp(a, "--points") == 0 && i + 1 < argc) {
-      if (!didslam::tool::parseWholeNumber(argv[++i], 1, max_points, &points)) {
-        std::fprintf(stderr, "didslam demo: --points takes a whole number from 1 to %ld\n", max_points);
-        return 2;
-      }
-    } else if (std::strcmp(a, "--seed") == 0 && i + 1 < argc) {
-      if (!didslam::tool::parseWholeNumber(argv[++i], 0, 2147483647L, &seed)) {
-        std::fprintf(stderr, "didslam demo: --seed takes a whole number from 0 to 2147483647\n");
-        return 2;
-      }
-    } else {
-      std::fprintf(stderr, "didslam demo: unknown or incomplete option '%s' (try --help)\n", a);
-      return 2;
-    }
-  }
+  const std::string points_reason = "--points takes a whole number from 1 to " + std::to_string(max_points);
+  didslam::tool::OptionParser p("didslam demo", "try --help", demoHelp);
+  p.flag("--double", [&] { use_double = true; });
+  p.value("--frames", "--frames takes a whole number from 1 to 1000000",
+          [&](const char* v) { return didslam::tool::parseWholeNumber(v, 1, 1000000, &frames); });
+  p.value("--points", points_reason.c_str(),
+          [&](const char* v) { return didslam::tool::parseWholeNumber(v, 1, max_points, &points); });
+  p.value("--seed", "--seed takes a whole number from 0 to 2147483647",
+          [&](const char* v) { return didslam::tool::parseWholeNumber(v, 0, 2147483647L, &seed); });
+  if (const auto parsed = p.parse(argc, argv); parsed != didslam::tool::OptionParser::Parsed::kOk)
+    return didslam::tool::exitStatusOf(parsed);
   return use_double ? runDemo<ConfigD>(int(frames), int(points), (unsigned long long)seed)
                     : runDemo<ConfigF>(int(frames), int(points), (unsigned long long)seed);
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "option_parser.hpp"
 #include "option_values.hpp"
 #include "trajectory_metrics.hpp"
 
@@ -40,34 +41,40 @@ bool readTrajectory(const std::string& path, std::vector<StampedPose>* out, std:
   return true;
 }
 
+// --gt, --est (both required), --max-dt, --delta.
+OptionParser::Parsed parseEvalOptions(int argc, char** argv, std::string* gt_path, std::string* est_path,
+                                      double* max_dt, double* delta) {
+  OptionParser p("didslam eval", "try --help", evalHelp);
+  const auto path = [](std::string* dst) {
+    return [dst](const char* v) {
+      *dst = v;
+      return !dst->empty();
+    };
+  };
+  const auto seconds = [](double* dst) {
+    return [dst](const char* v) {
+      return parseRealNumber(v, std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max(),
+                             dst);
+    };
+  };
+  p.value("--gt", "--gt needs a path", path(gt_path));
+  p.value("--est", "--est needs a path", path(est_path));
+  p.value("--max-dt", "--max-dt takes a positive number of seconds", seconds(max_dt));
+  p.value("--delta", "--delta takes a positive number of seconds", seconds(delta));
+  const OptionParser::Parsed parsed = p.parse(argc, argv);
+  if (parsed != OptionParser::Parsed::kOk || (!gt_path->empty() && !est_path->empty())) return parsed;
+  p.usageError("--gt FILE and --est FILE are both required");
+  return OptionParser::Parsed::kBad;
+}
+
 }  // namespace
 
 int evalCommand(int argc, char** argv) {
   std::string gt_path, est_path;
   double max_dt = 0.02, delta = 1.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const char* value = i + 1 < argc ? argv[i + 1] : nullptr;
-    if (a == "--help" || a == "-h") {
-      evalHelp(stdout);
-      return 0;
-    } else if ((a == "--gt" || a == "--est") && value && *value) {
-      (a == "--gt" ? gt_path : est_path) = argv[++i];
-    } else if ((a == "--max-dt" || a == "--delta") && value) {
-      if (!parseRealNumber(argv[++i], std::numeric_limits<double>::denorm_min(),
-                           std::numeric_limits<double>::max(), a == "--max-dt" ? &max_dt : &delta)) {
-        std::fprintf(stderr, "didslam eval: %s takes a positive number of seconds\n", a.c_str());
-        return 2;
-      }
-    } else {
-      std::fprintf(stderr, "didslam eval: unknown or incomplete option '%s' (try --help)\n", a.c_str());
-      return 2;
-    }
-  }
-  if (gt_path.empty() || est_path.empty()) {
-    std::fprintf(stderr, "didslam eval: --gt FILE and --est FILE are both required (try --help)\n");
-    return 2;
-  }
+  if (const auto parsed = parseEvalOptions(argc, argv, &gt_path, &est_path, &max_dt, &delta);
+      parsed != OptionParser::Parsed::kOk)
+    return exitStatusOf(parsed);
   std::vector<StampedPose> gt, est;
   std::string error;
   if (!readTrajectory(gt_path, &gt, &error) || !readTrajectory(est_path, &est, &error)) {

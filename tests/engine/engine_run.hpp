@@ -3,6 +3,7 @@
 #pragma once
 
 #include <didslam/engine.hpp>
+#include <didslam/frame_loop.hpp>
 #include <didslam/sim/engine_params.hpp>
 #include <didslam/sim/synthetic_camera.hpp>
 
@@ -95,6 +96,56 @@ struct EngineRun {
     return out;
   }
 
+  /// The engines of one side-by-side run as runFrameLoop's engine: each
+  /// frame goes to every engine whose metric start succeeded.
+  struct Engines {
+    struct Results {
+      FrameResult<S> r[kMaxEngines];
+    };
+    int n = 0;
+    const RunSummary* out = nullptr;  ///< init_status of each engine
+    Results processFrame(const Frame& frame) {
+      Results res;
+      for (int k = 0; k < n; ++k)
+        if (out[k].init_status == Status::kOk) res.r[k] = engines[k].processFrame(frame);
+      return res;
+    }
+  };
+
+  /// runFrameLoop's sink: the metric start of every engine, then each
+  /// frame's results scored against the ground truth.
+  struct Scoring {
+    const sim::SyntheticCamera& cam;
+    const EngineParams<S>* params;
+    int n;
+    RunSummary* out;
+    Pose<double> prev[kMaxEngines] = {};
+    double sum2[kMaxEngines] = {};
+
+    Status init(const Frame& frame) {
+      ReferencePoint<S> refs[8];
+      const int n_refs = referencesOf(cam, refs);
+      Status any = Status::kBadState;
+      for (int k = 0; k < n; ++k) {
+        out[k].init_status = engines[k].init(intrinsicsOf(cam), params[k], frame, refs, n_refs);
+        if (out[k].init_status == Status::kOk) any = Status::kOk;
+      }
+      Pose<double> first;
+      static_cast<void>(cam.groundTruth(0, &first));
+      for (int k = 0; k < n; ++k) prev[k] = first;
+      return any;
+    }
+    bool acquireFailed(Status) { return false; }  // the synthetic camera fails only at its end
+    bool wantFrame() const { return true; }
+    void processed(const Frame& frame, const typename Engines::Results& res) {
+      Pose<double> gt;
+      if (cam.groundTruth(int(frame.sequence), &gt) != Status::kOk) return;
+      for (int k = 0; k < n; ++k)
+        if (out[k].init_status == Status::kOk && res.r[k].status == Status::kOk)
+          score(res.r[k], gt, &sum2[k], &prev[k], &out[k]);
+    }
+  };
+
   /// n (1..kMaxEngines) engines, engine k with params[k], each given every
   /// frame of ONE rendering of the sequence: the synthetic camera costs ~90 %
   /// of a run, and the engines share nothing but the frames, so each
@@ -122,38 +173,16 @@ struct EngineRun {
     req.fps = sc.fps;
     if (st == Status::kOk) st = cam.configure(req, &fmt);
     if (st == Status::kOk) st = cam.start();
-    Frame frame;
-    if (st == Status::kOk) st = cam.acquire(0, &frame);
     if (st != Status::kOk) {
       for (int k = 0; k < n; ++k) out[k].init_status = st;
       return;
     }
-    ReferencePoint<S> refs[8];
-    const int n_refs = referencesOf(cam, refs);
-    bool any = false;
-    for (int k = 0; k < n; ++k) {
-      out[k].init_status = engines[k].init(intrinsicsOf(cam), params[k], frame, refs, n_refs);
-      any = any || out[k].init_status == Status::kOk;
-    }
-    static_cast<void>(cam.release());
-    if (!any) return;
-    Pose<double> first;
-    static_cast<void>(cam.groundTruth(0, &first));
-    Pose<double> prev[kMaxEngines];
-    double sum2[kMaxEngines] = {};
-    for (int k = 0; k < n; ++k) prev[k] = first;
-    while (cam.acquire(0, &frame) == Status::kOk) {
-      const int index = int(frame.sequence);
-      Pose<double> gt;
-      const bool have_gt = cam.groundTruth(index, &gt) == Status::kOk;
-      for (int k = 0; k < n; ++k) {
-        if (out[k].init_status != Status::kOk) continue;
-        const FrameResult<S> r = engines[k].processFrame(frame);
-        if (r.status == Status::kOk && have_gt) score(r, gt, &sum2[k], &prev[k], &out[k]);
-      }
-      static_cast<void>(cam.release());
-    }
-    for (int k = 0; k < n; ++k) out[k].rms_error_m = out[k].frames ? std::sqrt(sum2[k] / out[k].frames) : 0;
+    Engines side_by_side{n, out};
+    Scoring scoring{cam, params, n, out};
+    const FrameLoopOutcome end = runFrameLoop(cam, side_by_side, scoring, 0);
+    if (end.end == FrameLoopEnd::kNoFirstFrame)
+      for (int k = 0; k < n; ++k) out[k].init_status = end.status;
+    for (int k = 0; k < n; ++k) out[k].rms_error_m = out[k].frames ? std::sqrt(scoring.sum2[k] / out[k].frames) : 0;
   }
 };
 

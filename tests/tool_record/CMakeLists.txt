@@ -7,7 +7,8 @@ if(NOT TARGET didslam_fake_v4l2)
 endif()
 didslam_add_test(test_tool_record
   test_record_command.cpp
-  ${PROJECT_SOURCE_DIR}/examples/tool/record_command.cpp)
+  ${PROJECT_SOURCE_DIR}/examples/tool/record_command.cpp
+  ${PROJECT_SOURCE_DIR}/examples/tool/option_parser.cpp)
 target_include_directories(test_tool_record PRIVATE ${PROJECT_SOURCE_DIR}/examples/tool)
 target_link_libraries(test_tool_record PRIVATE didslam::port_v4l2 didslam_fake_v4l2)
 if(TARGET didslam_port_file)
