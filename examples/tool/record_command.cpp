@@ -126,7 +126,7 @@ struct RecordOptions {
   double stall_s = 5.0;
 };
 
-// A whole number in [lo, hi] into *dst; a real number > 0 (or >= 0).
+// Option values: a whole number in [lo, hi]; seconds (or a rate) > 0, or >= 0.
 std::function<bool(const char*)> whole(long lo, long hi, long* dst) {
   return [=](const char* v) { return didslam::tool::parseWholeNumber(v, lo, hi, dst); };
 }
@@ -157,10 +157,10 @@ OptionParser::Parsed parseRecordOptions(int argc, char** argv, RecordOptions* o)
   p.quotedValue("--stall-s", "--stall-s needs seconds > 0, got", seconds(false, &o->stall_s));
   OptionParser::Parsed parsed = p.parse(argc, argv);
   if (parsed != OptionParser::Parsed::kOk) return parsed;
-  const char* missing = o->device == nullptr    ? "missing --camera /dev/videoN"
-                        : o->out_dir == nullptr ? "missing --out DIR"
-                        : (o->width == 0) != (o->height == 0) ? "give both --width and --height, or neither"
-                                                              : nullptr;
+  const char* missing = nullptr;
+  if (o->device == nullptr) missing = "missing --camera /dev/videoN";
+  else if (o->out_dir == nullptr) missing = "missing --out DIR";
+  else if ((o->width == 0) != (o->height == 0)) missing = "give both --width and --height, or neither";
   if (missing == nullptr) return parsed;
   p.usageError(missing);
   return OptionParser::Parsed::kBad;
