@@ -9,6 +9,7 @@
 // Everything large is a static object, so the linker places it and its size
 // is known before the program runs; nothing is allocated (heap_stub.cmake).
 #include <didslam/engine.hpp>
+#include <didslam/frame_loop.hpp>
 #include <didslam/sim/engine_params.hpp>
 #include <didslam/sim/synthetic_camera.hpp>
 #include <didslam/sinks.hpp>
@@ -170,9 +171,7 @@ void fail(const char* what, double value, double bound) {
   ConsoleLine().text("bound missed: ").text(what).text(" ").fixed(value, 4).text(" (bound ").fixed(bound, 4).text(")").print();
 }
 
-}  // namespace
-
-int main() {
+void printBanner() {
   ConsoleLine()
       .text("didslam firmware: ")
 #if defined(__ARM_FP) && (__ARM_FP & 8)
@@ -198,53 +197,56 @@ int main() {
       .integer(kFrames)
       .text(" frames")
       .print();
+}
 
+Status startCamera() {
   Status st = g_dma.open();
   if (st == Status::kOk) st = g_camera.open();
   CameraFormat format;
   if (st == Status::kOk) st = g_camera.configure(CameraRequest{kWidth, kHeight, kFps}, &format);
   if (st == Status::kOk) st = g_camera.start();
-  if (st != Status::kOk) {
-    ConsoleLine().text("didslam firmware: FAIL: camera setup: ").text(toString(st)).print();
-    return static_cast<int>(ExitStatus::kSetupFailed);
-  }
+  return st;
+}
 
-  // Frame 0: the metric start from the marker's four corners.
-  Frame frame;
-  st = g_dma.deliver(g_camera, DmaFault::kNone);
-  if (st == Status::kOk) st = g_camera.acquire(0, &frame);
-  ReferencePoint<double> refs_d[4];
-  ReferencePoint<S> refs[4];
-  const int n_refs = g_dma.sensor().referencePoints(refs_d, 4);
-  for (int j = 0; j < n_refs; ++j) {
-    refs[j].X_W = refs_d[j].X_W.cast<S>();
-    refs[j].uv = refs_d[j].uv.cast<S>();
-  }
-  if (st == Status::kOk)
-    st = g_engine.init(castIntrinsics<S>(g_dma.sensor().intrinsics()), engineParams(), frame, refs, n_refs);
-  static_cast<void>(g_camera.release());
-  if (st != Status::kOk) {
-    ConsoleLine().text("didslam firmware: FAIL: metric start: ").text(toString(st)).print();
-    return static_cast<int>(ExitStatus::kSetupFailed);
-  }
-  ConsoleLine().text("frame 0 init: metric start from ").integer(n_refs).text(" reference points").print();
-
-  RunStats s;
-  for (;;) {
-    const std::uint32_t next = frame.sequence + 1;
+// The camera port as runFrameLoop's source: before each acquire the
+// simulated sensor transfers the next frame into the buffer, with the run's
+// faults at their frames.
+struct DmaFedCamera {
+  std::uint32_t next = 0;  ///< the port's number of the next frame
+  Status acquire(int timeout_ms, Frame* frame) {
     const DmaFault fault = next == kShortTransferFrame ? DmaFault::kShortTransfer
                            : next == kBlackFrame       ? DmaFault::kBlackFrame
                                                        : DmaFault::kNone;
-    st = g_dma.deliver(g_camera, fault);
-    if (st == Status::kEndOfStream) break;
-    if (st == Status::kOk) st = g_camera.acquire(0, &frame);
-    if (st != Status::kOk) {
-      ConsoleLine().text("didslam firmware: FAIL: camera: ").text(toString(st)).print();
-      return static_cast<int>(ExitStatus::kSetupFailed);
-    }
-    const FrameResult<S> r = g_engine.processFrame(frame);
-    static_cast<void>(g_camera.release());
+    Status st = g_dma.deliver(g_camera, fault);
+    if (st == Status::kOk) st = g_camera.acquire(timeout_ms, frame);
+    if (st == Status::kOk) next = frame->sequence + 1;
+    return st;
+  }
+  Status release() { return g_camera.release(); }
+};
 
+// runFrameLoop's sink: the metric start from the marker's four corners,
+// then each frame printed and scored against the ground truth.
+struct Scoring {
+  RunStats s;
+
+  Status init(const Frame& frame) {
+    ReferencePoint<double> refs_d[4];
+    ReferencePoint<S> refs[4];
+    const int n_refs = g_dma.sensor().referencePoints(refs_d, 4);
+    for (int j = 0; j < n_refs; ++j) {
+      refs[j].X_W = refs_d[j].X_W.cast<S>();
+      refs[j].uv = refs_d[j].uv.cast<S>();
+    }
+    const Status st =
+        g_engine.init(castIntrinsics<S>(g_dma.sensor().intrinsics()), engineParams(), frame, refs, n_refs);
+    if (st == Status::kOk)
+      ConsoleLine().text("frame 0 init: metric start from ").integer(n_refs).text(" reference points").print();
+    return st;
+  }
+  bool acquireFailed(Status) { return false; }  // every fault here is the engine's to refuse
+  bool wantFrame() const { return true; }
+  void processed(const Frame& frame, const FrameResult<S>& r) {
     double error_m = 0;
     if (r.status == Status::kOk) {
       Pose<double> gt;
@@ -262,7 +264,11 @@ int main() {
       logSink(LogLevel::kWarning, "engine refused a frame; sequence", double(frame.sequence));
     }
     printFrame(frame, r, error_m);
+    noteFaults(frame, r);
+  }
 
+  // The engine's answers to the injected faults, and the recovery after.
+  void noteFaults(const Frame& frame, const FrameResult<S>& r) {
     if (frame.sequence == kShortTransferFrame) {
       s.short_transfer_seen = true;
       s.short_transfer_status = r.status;
@@ -277,8 +283,10 @@ int main() {
         r.matched - r.rejected > 0)
       s.recovered_at = frame.sequence;
   }
+};
 
-  // ---- Scores ----
+// The ground truth's path length over the run.
+double pathLength() {
   double path_m = 0;
   Pose<double> prev, gt;
   static_cast<void>(g_dma.sensor().groundTruth(0, &prev));
@@ -287,7 +295,18 @@ int main() {
     path_m += (gt.r_WC - prev.r_WC).norm();
     prev = gt;
   }
-  const double rms_m = s.processed > 0 ? std::sqrt(s.sum_err2 / s.processed) : 0.0;
+  return path_m;
+}
+
+struct Scores {
+  double path_m = 0;
+  double rms_m = 0;
+};
+
+Scores printScores(const RunStats& s) {
+  Scores sc;
+  sc.path_m = pathLength();
+  sc.rms_m = s.processed > 0 ? std::sqrt(s.sum_err2 / s.processed) : 0.0;
   ConsoleLine()
       .text("frames ")
       .integer(s.processed)
@@ -313,30 +332,37 @@ int main() {
       .print();
   ConsoleLine()
       .text("position error RMS ")
-      .fixed(1e3 * rms_m, 1)
+      .fixed(1e3 * sc.rms_m, 1)
       .text(" mm, max ")
       .fixed(1e3 * s.max_err, 1)
       .text(" mm, final ")
       .fixed(1e3 * s.final_err, 1)
       .text(" mm; path ")
-      .fixed(path_m, 3)
+      .fixed(sc.path_m, 3)
       .text(" m; bounds RMS ")
-      .fixed(1e3 * kRmsFractionOfPath * path_m, 1)
+      .fixed(1e3 * kRmsFractionOfPath * sc.path_m, 1)
       .text(" mm, max ")
-      .fixed(1e3 * kMaxFractionOfPath * path_m, 1)
+      .fixed(1e3 * kMaxFractionOfPath * sc.path_m, 1)
       .text(" mm")
       .print();
+  return sc;
+}
 
-  // ---- Footprint ----
+struct Footprint {
+  std::uint32_t ram_total = 0, flash_bytes = 0, stack_bytes = 0, stack_used = 0;
+};
+
+Footprint printFootprint() {
+  Footprint fp;
   const std::uint32_t engine_bytes = sizeof g_engine;
   const std::uint32_t frame_bytes = sizeof g_frame_buffer;
-  const std::uint32_t stack_bytes = static_cast<std::uint32_t>(stackSizeBytes());
-  const std::uint32_t stack_used = static_cast<std::uint32_t>(stackHighWaterBytes());
-  const std::uint32_t ram_total = engine_bytes + frame_bytes + stack_bytes;
+  fp.stack_bytes = static_cast<std::uint32_t>(stackSizeBytes());
+  fp.stack_used = static_cast<std::uint32_t>(stackHighWaterBytes());
+  fp.ram_total = engine_bytes + frame_bytes + fp.stack_bytes;
   const std::uint32_t data_bytes = static_cast<std::uint32_t>(address(__data_end) - address(__data_start));
   const std::uint32_t bss_bytes = static_cast<std::uint32_t>(address(__bss_end__) - address(__bss_start__));
   // The image in flash: everything up to .data's load address, then .data.
-  const std::uint32_t flash_bytes = static_cast<std::uint32_t>(address(__data_load)) + data_bytes;
+  fp.flash_bytes = static_cast<std::uint32_t>(address(__data_load)) + data_bytes;
   ConsoleLine()
       .text("footprint: sizeof(Engine<ConfigF>) ")
       .integer(static_cast<long>(engine_bytes))
@@ -345,17 +371,17 @@ int main() {
       .text(" B), frame buffer ")
       .integer(static_cast<long>(frame_bytes))
       .text(" B, stack ")
-      .integer(static_cast<long>(stack_bytes))
+      .integer(static_cast<long>(fp.stack_bytes))
       .text(" B reserved, high-water ")
-      .integer(static_cast<long>(stack_used))
+      .integer(static_cast<long>(fp.stack_used))
       .text(" B; engine+frame+stack ")
-      .integer(static_cast<long>(ram_total))
+      .integer(static_cast<long>(fp.ram_total))
       .text(" B of ")
       .integer(static_cast<long>(kRamBudgetBytes))
       .print();
   ConsoleLine()
       .text("image: flash ")
-      .integer(static_cast<long>(flash_bytes))
+      .integer(static_cast<long>(fp.flash_bytes))
       .text(" B of ")
       .integer(static_cast<long>(kFlashBudgetBytes))
       .text(", .data ")
@@ -364,8 +390,11 @@ int main() {
       .integer(static_cast<long>(bss_bytes))
       .text(" B")
       .print();
+  return fp;
+}
 
-  // ---- Verdict ----
+// Every bound of the run (README.md); false when one was missed (printed).
+bool checkBounds(const RunStats& s, const Scores& sc, const Footprint& fp) {
   if (s.processed < kMinProcessedFrames) fail("frames processed", s.processed, kMinProcessedFrames);
   if (!s.short_transfer_seen || s.short_transfer_status != Status::kBadData || s.refused != 1)
     fail("short transfer refused as bad data, the only refusal (refusals)", s.refused, 1);
@@ -374,13 +403,38 @@ int main() {
   if (s.recovered_at < 0 || std::uint32_t(s.recovered_at) > kBlackFrame + kRecoveryFrames)
     fail("tracking again after the black frame (frame)", double(s.recovered_at), kBlackFrame + kRecoveryFrames);
   if (s.lost_or_reset != 0) fail("lost or reset frames", s.lost_or_reset, 0);
-  if (!(rms_m < kRmsFractionOfPath * path_m)) fail("position error RMS, m", rms_m, kRmsFractionOfPath * path_m);
-  if (!(s.max_err < kMaxFractionOfPath * path_m)) fail("position error max, m", s.max_err, kMaxFractionOfPath * path_m);
-  if (ram_total >= kRamBudgetBytes) fail("engine+frame+stack RAM, B", ram_total, kRamBudgetBytes);
-  if (flash_bytes >= kFlashBudgetBytes) fail("flash image, B", flash_bytes, kFlashBudgetBytes);
-  if (stack_used >= stack_bytes) fail("stack high-water (stack exhausted), B", stack_used, stack_bytes);
+  if (!(sc.rms_m < kRmsFractionOfPath * sc.path_m))
+    fail("position error RMS, m", sc.rms_m, kRmsFractionOfPath * sc.path_m);
+  if (!(s.max_err < kMaxFractionOfPath * sc.path_m))
+    fail("position error max, m", s.max_err, kMaxFractionOfPath * sc.path_m);
+  if (fp.ram_total >= kRamBudgetBytes) fail("engine+frame+stack RAM, B", fp.ram_total, kRamBudgetBytes);
+  if (fp.flash_bytes >= kFlashBudgetBytes) fail("flash image, B", fp.flash_bytes, kFlashBudgetBytes);
+  if (fp.stack_used >= fp.stack_bytes) fail("stack high-water (stack exhausted), B", fp.stack_used, fp.stack_bytes);
+  return !g_failed;
+}
 
-  if (g_failed) {
+}  // namespace
+
+int main() {
+  printBanner();
+  if (const Status st = startCamera(); st != Status::kOk) {
+    ConsoleLine().text("didslam firmware: FAIL: camera setup: ").text(toString(st)).print();
+    return static_cast<int>(ExitStatus::kSetupFailed);
+  }
+  DmaFedCamera camera;
+  Scoring scoring;
+  const FrameLoopOutcome end = runFrameLoop(camera, g_engine, scoring, 0);
+  if (end.end == FrameLoopEnd::kNoFirstFrame || end.end == FrameLoopEnd::kInitFailed) {
+    ConsoleLine().text("didslam firmware: FAIL: metric start: ").text(toString(end.status)).print();
+    return static_cast<int>(ExitStatus::kSetupFailed);
+  }
+  if (end.end != FrameLoopEnd::kEndOfStream) {
+    ConsoleLine().text("didslam firmware: FAIL: camera: ").text(toString(end.status)).print();
+    return static_cast<int>(ExitStatus::kSetupFailed);
+  }
+  const Scores scores = printScores(scoring.s);
+  const Footprint footprint = printFootprint();
+  if (!checkBounds(scoring.s, scores, footprint)) {
     ConsoleLine().text("didslam firmware: FAIL").print();
     return static_cast<int>(ExitStatus::kBoundMissed);
   }

@@ -25,7 +25,7 @@ enum class FrameLoopEnd {
 
 struct FrameLoopOutcome {
   FrameLoopEnd end = FrameLoopEnd::kEndOfStream;
-  Status status = Status::kOk;  ///< the failing status, for the three failures
+  Status status = Status::kOk;  ///< the status that ended it (kOk when stopped)
 };
 
 /// Runs `engine` over the frames of `source` until the source ends, the sink
