@@ -89,7 +89,7 @@ struct RunOptions {
   bool synthetic_switch = false;  // a synthetic-only option was given
 };
 
-// The options of a path and of the engine's source and budget.
+// The options of the source, the output files and the frame budget.
 void addSourceOptions(OptionParser& p, RunOptions* o) {
   const auto path = [](std::string* dst) {
     return [dst](const char* v) {
