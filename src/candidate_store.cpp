@@ -14,9 +14,13 @@ using L = StateLayout;
 
 std::int64_t now(std::int64_t (*clock_ns)()) { return clock_ns ? clock_ns() : 0; }
 
-double microseconds(std::int64_t a_ns, std::int64_t b_ns) { return double(b_ns - a_ns) * 1e-3; }
+float microseconds(std::int64_t a_ns, std::int64_t b_ns) { return float(b_ns - a_ns) * 1e-3f; }
 
-int roundPx(double v) { return int(std::floor(v + 0.5)); }
+// Nearest pixel, in the engine's own scalar (no double per frame).
+template <typename S>
+int roundPx(S v) {
+  return int(std::floor(v + S(0.5)));
+}
 
 }  // namespace
 
@@ -105,7 +109,7 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
     }
     ++i;
   }
-  out.times.promotion_us = double(t_promote) * 1e-3;
+  out.times.promotion_us = float(t_promote) * 1e-3f;
   out.times.detection_us = microseconds(t0, now(params.clock_ns)) - out.times.promotion_us;
 }
 
@@ -169,7 +173,7 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
   for (int k = 0; k < cells; ++k) occupied_[k] = 0;
   int n_avoid = 0;
   auto mark = [&](const Vec2<S>& uv) {
-    const int x = roundPx(double(uv(0))), y = roundPx(double(uv(1)));
+    const int x = roundPx(uv(0)), y = roundPx(uv(1));
     if (x < 0 || y < 0 || x >= image.width || y >= image.height) return;
     occupied_[(y / cell) * cols + (x / cell)] = 1;
     avoid_[n_avoid++] = PixelCoord{x, y};

@@ -113,31 +113,23 @@ add_test(NAME firmware_heap_stub_negative_control
 set_tests_properties(firmware_heap_stub_negative_control PROPERTIES RESOURCE_LOCK didslam_build_tree)
 
 # On a single-precision FPU (Cortex-M4 fpv4-sp-d16) double is software: the
-# float engine should not call it per frame. The test walks the image's call
-# graph from Engine::processFrame. KNOWN are the per-frame uses the core still
-# has (each small: a few conversions a frame), listed so that any new one
-# fails the test:
-#   processFrame      dt = double(timestamp difference) * 1e-9 (engine.cpp)
-#   searchFeatures, validateAndUpdate, trackAndPromote, detectCandidates:
-#                     StageTimes in double microseconds (engine.cpp microseconds())
-#   detectCandidates  roundPx(double) = floor(v + 0.5) (engine.cpp)
-#   validateHohct     the hypothesis budget test in double binomials (hohct.cpp)
-# The renderer and the firmware's own reporting use double on purpose (the
-# test counts them).
+# float engine must not call it per frame. The test walks the image's call
+# graph from Engine::processFrame; KNOWN lists per-frame uses still accepted
+# (none: dt, the stage times, pixel rounding and HOHCT's budget test are
+# float or integer), so any new one fails the test. The renderer and the
+# firmware's own reporting use double on purpose (the test counts them).
 if(CMAKE_CXX_FLAGS MATCHES "-mfpu=fpv[45]-sp")
-  set(_fw_known_soft_double
-    "::processFrame\\(" "::searchFeatures\\(" "::validateAndUpdate\\(" "::trackAndPromote\\("
-    "::detectCandidates\\(" "validateHohct<float>")
   add_test(NAME firmware_no_soft_double
     COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${DIDSLAM_FW_OBJDUMP} -DELF=$<TARGET_FILE:didslam_firmware>
-            "-DROOT=^didslam::Engine<.*>::processFrame\\("
-            "-DKNOWN=${_fw_known_soft_double}"
+            "-DROOT=^didslam::Engine<.*>::processFrame\\(" -DKNOWN=
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_soft_double.cmake)
-  # Negative control: with nothing known, the same walk must find those sites
-  # and fail (the script's exit status is the test's; the line proves why).
+  # Negative control: the same walk from Engine::init (the metric start runs
+  # once and may use double: PnP, the candidates' wait in nanoseconds) must
+  # find sites and fail (the script's exit status is the test's; the line
+  # proves why).
   add_test(NAME firmware_no_soft_double_negative_control
     COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${DIDSLAM_FW_OBJDUMP} -DELF=$<TARGET_FILE:didslam_firmware>
-            "-DROOT=^didslam::Engine<.*>::processFrame\\(" -DKNOWN=
+            "-DROOT=^didslam::Engine<.*>::init\\(" -DKNOWN=
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_soft_double.cmake)
   set_tests_properties(firmware_no_soft_double_negative_control PROPERTIES
     PASS_REGULAR_EXPRESSION "FAIL — [1-9][0-9]* per-frame engine function")

@@ -446,7 +446,7 @@ class RunSink {
     ++t.processed;
     t.sum_t += r.times.total_us;
     t.sum_t2 += r.times.total_us * r.times.total_us;
-    t.max_t = std::max(t.max_t, r.times.total_us);
+    t.max_t = std::max(t.max_t, double(r.times.total_us));
     t.matched += r.matched;
     t.features += r.features;
     if (r.matched > 0) ++t.r_hist[r.rejected < 3 ? r.rejected : 3];

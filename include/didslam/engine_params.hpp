@@ -4,6 +4,7 @@
 
 #include <cstdint>
 
+#include <didslam/active_search.hpp>
 #include <didslam/corner_detector.hpp>
 #include <didslam/validation.hpp>
 
@@ -83,6 +84,11 @@ struct EngineParams {
   /// core reads no clock of its own).
   std::int64_t (*clock_ns)() = nullptr;
 };
+
+/// The active search's parameters of these (Eq. 9: gate, box, ZNCC
+/// threshold, the lattice's area limit).
+template <typename S>
+ActiveSearchParams<S> activeSearchParams(const EngineParams<S>& p);
 
 /// True when every parameter is in its range (positive and finite sigmas
 /// and thresholds, ZNCC thresholds in [-1, 1], counts at least 1).

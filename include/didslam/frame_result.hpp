@@ -21,16 +21,18 @@ enum class TrackingState : std::uint8_t {
 /// "ok", "degraded", "lost", "reset".
 const char* toString(TrackingState state);
 
-/// Per-stage wall time of a frame, microseconds (0 without a clock).
+/// Per-stage wall time of a frame, microseconds (0 without a clock). Float:
+/// a frame's stages take well under a second (float keeps 0.1 µs there),
+/// and on a single-precision FPU double would be software every frame.
 struct StageTimes {
-  double prediction_us = 0;
-  double measurement_us = 0;   ///< measurement prediction and S_i
-  double search_us = 0;        ///< active search
-  double validation_us = 0;    ///< joint innovation and batch validation
-  double update_us = 0;
-  double detection_us = 0;     ///< candidate tracking and corner detection
-  double promotion_us = 0;     ///< DI-D parallax tests and promotion
-  double total_us = 0;
+  float prediction_us = 0;
+  float measurement_us = 0;   ///< measurement prediction and S_i
+  float search_us = 0;        ///< active search
+  float validation_us = 0;    ///< joint innovation and batch validation
+  float update_us = 0;
+  float detection_us = 0;     ///< candidate tracking and corner detection
+  float promotion_us = 0;     ///< DI-D parallax tests and promotion
+  float total_us = 0;
 };
 
 /// The per-frame output of the virtual sensor (SPEC §10).

@@ -53,12 +53,14 @@ struct ValidationOptions {
   /// inlier's residual keeps at least the noise R = sigma_px² I, and falls
   /// within 3 sigma_px with probability 1 - exp(-4.5) = 98.9 %; a wider gate
   /// lets outliers in untested (see onepoint_ransac.cpp for the measured
-  /// trade-off). Scale it with sigma_px.
-  double onePointThreshold_px = 3.0;
+  /// trade-off). Scale it with sigma_px. Float, as onePointSuccess: they
+  /// are read on every call, and on a single-precision FPU double is software.
+  float onePointThreshold_px = 3.0f;
   /// 1-point RANSAC: the probability p that at least one hypothesis is drawn
-  /// from an inlier, in (0, 1); n_hyp = log(1 - p) / log(1 - epsilon) with
-  /// epsilon the best support ratio so far.
-  double onePointSuccess = 0.99;
+  /// from an inlier, in (0, 1]; n_hyp = log(1 - p) / log(1 - epsilon) with
+  /// epsilon the best support ratio so far (1: every individually compatible
+  /// pair is tried, up to onePointMaxHypotheses).
+  float onePointSuccess = 0.99f;
   /// 1-point RANSAC: hypotheses allowed (>= 1); at the cap it keeps its best
   /// so far (flagged). Never more than the individually compatible pairs.
   int onePointMaxHypotheses = 100;

@@ -4,11 +4,15 @@
 #include <didslam/engine.hpp>
 #include <didslam/metric_start.hpp>
 
+#include <algorithm>
+
 namespace didslam {
 
 namespace {
 
-double microseconds(std::int64_t a_ns, std::int64_t b_ns) { return double(b_ns - a_ns) * 1e-3; }
+float microseconds(std::int64_t a_ns, std::int64_t b_ns) { return float(b_ns - a_ns) * 1e-3f; }
+
+constexpr std::int64_t kMaxShare = 1 << 30;  // a feature's share of the budget fits an int
 
 }  // namespace
 
@@ -80,20 +84,15 @@ void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) 
     S_pred_[n_visible++] = filter_.measurementCovariance(mi);
   }
   out.predicted = n_visible;
-  // Bounded cost (SPEC §4): an ellipse too large to scan whole is searched
-  // coarse-to-fine on a lattice of at most max_search_area_px windows, and
-  // the frame's budget (search_budget_windows, in ZNCC windows) is shared:
-  // each feature may use what is left over the features still to search.
-  // Only a feature past the largest stride of its share is not searched.
-  ActiveSearchParams<S> asp;
-  asp.chi2Gate = params_.chi2_search;
-  asp.nSigma = params_.n_sigma;
-  asp.tauNcc = params_.tau_ncc;
+  // Bounded cost (SPEC §4): a large ellipse is searched coarse-to-fine, and
+  // the frame's search_budget_windows is shared: each feature may use what is
+  // left per feature still to search (not searched past its largest stride).
+  ActiveSearchParams<S> asp = activeSearchParams(params_);
   std::int64_t used = 0, t_search = 0;
   int m = 0;
   for (int k = 0; k < n_visible; ++k) {
-    const S share = S(double(params_.search_budget_windows - used) / double(n_visible - k));
-    asp.maxSearchArea_px = std::fmin(params_.max_search_area_px, share);
+    const std::int64_t share = (params_.search_budget_windows - used) / (n_visible - k);
+    asp.maxSearchArea_px = std::fmin(params_.max_search_area_px, S(std::min(share, kMaxShare)));
     const Measurement<S> mk = meas_[k];  // m <= k: the matched are compacted in place
     typename FeatureMap<C>::Entry& f = map_[mk.feature];
     const std::int64_t a = now();
@@ -113,7 +112,7 @@ void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) 
   }
   out.matched = m;
   out.search_windows = used;
-  out.times.search_us = double(t_search) * 1e-3;
+  out.times.search_us = float(t_search) * 1e-3f;
   out.times.measurement_us = microseconds(t0, now()) - out.times.search_us;
 }
 
@@ -214,7 +213,7 @@ FrameResult<typename C::Scalar> Engine<C>::processFrame(const Frame& frame) {
     return out;
   }
   const std::int64_t t_start = now();
-  S dt = S(double(frame.timestamp_ns - last_timestamp_ns_) * 1e-9);
+  S dt = S(frame.timestamp_ns - last_timestamp_ns_) * S(1e-9);  // no double per frame
   last_timestamp_ns_ = frame.timestamp_ns;
   ++frame_index_;
   if (dt > params_.max_gap_s) {

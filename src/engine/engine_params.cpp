@@ -31,6 +31,18 @@ bool paramsValid(const EngineParams<S>& p) {
          p.min_features_on_screen >= 0 && p.search_budget_windows >= 1 && p.age_max >= 1 && p.reject_max >= 1 && p.lost_frames >= 1;
 }
 
+template <typename S>
+ActiveSearchParams<S> activeSearchParams(const EngineParams<S>& p) {
+  ActiveSearchParams<S> a;
+  a.chi2Gate = p.chi2_search;
+  a.nSigma = p.n_sigma;
+  a.maxSearchArea_px = p.max_search_area_px;
+  a.tauNcc = p.tau_ncc;
+  return a;
+}
+
+template ActiveSearchParams<float> activeSearchParams<float>(const EngineParams<float>&);
+template ActiveSearchParams<double> activeSearchParams<double>(const EngineParams<double>&);
 template bool paramsValid<float>(const EngineParams<float>&);
 template bool paramsValid<double>(const EngineParams<double>&);
 

@@ -51,9 +51,9 @@ template <typename ConfigT>
 Status BatchValidator<ConfigT>::configure(const ValidationOptions& options) {
   if (!(options.confidence > 0.0) || !(options.confidence < 1.0) || options.maxRejected < 0 ||
       options.maxRejected > kMaxRejectDepth || options.hypothesisBudget < 1 ||
-      options.nodeBudget < 1 || !(options.onePointThreshold_px > 0.0) ||
-      !std::isfinite(options.onePointThreshold_px) || !(options.onePointSuccess > 0.0) ||
-      !(options.onePointSuccess < 1.0) || options.onePointMaxHypotheses < 1)
+      options.nodeBudget < 1 || !(options.onePointThreshold_px > 0.0f) ||
+      !std::isfinite(options.onePointThreshold_px) || !(options.onePointSuccess > 0.0f) ||
+      !(options.onePointSuccess <= 1.0f) || options.onePointMaxHypotheses < 1)
     return Status::kInvalidArgument;
   // Recompute the gates only when tau changes: ~2 M_max quantiles.
   if (options.confidence != options_.confidence || thresholds_[1] == Scalar(0)) {

@@ -241,8 +241,7 @@ Status validateHohct(const Problem<S>& problem, const ValidationOptions& options
   int completed = 0;
   bool cut = options.maxRejected < m - 1;
   for (int level = 1; level <= lastLevel; ++level) {
-    if (double(result->evaluated) + detail::binomial(m, level) >
-        double(options.hypothesisBudget)) {
+    if (detail::binomial(m, level) > options.hypothesisBudget - result->evaluated) {
       cut = true;
       break;
     }

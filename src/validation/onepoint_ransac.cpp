@@ -87,11 +87,12 @@ class HypothesisRng {
 
 // Hypotheses needed for probability p of at least one drawn from an inlier,
 // given `support` of `candidates` (support >= 1): the paper's n_hyp.
-int adaptiveCount(double p, int support, int candidates) {
+int adaptiveCount(float p, int support, int candidates) {
   if (support >= candidates) return 1;
-  const double epsilon = double(support) / double(candidates);
-  const double n = std::ceil(std::log(1.0 - p) / std::log(1.0 - epsilon));
-  return n < double(candidates) ? static_cast<int>(n) : candidates;
+  if (!(p < 1.0f)) return candidates;  // p = 1: every candidate
+  const float epsilon = float(support) / float(candidates);
+  const float n = std::ceil(std::log(1.0f - p) / std::log(1.0f - epsilon));
+  return n < float(candidates) ? static_cast<int>(n) : candidates;
 }
 
 constexpr std::uint8_t kCandidate = 1;  // individually compatible
@@ -156,8 +157,8 @@ Status validateOnePointRansac(const Problem<S>& problem, const ValidationOptions
                               std::uint8_t* accepted, ValidationResult<S>* result) {
   const Status checked = checkProblem(problem, ws.capacity);
   if (!ok(checked)) return checked;
-  if (!(options.onePointThreshold_px > 0.0) || !std::isfinite(options.onePointThreshold_px) ||
-      !(options.onePointSuccess > 0.0) || !(options.onePointSuccess < 1.0) ||
+  if (!(options.onePointThreshold_px > 0.0f) || !std::isfinite(options.onePointThreshold_px) ||
+      !(options.onePointSuccess > 0.0f) || !(options.onePointSuccess <= 1.0f) ||
       options.onePointMaxHypotheses < 1)
     return Status::kInvalidArgument;
   const int m = problem.m;

@@ -119,13 +119,19 @@ inline bool quadForm2(S a00, S a10, S a11, S v0, S v1, S* q) {
   return true;
 }
 
-/// Binomial coefficient C(n, k) as a double: exact up to 2^53, and finite
-/// for every n <= 1000, so budget checks cannot overflow.
-inline double binomial(int n, int k) {
-  if (k < 0 || k > n) return 0.0;
+/// Binomial coefficient C(n, k) in integers, exact, saturating at
+/// INT64_MAX (so budget checks cannot overflow). Integer, not double: on a
+/// single-precision FPU double is software, and this runs every frame.
+inline std::int64_t binomial(int n, int k) {
+  if (k < 0 || k > n) return 0;
   if (k > n - k) k = n - k;
-  double c = 1.0;
-  for (int i = 0; i < k; ++i) c = c * double(n - i) / double(i + 1);
+  constexpr std::int64_t kMax = INT64_MAX;
+  std::int64_t c = 1;
+  for (int i = 0; i < k; ++i) {
+    // C(n, i) (n - i) = C(n, i + 1) (i + 1): the division is exact.
+    if (c > kMax / (n - i)) return kMax;
+    c = c * (n - i) / (i + 1);
+  }
   return c;
 }
 

@@ -106,12 +106,12 @@ std::vector<std::uint8_t> referenceOnePoint(const GeneratedProblem& p, double th
 
 TEST_CASE("1-point RANSAC equals its Eigen reference when every hypothesis is tried") {
   // The default gate and a tight one (fewer supporters, more rescues).
-  double threshold_px = ValidationOptions{}.onePointThreshold_px;
+  float threshold_px = ValidationOptions{}.onePointThreshold_px;
   SUBCASE("default threshold") {}
-  SUBCASE("1 px") { threshold_px = 1.0; }
+  SUBCASE("1 px") { threshold_px = 1.0f; }
   ValidationOptions o;
   o.onePointThreshold_px = threshold_px;
-  o.onePointSuccess = 1.0 - 1e-15;  // the adaptive count reaches every candidate
+  o.onePointSuccess = 1.0f;  // the adaptive count reaches every candidate
   o.onePointMaxHypotheses = ConfigD::kMaxPairs;
   BatchValidator<ConfigD>& v = validatorD(o);
   ProblemRng rng(2010);
@@ -417,13 +417,13 @@ TEST_CASE("1-point RANSAC options: the cap is flagged, bad values refused") {
     flagged += res.budgetHit ? 1 : 0;
   }
   CHECK(flagged > 0);  // one hypothesis is rarely enough at a third outliers
-  for (double t : {0.0, -1.0, std::numeric_limits<double>::infinity(),
-                   std::numeric_limits<double>::quiet_NaN()}) {
+  for (float t : {0.0f, -1.0f, std::numeric_limits<float>::infinity(),
+                   std::numeric_limits<float>::quiet_NaN()}) {
     o = ValidationOptions{};
     o.onePointThreshold_px = t;
     CHECK(v.configure(o) == Status::kInvalidArgument);
   }
-  for (double p : {0.0, 1.0}) {
+  for (float p : {0.0f, -0.5f, 1.5f, std::numeric_limits<float>::quiet_NaN()}) {
     o = ValidationOptions{};
     o.onePointSuccess = p;
     CHECK(v.configure(o) == Status::kInvalidArgument);
