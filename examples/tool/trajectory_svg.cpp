@@ -28,6 +28,52 @@ void polyline(std::FILE* f, const std::vector<Eigen::Vector2d>& pts, const char*
   std::fprintf(f, "\"/>\n");
 }
 
+// The drawing frame: the trajectory's mean, its principal axes, the half
+// side of the cube drawn, and SVG units per metre.
+struct Box {
+  Eigen::Vector3d mean;
+  Eigen::Matrix3d axes;
+  double half;
+  double scale;
+  bool outside(const Eigen::Vector3d& p) const {
+    return (axes.transpose() * (p - mean)).cwiseAbs().maxCoeff() > half;
+  }
+};
+
+// One panel at (ox, oy): its frame and title, the map points inside the
+// box, the ground truth and the estimate, and a scale bar.
+void drawPanel(std::FILE* f, const View& view, double ox, double oy, const Box& box,
+               const TrajectoryPlot& plot) {
+  auto project = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d d = p - box.mean;
+    return Eigen::Vector2d(ox + kPanel / 2 + box.scale * view.axis_x.dot(d),
+                           oy + kPanel / 2 - box.scale * view.axis_y.dot(d));
+  };
+  std::fprintf(f,
+               "<rect x=\"%.0f\" y=\"%.0f\" width=\"%.0f\" height=\"%.0f\" fill=\"none\" "
+               "stroke=\"#999\"/>\n<text x=\"%.0f\" y=\"%.0f\">%s</text>\n",
+               ox, oy, kPanel, kPanel, ox + 4, oy + 14, view.name);
+  for (const auto& p : plot.map_points) {
+    if (box.outside(p)) continue;
+    const Eigen::Vector2d q = project(p);
+    std::fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"1.5\" fill=\"#888\"/>\n", q.x(), q.y());
+  }
+  std::vector<Eigen::Vector2d> pts;
+  for (const auto& p : plot.ground_truth) pts.push_back(project(p));
+  polyline(f, pts, "#2a8a2a", 2.0);
+  pts.clear();
+  for (const auto& p : plot.estimate) pts.push_back(project(p));
+  polyline(f, pts, "#c02020", 1.2);
+  // Scale bar: a round length near a fifth of the panel.
+  const double target = 0.2 * kPanel / box.scale;
+  const double bar = std::pow(10.0, std::floor(std::log10(target)));
+  std::fprintf(f,
+               "<line x1=\"%.0f\" y1=\"%.0f\" x2=\"%.1f\" y2=\"%.0f\" stroke=\"black\" "
+               "stroke-width=\"2\"/>\n<text x=\"%.0f\" y=\"%.0f\">%g m</text>\n",
+               ox + 10, oy + kPanel - 10, ox + 10 + bar * box.scale, oy + kPanel - 10, ox + 10,
+               oy + kPanel - 16, bar);
+}
+
 }  // namespace
 
 bool writeTrajectorySvg(const std::string& path, const TrajectoryPlot& plot, std::string* error) {
@@ -52,10 +98,9 @@ bool writeTrajectorySvg(const std::string& path, const TrajectoryPlot& plot, std
     for (const auto& p : *t)
       for (int k = 0; k < 3; ++k) half = std::max(half, std::fabs(axes.col(k).dot(p - mean)));
   half *= 1.15;
-  const double scale = (kPanel / 2) / half;
+  const Box box{mean, axes, half, (kPanel / 2) / half};
   int clipped = 0;
-  for (const auto& p : plot.map_points)
-    if ((axes.transpose() * (p - mean)).cwiseAbs().maxCoeff() > half) ++clipped;
+  for (const auto& p : plot.map_points) clipped += box.outside(p) ? 1 : 0;
 
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) {
@@ -75,37 +120,8 @@ bool writeTrajectorySvg(const std::string& path, const TrajectoryPlot& plot, std
     else std::fputc(c, f);
   }
   std::fprintf(f, "</text>\n");
-  for (int v = 0; v < 2; ++v) {
-    const double ox = kMargin + v * (kPanel + kMargin), oy = kMargin + 10;
-    auto project = [&](const Eigen::Vector3d& p) {
-      const Eigen::Vector3d d = p - mean;
-      return Eigen::Vector2d(ox + kPanel / 2 + scale * views[v].axis_x.dot(d),
-                             oy + kPanel / 2 - scale * views[v].axis_y.dot(d));
-    };
-    std::fprintf(f,
-                 "<rect x=\"%.0f\" y=\"%.0f\" width=\"%.0f\" height=\"%.0f\" fill=\"none\" "
-                 "stroke=\"#999\"/>\n<text x=\"%.0f\" y=\"%.0f\">%s</text>\n",
-                 ox, oy, kPanel, kPanel, ox + 4, oy + 14, views[v].name);
-    for (const auto& p : plot.map_points) {
-      if ((axes.transpose() * (p - mean)).cwiseAbs().maxCoeff() > half) continue;
-      const Eigen::Vector2d q = project(p);
-      std::fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"1.5\" fill=\"#888\"/>\n", q.x(), q.y());
-    }
-    std::vector<Eigen::Vector2d> pts;
-    for (const auto& p : plot.ground_truth) pts.push_back(project(p));
-    polyline(f, pts, "#2a8a2a", 2.0);
-    pts.clear();
-    for (const auto& p : plot.estimate) pts.push_back(project(p));
-    polyline(f, pts, "#c02020", 1.2);
-    // Scale bar: a round length near a fifth of the panel.
-    const double target = 0.2 * kPanel / scale;
-    const double bar = std::pow(10.0, std::floor(std::log10(target)));
-    std::fprintf(f,
-                 "<line x1=\"%.0f\" y1=\"%.0f\" x2=\"%.1f\" y2=\"%.0f\" stroke=\"black\" "
-                 "stroke-width=\"2\"/>\n<text x=\"%.0f\" y=\"%.0f\">%g m</text>\n",
-                 ox + 10, oy + kPanel - 10, ox + 10 + bar * scale, oy + kPanel - 10, ox + 10,
-                 oy + kPanel - 16, bar);
-  }
+  for (int v = 0; v < 2; ++v)
+    drawPanel(f, views[v], kMargin + v * (kPanel + kMargin), kMargin + 10, box, plot);
   std::fprintf(f,
                "<text x=\"%.0f\" y=\"%.0f\"><tspan fill=\"#c02020\">estimate</tspan>%s, "
                "<tspan fill=\"#888\">map points</tspan> (%zu, %d outside the view)</text>\n",
