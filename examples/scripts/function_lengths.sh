@@ -18,6 +18,7 @@ while [ $# -gt 0 ]; do
 done
 [ ${#dirs[@]} -gt 0 ] || dirs=(examples)
 command -v ctags > /dev/null || { echo "function_lengths.sh: needs Universal Ctags" >&2; exit 2; }
+command -v python3 > /dev/null || { echo "function_lengths.sh: needs python3" >&2; exit 2; }
 table=$(find "${dirs[@]}" \( -name '*.cpp' -o -name '*.hpp' \) -print0 |
   xargs -0 ctags --languages=C++ --kinds-C++=f --fields=+ne --output-format=json -o - |
   python3 -c '

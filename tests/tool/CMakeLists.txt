@@ -43,3 +43,12 @@ if(DIDSLAM_BUILD_EXAMPLES AND TARGET didslam_port_file)
   set_tests_properties(test_run_dataset PROPERTIES TIMEOUT 900)
   didslam_mark_long(test_run_dataset)
 endif()
+
+# House rule (issue 11): no function in examples/ over 80 lines. A static
+# check of the sources, run once (host builds); skipped (exit 2) without
+# Universal Ctags.
+if(NOT CMAKE_CROSSCOMPILING AND NOT DIDSLAM_SANITIZE)
+  add_test(NAME check_example_function_lengths
+    COMMAND ${DIDSLAM_BASH} ${PROJECT_SOURCE_DIR}/examples/scripts/function_lengths.sh --max 80 --top 3)
+  set_tests_properties(check_example_function_lengths PROPERTIES SKIP_RETURN_CODE 2)
+endif()
