@@ -1,12 +1,14 @@
 // didslam_bench_footprint: the footprint table of the README — sizeof the
 // filter and the deepest stack any filter call reaches — for the float and
-// double configurations of this build.
+// double configurations of this build, and where the bytes of an Engine are
+// (its parts by type, and what is left for its own per-frame scratch).
 //
 // Stack depth is measured, not estimated: before each call the stack below
 // the caller is painted with a pattern, and afterwards the lowest overwritten
 // byte gives the depth the call (with everything it called) reached. The run
 // is the measurement-level simulation with features removed and re-added, so
 // every filter entry point is exercised at full state size.
+#include <didslam/engine.hpp>
 #include <didslam/filter.hpp>
 #include <didslam/sim/measurement_sim.hpp>
 
@@ -85,6 +87,33 @@ std::size_t deepestStack() {
   return g_deepest;
 }
 
+// The Engine's parts by their types (its members are private; what the parts
+// do not cover is the engine's own scratch and bookkeeping).
+template <typename Cfg>
+void printEngineParts(const char* name) {
+  using S = typename Cfg::Scalar;
+  struct Part {
+    const char* what;
+    std::size_t bytes;
+  };
+  const Part parts[] = {
+      {"Filter (x, P, P H^T, S and its factor)", sizeof(Filter<Cfg>)},
+      {"BatchValidator (workspace of every method)", sizeof(BatchValidator<Cfg>)},
+      {"CandidateStore (candidates, corners, detection grid)", sizeof(CandidateStore<Cfg>)},
+      {"FeatureMap (per-feature records and patches)", sizeof(FeatureMap<Cfg>)},
+      {"CameraModel", sizeof(CameraModel<S>)},
+      {"EngineParams", sizeof(EngineParams<S>)},
+  };
+  std::size_t sum = 0;
+  std::printf("\n| sizeof(Engine<%s>) = %zu B | bytes |\n|---|---|\n", name, sizeof(Engine<Cfg>));
+  for (const Part& p : parts) {
+    std::printf("| %s | %zu |\n", p.what, p.bytes);
+    sum += p.bytes;
+  }
+  std::printf("| the rest (measurements, S_i, flags, counters) | %zu |\n",
+              sizeof(Engine<Cfg>) - sum);
+}
+
 }  // namespace
 
 int main() {
@@ -98,5 +127,6 @@ int main() {
   const std::size_t sd = deepestStack<ConfigD>();
   std::printf("| double, N_max %d | %zu B | %zu B |\n", ConfigD::kMaxFeatures,
               sizeof(Filter<ConfigD>), sd);
+  printEngineParts<ConfigF>("float");
   return 0;
 }
