@@ -14,8 +14,6 @@ using L = StateLayout;
 
 std::int64_t now(std::int64_t (*clock_ns)()) { return clock_ns ? clock_ns() : 0; }
 
-float microseconds(std::int64_t a_ns, std::int64_t b_ns) { return float(b_ns - a_ns) * 1e-3f; }
-
 // Nearest pixel, in the engine's own scalar (no double per frame).
 template <typename S>
 int roundPx(S v) {
@@ -109,8 +107,8 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
     }
     ++i;
   }
-  out.times.promotion_us = float(t_promote) * 1e-3f;
-  out.times.detection_us = microseconds(t0, now(params.clock_ns)) - out.times.promotion_us;
+  out.times.promotion_us = stageMicroseconds(0, t_promote);
+  out.times.detection_us = stageMicroseconds(t0, now(params.clock_ns)) - out.times.promotion_us;
 }
 
 template <typename C>
@@ -202,7 +200,7 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
   // Rotate the first cell scanned so a bounded scan covers the image over frames.
   detect_start_cell_ =
       (detect_start_cell_ + detector_.params().maxCellsPerCall) % (cells > 0 ? cells : 1);
-  out.times.detection_us += microseconds(t0, now(ctx.params->clock_ns));
+  out.times.detection_us += stageMicroseconds(t0, now(ctx.params->clock_ns));
 }
 
 template class CandidateStore<ConfigF>;

@@ -21,6 +21,11 @@ enum class TrackingState : std::uint8_t {
 /// "ok", "degraded", "lost", "reset".
 const char* toString(TrackingState state);
 
+/// A stage's wall time in microseconds from two clock readings in ns.
+inline float stageMicroseconds(std::int64_t from_ns, std::int64_t to_ns) {
+  return float(to_ns - from_ns) * 1e-3f;
+}
+
 /// Per-stage wall time of a frame, microseconds (0 without a clock). Float:
 /// a frame's stages take well under a second (float keeps 0.1 µs there),
 /// and on a single-precision FPU double would be software every frame.

@@ -10,8 +10,6 @@ namespace didslam {
 
 namespace {
 
-float microseconds(std::int64_t a_ns, std::int64_t b_ns) { return float(b_ns - a_ns) * 1e-3f; }
-
 constexpr std::int64_t kMaxShare = 1 << 30;  // a feature's share of the budget fits an int
 
 }  // namespace
@@ -112,8 +110,8 @@ void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) 
   }
   out.matched = m;
   out.search_windows = used;
-  out.times.search_us = float(t_search) * 1e-3f;
-  out.times.measurement_us = microseconds(t0, now()) - out.times.search_us;
+  out.times.search_us = stageMicroseconds(0, t_search);
+  out.times.measurement_us = stageMicroseconds(t0, now()) - out.times.search_us;
 }
 
 template <typename C>
@@ -127,7 +125,7 @@ void Engine<C>::validateAndUpdate(FrameResult<S>& out) {
     st = validator_.validate(params_.validator, filter_.innovationCovariance(),
                              filter_.innovation(), accepted_, &vr);
   const std::int64_t t1 = now();
-  out.times.validation_us = microseconds(t0, t1);
+  out.times.validation_us = stageMicroseconds(t0, t1);
   if (st != Status::kOk) {
     // A bad joint S (or a validator error) skips the update: the frame is
     // prediction only, the filter unchanged (SPEC §6 recovery).
@@ -145,7 +143,7 @@ void Engine<C>::validateAndUpdate(FrameResult<S>& out) {
     st = filter_.update(accepted_);
     if (st != Status::kOk) out.filter_status = st;
   }
-  out.times.update_us = microseconds(t1, now());
+  out.times.update_us = stageMicroseconds(t1, now());
   map_.recordValidation(meas_, accepted_, m, vr.r < m && st == Status::kOk, frame_index_);
 }
 
@@ -227,7 +225,7 @@ FrameResult<typename C::Scalar> Engine<C>::processFrame(const Frame& frame) {
   // Prediction (Eq. 5–7).
   const Status pst = filter_.predict(dt, MotionNoise<S>{params_.sigma_a, params_.sigma_alpha});
   if (pst != Status::kOk) out.filter_status = pst;
-  out.times.prediction_us = microseconds(t_start, now());
+  out.times.prediction_us = stageMicroseconds(t_start, now());
 
   searchFeatures(frame.image, out);      // Algorithm 5
   validateAndUpdate(out);                // Algorithm 8 (or JCBB, IC, none), Eq. 11–14
@@ -239,7 +237,7 @@ FrameResult<typename C::Scalar> Engine<C>::processFrame(const Frame& frame) {
   updateTrackingState(out);
   fillResult(out);
   prev_pose_ = out.pose;
-  out.times.total_us = microseconds(t_start, now());
+  out.times.total_us = stageMicroseconds(t_start, now());
   return out;
 }
 
