@@ -40,8 +40,12 @@ struct EngineParams {
   /// 752x480 the real sequences use at most 12 400, the median 11 100).
   std::int64_t search_budget_windows = 20000;
   float tau_ncc = 0.8f;      ///< least ZNCC of a match
-  // Validation (SPEC §5).
-  ValidationMethod validator = ValidationMethod::kHohct;
+  // Validation (SPEC §5). 1-point RANSAC: on real footage it holds where
+  // HOHCT and JCBB let a consistent drift through (docs/results.md, "Choosing
+  // the default validator": EuRoC 1.7-2.0 % of path against HOHCT's 5.9-10.3
+  // % over nine perturbed process noises). HOHCT, the paper's test, is one
+  // key away (validator = hohct) and is what the synthetic suites assert.
+  ValidationMethod validator = ValidationMethod::kOnePointRansac;
   ValidationOptions validation{};
   // DI-D (SPEC §7).
   S alpha_min = S(0.0873);   ///< rad (paper: 5°)

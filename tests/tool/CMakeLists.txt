@@ -22,14 +22,27 @@ if(DIDSLAM_BUILD_EXAMPLES)
   set_tests_properties(test_run_command PROPERTIES TIMEOUT 900)
   didslam_mark_long(test_run_command)
 
-  # The real sequence (not in the repository; skipped when absent).
+  # The real sequences (not in the repository; skipped when absent), with the
+  # library defaults. Host Release only: under an emulator or a sanitizer they
+  # take minutes and measure nothing new (the engine tests cover those builds).
+  # Bounds, from docs/results.md ("Real video"): the checkerboard measures
+  # 0.25 % (a lost track: 20-35 %); EuRoC 1.85 %, 1.7-2.0 % under nine
+  # perturbed process noises (HOHCT 5.9-10.3 %, a lost track tens of %): the
+  # 3 % bound keeps that gain, short of the real-video issue's 1 % target.
+  # tum_fr1_rpy has no test: the track is lost at frame ~39 (docs/results.md).
   set(DIDSLAM_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
-      "folder holding the real test data (vamr_checkerboard/)")
-  add_test(NAME test_run_vamr_checkerboard
-    COMMAND ${DIDSLAM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_vamr_test.sh
-      $<TARGET_FILE:didslam> ${DIDSLAM_DATA_DIR}/vamr_checkerboard
-      "${CMAKE_CROSSCOMPILING_EMULATOR}")
-  set_tests_properties(test_run_vamr_checkerboard PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+      "folder holding the real test data (vamr_checkerboard/, euroc_v1_01/)")
+  if(NOT CMAKE_CROSSCOMPILING AND NOT DIDSLAM_SANITIZE AND CMAKE_BUILD_TYPE STREQUAL "Release")
+    foreach(seq_bound_frames IN ITEMS "vamr_checkerboard;1.0;700" "euroc_v1_01;3.0;85")
+      list(GET seq_bound_frames 0 seq)
+      list(GET seq_bound_frames 1 bound)
+      list(GET seq_bound_frames 2 min_frames)
+      add_test(NAME test_run_${seq}
+        COMMAND ${DIDSLAM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_real_sequence_test.sh
+          $<TARGET_FILE:didslam> ${DIDSLAM_DATA_DIR}/${seq} ${bound} ${min_frames})
+      set_tests_properties(test_run_${seq} PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+    endforeach()
+  endif()
 endif()
 
 # The dataset path of `didslam run` against the in-memory synthetic sequence,

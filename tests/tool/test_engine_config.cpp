@@ -69,12 +69,14 @@ TEST_CASE("comments, blank lines and spacing; unset keys keep their values") {
   CHECK(p.sigma_px == 2.0f);
 }
 
-TEST_CASE("validator = onepoint selects 1-point RANSAC") {
+TEST_CASE("validator = hohct selects HOHCT over the 1-point RANSAC default") {
   EngineParams<float> p;
+  CHECK(p.validator == ValidationMethod::kOnePointRansac);  // the library default
   std::string error;
+  REQUIRE(parseEngineConfig("validator = hohct\n", "hohct.conf", &p, &error));
+  CHECK(p.validator == ValidationMethod::kHohct);
   REQUIRE(parseEngineConfig("validator = onepoint\n", "onepoint.conf", &p, &error));
   CHECK(p.validator == ValidationMethod::kOnePointRansac);
-  CHECK(EngineParams<float>{}.validator == ValidationMethod::kHohct);  // the default is unchanged
 }
 
 TEST_CASE("each bad line is an error naming file and line, and nothing is applied") {
