@@ -8,11 +8,11 @@
 # valgrind installed, the mean instructions per processFrame (callgrind,
 # about 10 s a run). The table of docs/results.md, "Real video".
 #   examples/scripts/real_data_table.sh [<didslam> [<data dir> [<validators>]]]
-# Defaults: build/examples/tool/didslam, ../shared/data, "hohct jcbb ic none".
+# Defaults: build/examples/tool/didslam, ../shared/data, "onepoint hohct jcbb ic none".
 set -euo pipefail
 tool="${1:-build/examples/tool/didslam}"
 data="${2:-../shared/data}"
-validators="${3:-hohct jcbb ic none}"
+validators="${3:-onepoint hohct jcbb ic none}"
 work="$(mktemp -d)"
 trap 'rm -rf "${work}"' EXIT
 
