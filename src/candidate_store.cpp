@@ -44,7 +44,7 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
                                         FrameResult<S>& out) {
   const EngineParams<S>& params = *ctx.params;
   TrackParams tp;
-  tp.tauNcc = params.tau_track;
+  tp.tau_ncc = params.tau_track;
   const Pose<S> now_pose = filter.pose();
   // The rotation between the previous and this frame is uncertain by about
   // sigma_w dt; three sigma of it in pixels widen every candidate's window.
@@ -68,7 +68,7 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
     Status st = predictCandidateWindow<S>(*ctx.camera, ctx.prev_pose, c.uv_last, now_pose,
                                           params.candidate_min_depth_m, margin, window);
     if (st == Status::kOk) {
-      tp.halfWindow_px = window.halfWindow_px;
+      tp.half_window_px = window.half_window_px;
       st = trackPatch<S>(c.patch, image, window.centre, tp, match);
     }
     const bool lost = st != Status::kOk || match.outcome != MatchOutcome::kMatched ||

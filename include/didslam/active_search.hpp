@@ -17,7 +17,7 @@ namespace didslam {
 enum class MatchOutcome : std::uint8_t {
   kMatched,       ///< best score >= tau_ncc; z is the measurement
   kNoMatch,       ///< no pixel of the region scored >= tau_ncc (or the region is empty)
-  kAreaTooLarge,  ///< the region exceeds kMaxStride² maxSearchArea_px: not searched this frame
+  kAreaTooLarge,  ///< the region exceeds kMaxStride² max_search_area_px: not searched this frame
 };
 
 /// "matched", "no match", "area too large" (static strings).
@@ -30,8 +30,8 @@ struct PatchMatch {
   MatchOutcome outcome = MatchOutcome::kNoMatch;
   /// z_i: the refined measurement when outcome == kMatched (else the peak).
   Vec2<S> z = Vec2<S>::Zero();
-  int peakX_px = 0;  ///< best integer pixel (meaningful when evaluated > 0)
-  int peakY_px = 0;
+  int peak_x_px = 0;  ///< best integer pixel (meaningful when evaluated > 0)
+  int peak_y_px = 0;
   /// Best ZNCC in the region (kZnccNoScore when nothing was evaluated or
   /// every window was flat); reported whether or not it passed tau_ncc.
   float score = kZnccNoScore;
@@ -40,37 +40,37 @@ struct PatchMatch {
   int evaluated = 0;
   /// Pixels in the region (ellipse ∩ box ∩ where a patch fits), counted
   /// before evaluation; equals evaluated unless the area limit was hit.
-  int regionPixels = 0;
+  int region_pixels = 0;
   /// Area of the gate ellipse, pi chi2 sqrt(det S_i), pixels².
-  S ellipseArea_px = S(0);
+  S ellipse_area_px = S(0);
 };
 
 /// Parameters of the active search. Checked by activeSearch().
 template <typename S>
 struct ActiveSearchParams {
   /// chi2(2, p_search): the gate of Eq. 9; > 0 (5.991 = 95 %).
-  S chi2Gate = S(5.991);
+  S chi2_gate = S(5.991);
   /// n_sigma: the bounding box of half-widths n_sigma sqrt(S_i(k, k)); > 0.
-  S nSigma = S(3);
+  S n_sigma = S(3);
   /// The largest region scanned pixel by pixel (> 0). A larger region is
   /// scanned coarse-to-fine: about this many windows on a lattice of stride
-  /// s = ceil(sqrt(region / maxSearchArea_px)), then the kCoarseKept best
+  /// s = ceil(sqrt(region / max_search_area_px)), then the kCoarseKept best
   /// lattice windows' neighbourhoods at full resolution; a region needing a
   /// stride above kMaxStride is not searched (kAreaTooLarge). This bounds the
-  /// cost per feature to maxSearchArea_px + kCoarseKept (2 kMaxStride − 1)²
+  /// cost per feature to max_search_area_px + kCoarseKept (2 kMaxStride − 1)²
   /// windows.
-  S maxSearchArea_px = S(1000);
+  S max_search_area_px = S(1000);
   static constexpr int kMaxStride = 8;
   static constexpr int kCoarseKept = 3;
   /// tau_ncc: the least ZNCC accepted as a match, in [-1, 1].
-  float tauNcc = 0.8f;
+  float tau_ncc = 0.8f;
   /// Refine the integer peak to sub-pixel (a 2-D quadratic over its 3x3
   /// neighbourhood, clamped to ±0.5 px).
   bool subpixel = true;
 };
 
 /// Algorithm 5: every integer pixel z with
-///   (z − h)^T S_i^-1 (z − h) <= chi2Gate              (Eq. 9)
+///   (z − h)^T S_i^-1 (z − h) <= chi2_gate              (Eq. 9)
 /// and |z_k − h_k| <= n_sigma sqrt(S_i(k, k)), where a P x P window centred
 /// on z fits in the image, is scored by ZNCC against `patch`; the best
 /// (first in raster order on ties) with score >= tau_ncc becomes z_i.
@@ -82,7 +82,7 @@ struct ActiveSearchParams {
 /// or parameters out of range, kNonFinite for a NaN/Inf in h, S_i or the
 /// parameters, kNotPositiveDefinite when S_i is not SPD. On an error the
 /// result is reset to its defaults (kNoMatch, nothing evaluated).
-/// A region over maxSearchArea_px pixels is searched coarse-to-fine (see
+/// A region over max_search_area_px pixels is searched coarse-to-fine (see
 /// ActiveSearchParams), so its best pixel is the best of the windows
 /// re-scanned at full resolution, not necessarily of the whole region.
 /// No allocation; work is bounded as ActiveSearchParams says.

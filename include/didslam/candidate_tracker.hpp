@@ -14,13 +14,13 @@ namespace didslam {
 
 /// Parameters of trackPatch(). Checked by it.
 struct TrackParams {
-  /// The largest halfWindow_px accepted: bounds the work per candidate to
+  /// The largest half_window_px accepted: bounds the work per candidate to
   /// (2 kMaxHalfWindow_px + 1)² ZNCC evaluations.
   static constexpr int kMaxHalfWindow_px = 32;
   /// W: the window is ±W pixels around the rounded last pixel; 0..kMaxHalfWindow_px.
-  int halfWindow_px = 8;
+  int half_window_px = 8;
   /// The least ZNCC accepted, in [-1, 1].
-  float tauNcc = 0.8f;
+  float tau_ncc = 0.8f;
   /// Refine the peak to sub-pixel (as active search does).
   bool subpixel = true;
 };
@@ -29,7 +29,7 @@ struct TrackParams {
 template <typename S>
 struct CandidateWindow {
   Vec2<S> centre = Vec2<S>::Zero();  ///< pixels
-  int halfWindow_px = 0;             ///< the square's half-width, <= kMaxHalfWindow_px
+  int half_window_px = 0;             ///< the square's half-width, <= kMaxHalfWindow_px
   S band_px = S(0);                  ///< length of the depth band in the image, pixels
 };
 
@@ -61,9 +61,9 @@ extern template Status predictCandidateWindow<double>(const CameraModel<double>&
 /// Scores every pixel of the (2W + 1)² window centred on round(last) (the
 /// candidate's last pixel, or the centre predictCandidateWindow gives) where a
 /// patch window fits and returns the best: kMatched with z refined to
-/// sub-pixel when its ZNCC >= tauNcc, else kNoMatch (the candidate is lost).
-/// result.evaluated counts the window's evaluated pixels; regionPixels
-/// equals it; ellipseArea_px is 0 (there is no ellipse).
+/// sub-pixel when its ZNCC >= tau_ncc, else kNoMatch (the candidate is lost).
+/// result.evaluated counts the window's evaluated pixels; region_pixels
+/// equals it; ellipse_area_px is 0 (there is no ellipse).
 /// Returns kOk when the track ran, kInvalidArgument for an invalid view or
 /// patch or parameters out of range, kNonFinite for NaN/Inf in `last`. On
 /// an error the result is reset to its defaults.

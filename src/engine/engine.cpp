@@ -90,12 +90,12 @@ void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) 
   int m = 0;
   for (int k = 0; k < n_visible; ++k) {
     const std::int64_t share = (params_.search_budget_windows - used) / (n_visible - k);
-    asp.maxSearchArea_px = std::fmin(params_.max_search_area_px, S(std::min(share, kMaxShare)));
+    asp.max_search_area_px = std::fmin(params_.max_search_area_px, S(std::min(share, kMaxShare)));
     const Measurement<S> mk = meas_[k];  // m <= k: the matched are compacted in place
     typename FeatureMap<C>::Entry& f = map_[mk.feature];
     const std::int64_t a = now();
     PatchMatch<S> match;
-    const Status st = asp.maxSearchArea_px >= S(1)
+    const Status st = asp.max_search_area_px >= S(1)
                           ? activeSearch<S>(f.patch, image, mk.h, S_pred_[k], asp, match)
                           : Status::kCapacityExceeded;
     t_search += now() - a;

@@ -34,10 +34,10 @@ bool paramsValid(const EngineParams<S>& p) {
 template <typename S>
 ActiveSearchParams<S> activeSearchParams(const EngineParams<S>& p) {
   ActiveSearchParams<S> a;
-  a.chi2Gate = p.chi2_search;
-  a.nSigma = p.n_sigma;
-  a.maxSearchArea_px = p.max_search_area_px;
-  a.tauNcc = p.tau_ncc;
+  a.chi2_gate = p.chi2_search;
+  a.n_sigma = p.n_sigma;
+  a.max_search_area_px = p.max_search_area_px;
+  a.tau_ncc = p.tau_ncc;
   return a;
 }
 

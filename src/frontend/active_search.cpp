@@ -127,14 +127,14 @@ Status coarseToFine(const Patch& patch, const GreyImageView& image, const Search
       evaluated += x1 - x0 + 1;
     }
   }
-  return frontend::detail::concludeScan<S>(patch, image, best, evaluated, params.tauNcc,
+  return frontend::detail::concludeScan<S>(patch, image, best, evaluated, params.tau_ncc,
                                           params.subpixel, result);
 }
 
 template <typename S>
 bool finite(const ActiveSearchParams<S>& p) {
-  return std::isfinite(p.chi2Gate) && std::isfinite(p.nSigma) &&
-         std::isfinite(p.maxSearchArea_px) && std::isfinite(p.tauNcc);
+  return std::isfinite(p.chi2_gate) && std::isfinite(p.n_sigma) &&
+         std::isfinite(p.max_search_area_px) && std::isfinite(p.tau_ncc);
 }
 
 }  // namespace
@@ -146,8 +146,8 @@ Status activeSearch(const Patch& patch, const GreyImageView& image, const Vec2<S
   result = PatchMatch<S>{};
   if (!image.valid() || !patch.valid()) return Status::kInvalidArgument;
   if (!finite(params)) return Status::kNonFinite;
-  if (!(params.chi2Gate > S(0)) || !(params.nSigma > S(0)) ||
-      !(params.maxSearchArea_px > S(0)) || params.tauNcc < -1.0f || params.tauNcc > 1.0f)
+  if (!(params.chi2_gate > S(0)) || !(params.n_sigma > S(0)) ||
+      !(params.max_search_area_px > S(0)) || params.tau_ncc < -1.0f || params.tau_ncc > 1.0f)
     return Status::kInvalidArgument;
   if (!h.allFinite() || !std::isfinite(S_i(0, 0)) || !std::isfinite(S_i(1, 0)) ||
       !std::isfinite(S_i(1, 1)))
@@ -163,10 +163,10 @@ Status activeSearch(const Patch& patch, const GreyImageView& image, const Vec2<S
   region.det = region.s11 * region.s22 - region.s12 * region.s12;
   if (!std::isfinite(region.det)) return Status::kNonFinite;
   if (!(region.s11 > S(0)) || !(region.det > S(0))) return Status::kNotPositiveDefinite;
-  region.gate = params.chi2Gate;
-  region.gateDet = params.chi2Gate * region.det;
-  region.boxU = params.nSigma * std::sqrt(region.s11);
-  region.boxV = params.nSigma * std::sqrt(region.s22);
+  region.gate = params.chi2_gate;
+  region.gateDet = params.chi2_gate * region.det;
+  region.boxU = params.n_sigma * std::sqrt(region.s11);
+  region.boxV = params.n_sigma * std::sqrt(region.s22);
   region.xMin = Patch::kHalf;
   region.xMax = image.width - 1 - Patch::kHalf;
   region.yMin = Patch::kHalf;
@@ -175,9 +175,9 @@ Status activeSearch(const Patch& patch, const GreyImageView& image, const Vec2<S
   // Bounded cost: the analytic area first (O(1), refuses a huge ellipse
   // before walking its rows), then the exact pixel count (a thin ellipse
   // can hold more lattice pixels than its area).
-  result.ellipseArea_px = S(kPi) * params.chi2Gate * std::sqrt(region.det);
+  result.ellipse_area_px = S(kPi) * params.chi2_gate * std::sqrt(region.det);
   constexpr int kMaxStride = ActiveSearchParams<S>::kMaxStride;
-  if (result.ellipseArea_px > S(kMaxStride * kMaxStride) * params.maxSearchArea_px) {
+  if (result.ellipse_area_px > S(kMaxStride * kMaxStride) * params.max_search_area_px) {
     result.outcome = MatchOutcome::kAreaTooLarge;
     return Status::kOk;
   }
@@ -203,15 +203,15 @@ Status activeSearch(const Patch& patch, const GreyImageView& image, const Vec2<S
     }
     if (x1 >= x0) count += x1 - x0 + 1;
   }
-  result.regionPixels = count;
-  if (S(count) > params.maxSearchArea_px) {
+  result.region_pixels = count;
+  if (S(count) > params.max_search_area_px) {
     // Coarse-to-fine (SPEC §4): a region too large to scan whole is scored on
-    // a lattice of stride s (about maxSearchArea_px windows), and the best
+    // a lattice of stride s (about max_search_area_px windows), and the best
     // kCoarseKept lattice windows are re-scanned at full resolution over the
     // s-neighbourhood they stand for. An 11-pixel patch still correlates
     // well s/2 pixels off its peak for s <= kMaxStride; a larger region is
     // refused rather than sampled too thinly to find anything.
-    const int stride = int(std::ceil(std::sqrt(S(count) / params.maxSearchArea_px)));
+    const int stride = int(std::ceil(std::sqrt(S(count) / params.max_search_area_px)));
     if (stride > kMaxStride) {
       result.outcome = MatchOutcome::kAreaTooLarge;
       return Status::kOk;
@@ -235,7 +235,7 @@ Status activeSearch(const Patch& patch, const GreyImageView& image, const Vec2<S
     frontend::detail::scanRow(patch, image, y, x0, x1, best);
     evaluated += x1 - x0 + 1;
   }
-  return frontend::detail::concludeScan<S>(patch, image, best, evaluated, params.tauNcc,
+  return frontend::detail::concludeScan<S>(patch, image, best, evaluated, params.tau_ncc,
                                           params.subpixel, result);
 }
 

@@ -57,7 +57,7 @@ Status predictCandidateWindow(const CameraModel<S>& camera, const Pose<S>& pose_
   out.centre = (lo + hi) * S(0.5);
   out.band_px = (hi - lo).norm();
   const S half = std::fmax(hi.x() - lo.x(), hi.y() - lo.y()) * S(0.5) + margin_px;
-  out.halfWindow_px = clampToInt(std::ceil(half), 1, TrackParams::kMaxHalfWindow_px);
+  out.half_window_px = clampToInt(std::ceil(half), 1, TrackParams::kMaxHalfWindow_px);
   return Status::kOk;
 }
 
@@ -66,15 +66,15 @@ Status trackPatch(const Patch& patch, const GreyImageView& image, const Vec2<S>&
                   const TrackParams& params, PatchMatch<S>& result) {
   result = PatchMatch<S>{};
   if (!image.valid() || !patch.valid()) return Status::kInvalidArgument;
-  if (!std::isfinite(params.tauNcc)) return Status::kNonFinite;
-  if (params.halfWindow_px < 0 || params.halfWindow_px > TrackParams::kMaxHalfWindow_px ||
-      params.tauNcc < -1.0f || params.tauNcc > 1.0f)
+  if (!std::isfinite(params.tau_ncc)) return Status::kNonFinite;
+  if (params.half_window_px < 0 || params.half_window_px > TrackParams::kMaxHalfWindow_px ||
+      params.tau_ncc < -1.0f || params.tau_ncc > 1.0f)
     return Status::kInvalidArgument;
   if (!last.allFinite()) return Status::kNonFinite;
 
   // The window, cut to where a patch fits. Rounding is done after clamping
   // into a range an int holds, so a far-off pixel gives an empty window.
-  const int w = params.halfWindow_px;
+  const int w = params.half_window_px;
   const int xMin = Patch::kHalf;
   const int xMax = image.width - 1 - Patch::kHalf;
   const int yMin = Patch::kHalf;
@@ -96,8 +96,8 @@ Status trackPatch(const Patch& patch, const GreyImageView& image, const Vec2<S>&
       evaluated += x1 - x0 + 1;
     }
   }
-  result.regionPixels = evaluated;
-  return frontend::detail::concludeScan<S>(patch, image, best, evaluated, params.tauNcc,
+  result.region_pixels = evaluated;
+  return frontend::detail::concludeScan<S>(patch, image, best, evaluated, params.tau_ncc,
                                           params.subpixel, result);
 }
 

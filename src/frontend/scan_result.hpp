@@ -11,15 +11,15 @@ namespace didslam::frontend::detail {
 
 template <typename S>
 Status concludeScan(const Patch& patch, const GreyImageView& image, const ScanBest& best,
-                    int evaluated, float tauNcc, bool subpixel, PatchMatch<S>& result) {
+                    int evaluated, float tau_ncc, bool subpixel, PatchMatch<S>& result) {
   const int bestX = best.x;
   const int bestY = best.y;
   result.evaluated = evaluated;
   result.score = best.score;
-  result.peakX_px = bestX;
-  result.peakY_px = bestY;
+  result.peak_x_px = bestX;
+  result.peak_y_px = bestY;
   result.z = Vec2<S>(S(bestX), S(bestY));
-  if (evaluated == 0 || best.score < tauNcc) {
+  if (evaluated == 0 || best.score < tau_ncc) {
     result.outcome = MatchOutcome::kNoMatch;
     return Status::kOk;
   }

@@ -32,15 +32,15 @@ Mat2<S> cov(double a, double b, double c) {
 // Independent reference for the region: Eq. 9 with an explicit inverse in
 // double, the box, and where a patch fits, over every pixel of the image.
 int bruteForceRegion(const GreyImageView& image, double hx, double hy, const Eigen::Matrix2d& Si,
-                     double gate, double nSigma) {
+                     double gate, double n_sigma) {
   const Eigen::Matrix2d inv = Si.inverse();
   int n = 0;
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
       if (!patchFits(image, x, y)) continue;
       const Eigen::Vector2d d(x - hx, y - hy);
-      if (std::fabs(d.x()) > nSigma * std::sqrt(Si(0, 0))) continue;
-      if (std::fabs(d.y()) > nSigma * std::sqrt(Si(1, 1))) continue;
+      if (std::fabs(d.x()) > n_sigma * std::sqrt(Si(0, 0))) continue;
+      if (std::fabs(d.y()) > n_sigma * std::sqrt(Si(1, 1))) continue;
       if (d.dot(inv * d) <= gate) ++n;
     }
   }
@@ -68,13 +68,13 @@ TEST_CASE_TEMPLATE("active search finds an integer shift exactly", S, float, dou
   REQUIRE(activeSearch(p, gB.view(), Vec2<S>(S(62.3), S(49.1)), cov<S>(4, 0.5, 4), params, m) ==
           Status::kOk);
   REQUIRE(m.outcome == MatchOutcome::kMatched);
-  CHECK(m.peakX_px == 63);
-  CHECK(m.peakY_px == 48);
+  CHECK(m.peak_x_px == 63);
+  CHECK(m.peak_y_px == 48);
   CHECK(m.z.x() == S(63));
   CHECK(m.z.y() == S(48));
   CHECK(m.score == doctest::Approx(1.0f).epsilon(1e-6));
   CHECK(m.evaluated > 50);
-  CHECK(m.evaluated == m.regionPixels);
+  CHECK(m.evaluated == m.region_pixels);
 
   params.subpixel = true;
   REQUIRE(activeSearch(p, gB.view(), Vec2<S>(S(62.3), S(49.1)), cov<S>(4, 0.5, 4), params, m) ==
@@ -121,7 +121,7 @@ TEST_CASE_TEMPLATE("active search scans exactly the ellipse inside the box", S, 
   Patch p;
   REQUIRE(p.extract(gA.view(), 70, 55) == Status::kOk);
   struct Case {
-    double hx, hy, a, b, c, gate, nSigma;
+    double hx, hy, a, b, c, gate, n_sigma;
   };
   const Case cases[] = {
       {70.0, 55.0, 4, 0, 4, 5.991, 3},       // circle on a pixel centre
@@ -136,24 +136,24 @@ TEST_CASE_TEMPLATE("active search scans exactly the ellipse inside the box", S, 
   };
   for (const Case& k : cases) {
     ActiveSearchParams<S> params;
-    params.chi2Gate = S(k.gate);
-    params.nSigma = S(k.nSigma);
-    params.maxSearchArea_px = S(100000);
-    params.tauNcc = -1.0f;  // count every pixel as a candidate match
+    params.chi2_gate = S(k.gate);
+    params.n_sigma = S(k.n_sigma);
+    params.max_search_area_px = S(100000);
+    params.tau_ncc = -1.0f;  // count every pixel as a candidate match
     PatchMatch<S> m;
     REQUIRE(activeSearch(p, gA.view(), Vec2<S>(S(k.hx), S(k.hy)), cov<S>(k.a, k.b, k.c), params,
                          m) == Status::kOk);
     Eigen::Matrix2d Si;
     Si << double(S(k.a)), double(S(k.b)), double(S(k.b)), double(S(k.c));
     const int expected =
-        bruteForceRegion(gA.view(), double(S(k.hx)), double(S(k.hy)), Si, double(S(k.gate)), double(S(k.nSigma)));
+        bruteForceRegion(gA.view(), double(S(k.hx)), double(S(k.hy)), Si, double(S(k.gate)), double(S(k.n_sigma)));
     CAPTURE(k.hx);
     CAPTURE(k.a);
-    CHECK(m.regionPixels == expected);
+    CHECK(m.region_pixels == expected);
     CHECK(m.evaluated == expected);
     if (expected > 0) CHECK(m.outcome == MatchOutcome::kMatched);
     const double area = 3.14159265358979 * k.gate * std::sqrt(Si.determinant());
-    CHECK(double(m.ellipseArea_px) == doctest::Approx(area).epsilon(1e-4));
+    CHECK(double(m.ellipse_area_px) == doctest::Approx(area).epsilon(1e-4));
   }
 }
 
@@ -174,16 +174,16 @@ TEST_CASE_TEMPLATE("active search ignores a better decoy outside the gate", S, f
   PatchMatch<S> m;
   REQUIRE(activeSearch(p, gA.view(), Vec2<S>(S(hx), S(hy)), Si, params, m) == Status::kOk);
   REQUIRE(m.outcome == MatchOutcome::kMatched);
-  CHECK(m.peakX_px == hx + 5);
-  CHECK(m.peakY_px == hy + 5);
+  CHECK(m.peak_x_px == hx + 5);
+  CHECK(m.peak_y_px == hy + 5);
   CHECK(m.score < 0.999f);
 
   // Control: with a gate wide enough to contain it, the decoy wins.
-  params.chi2Gate = S(20);
+  params.chi2_gate = S(20);
   REQUIRE(activeSearch(p, gA.view(), Vec2<S>(S(hx), S(hy)), Si, params, m) == Status::kOk);
   REQUIRE(m.outcome == MatchOutcome::kMatched);
-  CHECK(m.peakX_px == hx + 6);
-  CHECK(m.peakY_px == hy - 6);
+  CHECK(m.peak_x_px == hx + 6);
+  CHECK(m.peak_y_px == hy - 6);
   CHECK(m.score == doctest::Approx(1.0f).epsilon(1e-6));
 }
 
@@ -192,7 +192,7 @@ TEST_CASE_TEMPLATE("active search scans large regions coarse-to-fine and refuses
   Patch p;
   REQUIRE(p.extract(gA.view(), 70, 55) == Status::kOk);
   ActiveSearchParams<S> params;
-  params.maxSearchArea_px = S(1000);
+  params.max_search_area_px = S(1000);
   constexpr int kS = ActiveSearchParams<S>::kMaxStride;
   const int bound = 1000 + ActiveSearchParams<S>::kCoarseKept * (2 * kS - 1) * (2 * kS - 1);
   PatchMatch<S> m;
@@ -200,35 +200,35 @@ TEST_CASE_TEMPLATE("active search scans large regions coarse-to-fine and refuses
   // searched on a lattice, then at full resolution, and the exact pixel found.
   REQUIRE(activeSearch(p, gA.view(), Vec2<S>(S(79), S(51)), cov<S>(400, 0, 400), params, m) ==
           Status::kOk);
-  CHECK(double(m.ellipseArea_px) > 1000.0);
-  CHECK(m.regionPixels > 1000);
+  CHECK(double(m.ellipse_area_px) > 1000.0);
+  CHECK(m.region_pixels > 1000);
   CHECK(m.outcome == MatchOutcome::kMatched);
-  CHECK(m.peakX_px == 70);
-  CHECK(m.peakY_px == 55);
+  CHECK(m.peak_x_px == 70);
+  CHECK(m.peak_y_px == 55);
   CHECK(m.evaluated > 0);
   CHECK(m.evaluated <= bound);
-  CHECK(m.evaluated < m.regionPixels);
+  CHECK(m.evaluated < m.region_pixels);
   // Just under the limit it is scanned whole.
   REQUIRE(activeSearch(p, gA.view(), Vec2<S>(S(70), S(55)), cov<S>(25, 0, 25), params, m) ==
           Status::kOk);
   CHECK(m.outcome == MatchOutcome::kMatched);
-  CHECK(m.evaluated == m.regionPixels);
+  CHECK(m.evaluated == m.region_pixels);
   CHECK(m.evaluated <= 1000);
   // A thin ellipse: area pi 5.991 5 = 94 px², but a whole column of ~100
   // lattice pixels: over the limit by the pixel count, so coarse-to-fine.
-  params.maxSearchArea_px = S(50);
+  params.max_search_area_px = S(50);
   REQUIRE(activeSearch(p, gA.view(), Vec2<S>(S(70), S(55)), cov<S>(0.01, 0, 2500), params, m) ==
           Status::kOk);
-  CHECK(double(m.ellipseArea_px) < 100.0);
-  CHECK(m.regionPixels > 50);
+  CHECK(double(m.ellipse_area_px) < 100.0);
+  CHECK(m.region_pixels > 50);
   CHECK(m.outcome == MatchOutcome::kMatched);
-  CHECK(m.peakY_px == 55);
-  CHECK(m.evaluated < m.regionPixels);
+  CHECK(m.peak_y_px == 55);
+  CHECK(m.evaluated < m.region_pixels);
   // Past kMaxStride² times the limit: refused before any ZNCC.
-  params.maxSearchArea_px = S(10);
+  params.max_search_area_px = S(10);
   REQUIRE(activeSearch(p, gA.view(), Vec2<S>(S(70), S(55)), cov<S>(400, 0, 400), params, m) ==
           Status::kOk);
-  CHECK(double(m.ellipseArea_px) > double(kS * kS) * 10.0);
+  CHECK(double(m.ellipse_area_px) > double(kS * kS) * 10.0);
   CHECK(m.outcome == MatchOutcome::kAreaTooLarge);
   CHECK(m.evaluated == 0);
 }
@@ -239,7 +239,7 @@ TEST_CASE_TEMPLATE("active search: no match, off-image and flat regions", S, flo
   Patch p;
   REQUIRE(p.extract(gA.view(), 70, 55) == Status::kOk);
   ActiveSearchParams<S> params;
-  params.tauNcc = 0.95f;
+  params.tau_ncc = 0.95f;
   PatchMatch<S> m;
   REQUIRE(activeSearch(p, gB.view(), Vec2<S>(S(70), S(55)), cov<S>(4, 0, 4), params, m) ==
           Status::kOk);
@@ -269,7 +269,7 @@ TEST_CASE_TEMPLATE("active search: no match, off-image and flat regions", S, flo
   // A flat stored patch never matches, even with the loosest threshold.
   Patch flat;
   REQUIRE(flat.extract(gB.view(), 70, 55) == Status::kOk);
-  params.tauNcc = -1.0f;
+  params.tau_ncc = -1.0f;
   REQUIRE(activeSearch(flat, gA.view(), Vec2<S>(S(70), S(55)), cov<S>(4, 0, 4), params, m) ==
           Status::kOk);
   CHECK(m.outcome == MatchOutcome::kNoMatch);
@@ -324,22 +324,22 @@ TEST_CASE_TEMPLATE("active search bad input gives a status and a reset result", 
   CHECK(activeSearch(p, gA.view(), h, cov<S>(1, 1, 1), params, m) == Status::kNotPositiveDefinite);
 
   ActiveSearchParams<S> bp = params;
-  bp.chi2Gate = S(0);
+  bp.chi2_gate = S(0);
   CHECK(activeSearch(p, gA.view(), h, Si, bp, m) == Status::kInvalidArgument);
   bp = params;
-  bp.nSigma = S(-1);
+  bp.n_sigma = S(-1);
   CHECK(activeSearch(p, gA.view(), h, Si, bp, m) == Status::kInvalidArgument);
   bp = params;
-  bp.maxSearchArea_px = S(0);
+  bp.max_search_area_px = S(0);
   CHECK(activeSearch(p, gA.view(), h, Si, bp, m) == Status::kInvalidArgument);
   bp = params;
-  bp.tauNcc = 1.5f;
+  bp.tau_ncc = 1.5f;
   CHECK(activeSearch(p, gA.view(), h, Si, bp, m) == Status::kInvalidArgument);
   bp = params;
-  bp.chi2Gate = nan;
+  bp.chi2_gate = nan;
   CHECK(activeSearch(p, gA.view(), h, Si, bp, m) == Status::kNonFinite);
   bp = params;
-  bp.tauNcc = std::numeric_limits<float>::quiet_NaN();
+  bp.tau_ncc = std::numeric_limits<float>::quiet_NaN();
   CHECK(activeSearch(p, gA.view(), h, Si, bp, m) == Status::kNonFinite);
 }
 
@@ -362,7 +362,7 @@ TEST_CASE("active search cost of a typical ellipse (printed, not asserted)") {
   }
   const auto t1 = std::chrono::steady_clock::now();
   const double us = std::chrono::duration<double, std::micro>(t1 - t0).count() / kRuns;
-  MESSAGE("active search, S_i = [9 2; 2 6], gate 5.991: ellipse " << m.ellipseArea_px << " px², "
+  MESSAGE("active search, S_i = [9 2; 2 6], gate 5.991: ellipse " << m.ellipse_area_px << " px², "
           << m.evaluated << " ZNCC evaluations, " << us << " us per search, "
           << 1000.0 * us / m.evaluated << " ns per evaluation");
   CHECK(matched == kRuns);

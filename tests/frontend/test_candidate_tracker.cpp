@@ -28,7 +28,7 @@ TEST_CASE_TEMPLATE("the tracker follows a moving patch over several frames", S, 
   Patch p;
   REQUIRE(p.extract(gFrame.view(), 60, 70) == Status::kOk);
   TrackParams params;
-  params.halfWindow_px = 4;
+  params.half_window_px = 4;
   Vec2<S> last(S(60), S(70));
   double worst = 0;
   for (int k = 1; k <= 12; ++k) {
@@ -53,18 +53,18 @@ TEST_CASE("the tracker loses a patch that jumps out of its window") {
   REQUIRE(p.extract(gFrame.view(), 60, 70) == Status::kOk);
   renderTexture(gFrame, W, H, 17u, 14.0, 0.0);
   TrackParams params;
-  params.halfWindow_px = 4;
-  params.tauNcc = 0.9f;
+  params.half_window_px = 4;
+  params.tau_ncc = 0.9f;
   PatchMatch<float> m;
   REQUIRE(trackPatch(p, gFrame.view(), Vec2<float>(60.0f, 70.0f), params, m) == Status::kOk);
   CHECK(m.outcome == MatchOutcome::kNoMatch);
   CHECK(m.score < 0.9f);
   // With a window that reaches it, it is found again.
-  params.halfWindow_px = 16;
+  params.half_window_px = 16;
   REQUIRE(trackPatch(p, gFrame.view(), Vec2<float>(60.0f, 70.0f), params, m) == Status::kOk);
   CHECK(m.outcome == MatchOutcome::kMatched);
-  CHECK(m.peakX_px == 74);
-  CHECK(m.peakY_px == 70);
+  CHECK(m.peak_x_px == 74);
+  CHECK(m.peak_y_px == 70);
   CHECK(m.evaluated == 33 * 33);
 }
 
@@ -73,23 +73,23 @@ TEST_CASE("the tracker window is cut at the border and bounded") {
   Patch p;
   REQUIRE(p.extract(gFrame.view(), Patch::kHalf, Patch::kHalf) == Status::kOk);
   TrackParams params;
-  params.halfWindow_px = 3;
+  params.half_window_px = 3;
   PatchMatch<double> m;
   // At the top-left corner only the quarter of the window where a patch fits.
   REQUIRE(trackPatch(p, gFrame.view(), Vec2<double>(Patch::kHalf, Patch::kHalf), params, m) ==
           Status::kOk);
   CHECK(m.evaluated == 16);
   CHECK(m.outcome == MatchOutcome::kMatched);
-  CHECK(m.peakX_px == Patch::kHalf);
-  CHECK(m.peakY_px == Patch::kHalf);
+  CHECK(m.peak_x_px == Patch::kHalf);
+  CHECK(m.peak_y_px == Patch::kHalf);
   // W = 0: the rounded pixel alone.
-  params.halfWindow_px = 0;
+  params.half_window_px = 0;
   REQUIRE(trackPatch(p, gFrame.view(), Vec2<double>(40.4, 30.6), params, m) == Status::kOk);
   CHECK(m.evaluated == 1);
-  CHECK(m.peakX_px == 40);
-  CHECK(m.peakY_px == 31);
+  CHECK(m.peak_x_px == 40);
+  CHECK(m.peak_y_px == 31);
   // Far off the image: nothing evaluated, no match, no overflow.
-  params.halfWindow_px = 8;
+  params.half_window_px = 8;
   REQUIRE(trackPatch(p, gFrame.view(), Vec2<double>(-1e300, 1e300), params, m) == Status::kOk);
   CHECK(m.evaluated == 0);
   CHECK(m.outcome == MatchOutcome::kNoMatch);
@@ -118,14 +118,14 @@ TEST_CASE("the tracker rejects bad input") {
   CHECK(m.evaluated == 0);
   CHECK(m.outcome == MatchOutcome::kNoMatch);
   TrackParams bp = params;
-  bp.halfWindow_px = -1;
+  bp.half_window_px = -1;
   CHECK(trackPatch(p, gFrame.view(), last, bp, m) == Status::kInvalidArgument);
-  bp.halfWindow_px = TrackParams::kMaxHalfWindow_px + 1;
+  bp.half_window_px = TrackParams::kMaxHalfWindow_px + 1;
   CHECK(trackPatch(p, gFrame.view(), last, bp, m) == Status::kInvalidArgument);
   bp = params;
-  bp.tauNcc = -1.5f;
+  bp.tau_ncc = -1.5f;
   CHECK(trackPatch(p, gFrame.view(), last, bp, m) == Status::kInvalidArgument);
-  bp.tauNcc = std::numeric_limits<float>::infinity();
+  bp.tau_ncc = std::numeric_limits<float>::infinity();
   CHECK(trackPatch(p, gFrame.view(), last, bp, m) == Status::kNonFinite);
 }
 
@@ -174,8 +174,8 @@ TEST_CASE_TEMPLATE("the candidate window holds the point's true pixel at every d
   for (const Vec2<S>& uv : {Vec2<S>(S(375), S(240)), Vec2<S>(S(100), S(60)), Vec2<S>(S(650), S(420))}) {
     CandidateWindow<S> w;
     REQUIRE(predictCandidateWindow<S>(cam, prev, uv, now, min_depth, margin, w) == Status::kOk);
-    CHECK(w.halfWindow_px >= 3);
-    CHECK(w.halfWindow_px <= TrackParams::kMaxHalfWindow_px);
+    CHECK(w.half_window_px >= 3);
+    CHECK(w.half_window_px <= TrackParams::kMaxHalfWindow_px);
     CHECK(double(w.band_px) > 0.5);  // the depth is unknown: the band is not a point
     Vec2<S> xn;
     REQUIRE(cam.unproject(uv, xn, nullptr) == Status::kOk);
@@ -185,8 +185,8 @@ TEST_CASE_TEMPLATE("the candidate window holds the point's true pixel at every d
       Vec2<S> truth;
       REQUIRE(cam.project(Vec3<S>(R_now.transpose() * (p_W - now.r_WC)), truth, nullptr) ==
               Status::kOk);
-      CHECK(std::abs(double(truth.x() - w.centre.x())) <= double(w.halfWindow_px));
-      CHECK(std::abs(double(truth.y() - w.centre.y())) <= double(w.halfWindow_px));
+      CHECK(std::abs(double(truth.x() - w.centre.x())) <= double(w.half_window_px));
+      CHECK(std::abs(double(truth.y() - w.centre.y())) <= double(w.half_window_px));
       ++checked;
     }
   }
@@ -196,7 +196,7 @@ TEST_CASE_TEMPLATE("the candidate window holds the point's true pixel at every d
   REQUIRE(predictCandidateWindow<S>(cam, prev, Vec2<S>(S(200), S(300)), prev, min_depth, margin,
                                     still) == Status::kOk);
   CHECK(double((still.centre - Vec2<S>(S(200), S(300))).norm()) < 1e-2);
-  CHECK(still.halfWindow_px == 2);
+  CHECK(still.half_window_px == 2);
 }
 
 TEST_CASE_TEMPLATE("the candidate window refuses bad input and rays behind the camera", S, float, double) {
