@@ -167,7 +167,7 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
   const std::int64_t t0 = now(ctx.params->clock_ns);
   const int cols = detector_.gridCols(image.width), rows = detector_.gridRows(image.height);
   const int cells = cols * rows;
-  const int cell = detector_.params().cellSize_px;
+  const int cell = detector_.params().cell_size_px;
   for (int k = 0; k < cells; ++k) occupied_[k] = 0;
   int n_avoid = 0;
   auto mark = [&](const Vec2<S>& uv) {
@@ -199,7 +199,7 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
   }
   // Rotate the first cell scanned so a bounded scan covers the image over frames.
   detect_start_cell_ =
-      (detect_start_cell_ + detector_.params().maxCellsPerCall) % (cells > 0 ? cells : 1);
+      (detect_start_cell_ + detector_.params().max_cells_per_call) % (cells > 0 ? cells : 1);
   out.times.detection_us += stageMicroseconds(t0, now(ctx.params->clock_ns));
 }
 

@@ -10,7 +10,7 @@
 // (FAST's is a heuristic on a 16-pixel ring); (3) its work per pixel is
 // fixed, with no data-dependent early exits, so the worst case equals the
 // typical case. It costs more per pixel than FAST, which the grid keeps
-// small: only empty cells are scanned, at most maxCellsPerCall of them.
+// small: only empty cells are scanned, at most max_cells_per_call of them.
 #pragma once
 
 #include <didslam/config.hpp>
@@ -43,23 +43,23 @@ struct CornerDetectorParams {
   /// Side of a grid cell, pixels, in [CornerDetector::kMinCellSize_px,
   /// kMaxCellSize_px]. Cell (cx, cy) covers x in [cx c, (cx + 1) c), y
   /// likewise; the last row and column of cells may be partial.
-  int cellSize_px = 32;
+  int cell_size_px = 32;
   /// The least score of a corner, (grey levels / pixel)², >= 0. 25 keeps
   /// corners whose weaker gradient direction has an RMS of 5 grey levels
   /// per pixel.
-  float minScore = 25.0f;
+  float min_score = 25.0f;
   /// At most this many empty cells are scanned per call (>= 1), which bounds
   /// the work; cells are visited in raster order from the one given to
   /// detect(), so a caller can rotate the start from frame to frame.
-  int maxCellsPerCall = 64;
+  int max_cells_per_call = 64;
 };
 
 /// What one detect() call did.
 struct DetectionStats {
-  int cellsScanned = 0;    ///< empty cells whose pixels were scored
-  int pixelsScored = 0;    ///< Shi–Tomasi responses computed (including the NMS halo)
-  int cornersFound = 0;    ///< cells that held a corner above minScore
-  int cornersRejected = 0; ///< of those, dropped for spacing or capacity
+  int cells_scanned = 0;    ///< empty cells whose pixels were scored
+  int pixels_scored = 0;    ///< Shi–Tomasi responses computed (including the NMS halo)
+  int corners_found = 0;    ///< cells that held a corner above min_score
+  int corners_rejected = 0; ///< of those, dropped for spacing or capacity
 };
 
 /// Shi–Tomasi corners, at most one per empty cell (its strongest local

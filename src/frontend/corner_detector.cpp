@@ -69,9 +69,9 @@ inline void scoreRow(const std::int32_t* cxx, const std::int32_t* cyy, const std
 
 // The strongest local maximum of the score in the pixel rectangle
 // [px0, px1] x [py0, py1] (already inside the border). False when none
-// reaches minScore.
-bool bestInCell(const GreyImageView& image, int px0, int px1, int py0, int py1, float minScore,
-                Corner& best, int& pixelsScored) {
+// reaches min_score.
+bool bestInCell(const GreyImageView& image, int px0, int px1, int py0, int py1, float min_score,
+                Corner& best, int& pixels_scored) {
   const int rx0 = px0 - 1;
   const int ry0 = py0 - 1;
   const int ry1 = py1 + 1;
@@ -95,7 +95,7 @@ bool bestInCell(const GreyImageView& image, int px0, int px1, int py0, int py1, 
       accumulateRow(image, y - kR - 1, cx0, nProd, -1, cxx, cyy, cxy);
     }
     scoreRow(cxx, cyy, cxy, nResp, ring[yi % 3]);
-    pixelsScored += nResp;
+    pixels_scored += nResp;
     if (yi < 2) continue;
     // Non-maximum suppression of row y − 1: strictly above the neighbours
     // that come before it in raster order, at least equal to those after,
@@ -105,7 +105,7 @@ bool bestInCell(const GreyImageView& image, int px0, int px1, int py0, int py1, 
     const float* next = ring[yi % 3];
     for (int i = 1; i <= nResp - 2; ++i) {
       const float v = cur[i];
-      if (!(v >= minScore) || !(v > 0.0f)) continue;
+      if (!(v >= min_score) || !(v > 0.0f)) continue;
       if (found && !(v > best.score)) continue;
       if (!(v > prev[i - 1] && v > prev[i] && v > prev[i + 1] && v > cur[i - 1])) continue;
       if (!(v >= cur[i + 1] && v >= next[i - 1] && v >= next[i] && v >= next[i + 1])) continue;
@@ -127,9 +127,9 @@ int chebyshev(int ax, int ay, int bx, int by) {
 }  // namespace
 
 Status CornerDetector::init(const CornerDetectorParams& params) {
-  if (params.cellSize_px < kMinCellSize_px || params.cellSize_px > kMaxCellSize_px ||
-      !std::isfinite(params.minScore) || params.minScore < 0.0f || params.maxCellsPerCall < 1 ||
-      params.maxCellsPerCall > kMaxCells)
+  if (params.cell_size_px < kMinCellSize_px || params.cell_size_px > kMaxCellSize_px ||
+      !std::isfinite(params.min_score) || params.min_score < 0.0f || params.max_cells_per_call < 1 ||
+      params.max_cells_per_call > kMaxCells)
     return Status::kInvalidArgument;
   params_ = params;
   initialised_ = true;
@@ -137,11 +137,11 @@ Status CornerDetector::init(const CornerDetectorParams& params) {
 }
 
 int CornerDetector::gridCols(int width_px) const {
-  return width_px <= 0 ? 0 : (width_px + params_.cellSize_px - 1) / params_.cellSize_px;
+  return width_px <= 0 ? 0 : (width_px + params_.cell_size_px - 1) / params_.cell_size_px;
 }
 
 int CornerDetector::gridRows(int height_px) const {
-  return height_px <= 0 ? 0 : (height_px + params_.cellSize_px - 1) / params_.cellSize_px;
+  return height_px <= 0 ? 0 : (height_px + params_.cell_size_px - 1) / params_.cell_size_px;
 }
 
 Status CornerDetector::detect(const GreyImageView& image, const std::uint8_t* occupied,
@@ -159,7 +159,7 @@ Status CornerDetector::detect(const GreyImageView& image, const std::uint8_t* oc
   const int cells = cols * rows;
   if (occupiedCount != cells) return Status::kInvalidArgument;
 
-  const int cell = params_.cellSize_px;
+  const int cell = params_.cell_size_px;
   const int bx0 = kBorder_px;
   const int bx1 = image.width - 1 - kBorder_px;
   const int by0 = kBorder_px;
@@ -168,7 +168,7 @@ Status CornerDetector::detect(const GreyImageView& image, const std::uint8_t* oc
   int nFound = 0;
   if (bx0 <= bx1 && by0 <= by1 && capacity > 0) {
     const int start = ((startCell % cells) + cells) % cells;
-    for (int k = 0; k < cells && st.cellsScanned < params_.maxCellsPerCall; ++k) {
+    for (int k = 0; k < cells && st.cells_scanned < params_.max_cells_per_call; ++k) {
       const int idx = (start + k) % cells;
       if (occupied[idx] != 0) continue;
       const int cxi = idx % cols;
@@ -178,14 +178,14 @@ Status CornerDetector::detect(const GreyImageView& image, const std::uint8_t* oc
       const int py0 = std::max(cyi * cell, by0);
       const int py1 = std::min((cyi + 1) * cell - 1, by1);
       if (px0 > px1 || py0 > py1) continue;  // the cell lies in the border
-      ++st.cellsScanned;
+      ++st.cells_scanned;
       Corner c;
-      if (bestInCell(image, px0, px1, py0, py1, params_.minScore, c, st.pixelsScored)) {
+      if (bestInCell(image, px0, px1, py0, py1, params_.min_score, c, st.pixels_scored)) {
         found_[nFound++] = CellCorner{c, idx};
       }
     }
   }
-  st.cornersFound = nFound;
+  st.corners_found = nFound;
 
   // Strongest first; the cell index makes the order total, so the result
   // does not depend on the sort's algorithm.
@@ -202,7 +202,7 @@ Status CornerDetector::detect(const GreyImageView& image, const std::uint8_t* oc
       spaced = chebyshev(c.x_px, c.y_px, avoid[j].x_px, avoid[j].y_px) >= Patch::kSize;
     if (spaced) out[count++] = c;
   }
-  st.cornersRejected = nFound - count;
+  st.corners_rejected = nFound - count;
   if (stats != nullptr) *stats = st;
   return Status::kOk;
 }

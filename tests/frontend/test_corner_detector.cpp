@@ -70,8 +70,8 @@ std::uint8_t gOccupied[CornerDetector::kMaxCells];
 TEST_CASE("corners of rendered squares: within 1 px, empty cells only, strongest first") {
   renderSquares();
   CornerDetectorParams params;
-  params.cellSize_px = kCell;
-  params.maxCellsPerCall = kCols * kRows;
+  params.cell_size_px = kCell;
+  params.max_cells_per_call = kCols * kRows;
   REQUIRE(gDetector.init(params) == Status::kOk);
   REQUIRE(gDetector.gridCols(W) == kCols);
   REQUIRE(gDetector.gridRows(H) == kRows);
@@ -83,8 +83,8 @@ TEST_CASE("corners of rendered squares: within 1 px, empty cells only, strongest
   DetectionStats stats;
   REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, out, 64, count,
                            &stats) == Status::kOk);
-  CHECK(stats.cellsScanned == kCols * kRows - 1);
-  CHECK(stats.cornersRejected >= 1);  // the straddling pair is closer than a patch
+  CHECK(stats.cells_scanned == kCols * kRows - 1);
+  CHECK(stats.corners_rejected >= 1);  // the straddling pair is closer than a patch
   REQUIRE(count >= 6);
   bool cellHit[kCols * kRows] = {};
   for (int i = 0; i < count; ++i) {
@@ -97,7 +97,7 @@ TEST_CASE("corners of rendered squares: within 1 px, empty cells only, strongest
     CHECK(c.y_px >= CornerDetector::kBorder_px);
     CHECK(c.x_px <= W - 1 - CornerDetector::kBorder_px);
     CHECK(c.y_px <= H - 1 - CornerDetector::kBorder_px);
-    CHECK(c.score >= params.minScore);
+    CHECK(c.score >= params.min_score);
     if (i > 0) CHECK(out[i - 1].score >= c.score);
     for (int j = 0; j < i; ++j) {
       const int d = std::max(std::abs(c.x_px - out[j].x_px), std::abs(c.y_px - out[j].y_px));
@@ -121,8 +121,8 @@ TEST_CASE("corners of rendered squares: within 1 px, empty cells only, strongest
 TEST_CASE("the caller's capacity, avoid list, cell budget and start cell are honoured") {
   renderSquares();
   CornerDetectorParams params;
-  params.cellSize_px = kCell;
-  params.maxCellsPerCall = kCols * kRows;
+  params.cell_size_px = kCell;
+  params.max_cells_per_call = kCols * kRows;
   REQUIRE(gDetector.init(params) == Status::kOk);
   std::memset(gOccupied, 0, sizeof gOccupied);
   Corner all[64];
@@ -157,12 +157,12 @@ TEST_CASE("the caller's capacity, avoid list, cell budget and start cell are hon
           Patch::kSize);
 
   // A budget of 5 cells from cell 9: only cells 9..13 are scanned.
-  params.maxCellsPerCall = 5;
+  params.max_cells_per_call = 5;
   REQUIRE(gDetector.init(params) == Status::kOk);
   DetectionStats stats;
   REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 9, out2, 64, count,
                            &stats) == Status::kOk);
-  CHECK(stats.cellsScanned == 5);
+  CHECK(stats.cells_scanned == 5);
   // Cells 9 = (1, 1) and 11 = (3, 1) hold squares (255 and 200).
   REQUIRE(count == 2);
   CHECK(cellOf(out2[0]) == 9);
@@ -178,8 +178,8 @@ TEST_CASE("the caller's capacity, avoid list, cell budget and start cell are hon
 
 TEST_CASE("flat and textured images; partial cells at the image edge") {
   CornerDetectorParams params;
-  params.cellSize_px = 20;  // 256 / 20: a partial last column and row
-  params.maxCellsPerCall = 200;
+  params.cell_size_px = 20;  // 256 / 20: a partial last column and row
+  params.max_cells_per_call = 200;
   REQUIRE(gDetector.init(params) == Status::kOk);
   const int cols = gDetector.gridCols(W);
   const int rows = gDetector.gridRows(H);
@@ -211,9 +211,9 @@ TEST_CASE("flat and textured images; partial cells at the image edge") {
             Patch::kSize);
   }
   const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
-  MESSAGE("textured " << W << "x" << H << ": " << count << " corners from " << stats.cellsScanned
-                      << " cells, " << stats.pixelsScored << " responses, " << us << " us ("
-                      << 1000.0 * us / stats.pixelsScored << " ns per response)");
+  MESSAGE("textured " << W << "x" << H << ": " << count << " corners from " << stats.cells_scanned
+                      << " cells, " << stats.pixels_scored << " responses, " << us << " us ("
+                      << 1000.0 * us / stats.pixels_scored << " ns per response)");
 }
 
 TEST_CASE("corner detector bad input gives a status") {
@@ -227,22 +227,22 @@ TEST_CASE("corner detector bad input gives a status") {
   CHECK(count == 0);
 
   CornerDetectorParams params;
-  params.cellSize_px = CornerDetector::kMinCellSize_px - 1;
+  params.cell_size_px = CornerDetector::kMinCellSize_px - 1;
   CHECK(fresh.init(params) == Status::kInvalidArgument);
-  params.cellSize_px = CornerDetector::kMaxCellSize_px + 1;
-  CHECK(fresh.init(params) == Status::kInvalidArgument);
-  params = CornerDetectorParams{};
-  params.minScore = -1.0f;
-  CHECK(fresh.init(params) == Status::kInvalidArgument);
-  params.minScore = std::numeric_limits<float>::quiet_NaN();
+  params.cell_size_px = CornerDetector::kMaxCellSize_px + 1;
   CHECK(fresh.init(params) == Status::kInvalidArgument);
   params = CornerDetectorParams{};
-  params.maxCellsPerCall = 0;
+  params.min_score = -1.0f;
+  CHECK(fresh.init(params) == Status::kInvalidArgument);
+  params.min_score = std::numeric_limits<float>::quiet_NaN();
+  CHECK(fresh.init(params) == Status::kInvalidArgument);
+  params = CornerDetectorParams{};
+  params.max_cells_per_call = 0;
   CHECK(fresh.init(params) == Status::kInvalidArgument);
   CHECK_FALSE(fresh.initialised());
 
   params = CornerDetectorParams{};
-  params.cellSize_px = kCell;
+  params.cell_size_px = kCell;
   REQUIRE(fresh.init(params) == Status::kOk);
   const int n = kCols * kRows;
   GreyImageView bad = gImg.view();

@@ -26,8 +26,8 @@ TEST_CASE("front end: zero heap allocations over patches, ZNCC, search, tracking
   renderTexture(gA, 200, 150, 1u);
   renderTexture(gB, 200, 150, 1u, 0.7, -1.2);
   CornerDetectorParams dp;
-  dp.cellSize_px = 25;
-  dp.maxCellsPerCall = 48;
+  dp.cell_size_px = 25;
+  dp.max_cells_per_call = 48;
   std::memset(gOccupied, 0, sizeof gOccupied);
   Corner corners[32];
 

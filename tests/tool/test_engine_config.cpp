@@ -39,7 +39,7 @@ TEST_CASE("every key written is read back to the same value") {
   p.tau_ncc = 0.75f;
   p.validator = ValidationMethod::kJcbb;
   p.validation.hypothesisBudget = 123456789012LL;
-  p.detector.cellSize_px = 17;
+  p.detector.cell_size_px = 17;
   p.lost_frames = 9;
   const std::string text = written(p);
   CHECK(text.find("sigma_a = ") != std::string::npos);
@@ -53,7 +53,7 @@ TEST_CASE("every key written is read back to the same value") {
   CHECK(q.tau_ncc == 0.75f);
   CHECK(q.validator == ValidationMethod::kJcbb);
   CHECK(q.validation.hypothesisBudget == 123456789012LL);
-  CHECK(q.detector.cellSize_px == 17);
+  CHECK(q.detector.cell_size_px == 17);
   CHECK(q.lost_frames == 9);
   CHECK(sameBytes(p, q));
 }
