@@ -43,7 +43,7 @@ struct Sample {
   double evaluated = 0.0;
   double leaves = 0.0;
   int r = 0;
-  bool budgetHit = false;
+  bool budget_hit = false;
 };
 
 double median(std::vector<double> v) {
@@ -85,7 +85,7 @@ Sample timeOne(BatchValidator<ConfigT>& v, ValidationMethod method,
   s.evaluated = double(res.evaluated);
   s.leaves = double(res.leaves);
   s.r = res.r;
-  s.budgetHit = res.budgetHit;
+  s.budget_hit = res.budget_hit;
   return s;
 }
 
@@ -112,8 +112,8 @@ void runTable(int problems, int onlyM, int onlyR) {
   std::printf(
       "scalar=%s tau=%.2f r_max=%d hypothesis_budget=%lld node_budget=%lld problems/cell=%d "
       "outliers=%.1f..%.1f sigma\n",
-      sizeof(Scalar) == 8 ? "double" : "float", o.confidence, o.maxRejected,
-      static_cast<long long>(o.hypothesisBudget), static_cast<long long>(o.nodeBudget), problems,
+      sizeof(Scalar) == 8 ? "double" : "float", o.confidence, o.max_rejected,
+      static_cast<long long>(o.hypothesis_budget), static_cast<long long>(o.node_budget), problems,
       gOutlierMin, gOutlierMax);
   std::printf("sizeof(BatchValidator) = %zu bytes (M_max = %d)\n", sizeof(BatchValidator<ConfigT>),
               ConfigT::kMaxPairs);
@@ -140,7 +140,7 @@ void runTable(int problems, int onlyM, int onlyR) {
           us[k].push_back(s.us);
           ev[k].push_back(s.evaluated);
           lf[k].push_back(s.leaves);
-          cut[k] += s.budgetHit ? 1 : 0;
+          cut[k] += s.budget_hit ? 1 : 0;
           if (k == 0) rh.push_back(s.r);
         }
       }

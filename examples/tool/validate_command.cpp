@@ -102,11 +102,11 @@ OptionParser::Parsed parseValidateOptions(int argc, char** argv, ValidateOptions
   p.value("--r-max", "--r-max needs an integer in 0..16", [o](const char* v) {
     long long r = 0;
     if (!parseLong(v, &r) || r < 0 || r > didslam::kMaxRejectDepth) return false;
-    o->validation.maxRejected = int(r);
+    o->validation.max_rejected = int(r);
     return true;
   });
-  p.value("--hypothesis-budget", "a budget needs an integer >= 1", budget(&o->validation.hypothesisBudget));
-  p.value("--node-budget", "a budget needs an integer >= 1", budget(&o->validation.nodeBudget));
+  p.value("--hypothesis-budget", "a budget needs an integer >= 1", budget(&o->validation.hypothesis_budget));
+  p.value("--node-budget", "a budget needs an integer >= 1", budget(&o->validation.node_budget));
   p.positional("exactly one FILE", [o](const char* v) {
     if (o->path != nullptr) return false;
     o->path = v;
@@ -165,7 +165,7 @@ bool validateLine(BatchValidator<ConfigD>& validator, ValidationMethod method, c
   std::snprintf(buf, sizeof buf,
                 " r=%d d2=%.9g threshold=%.9g evaluated=%lld budget_hit=%d time_us=%.2f\n",
                 res.r, res.d2, res.threshold, static_cast<long long>(res.evaluated),
-                res.budgetHit ? 1 : 0, std::chrono::duration<double, std::micro>(t1 - t0).count());
+                res.budget_hit ? 1 : 0, std::chrono::duration<double, std::micro>(t1 - t0).count());
   *lines += std::to_string(p.index) + " " + didslam::toString(method) + " accepted=" + flags + buf;
   return true;
 }

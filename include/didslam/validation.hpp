@@ -37,14 +37,14 @@ struct ValidationOptions {
   double confidence = 0.95;
   /// r_max: HOHCT searches the levels r = 1 .. r_max exactly (0..kMaxRejectDepth);
   /// past it, greedy removal (flagged).
-  int maxRejected = 3;
+  int max_rejected = 3;
   /// HOHCT: hypotheses (D² evaluations) allowed for the exact levels. A level
   /// is only started when all its C(m, r) hypotheses fit; otherwise greedy
   /// removal (flagged). >= 1.
-  std::int64_t hypothesisBudget = 100000;
+  std::int64_t hypothesis_budget = 100000;
   /// JCBB: interpretation-tree nodes allowed; at the limit it returns the best
   /// jointly compatible hypothesis found so far (flagged). >= 1.
-  std::int64_t nodeBudget = 100000;
+  std::int64_t node_budget = 100000;
   /// 1-point RANSAC: a pair supports the hypothesis of pair i when its
   /// residual after the partial update with pair i alone,
   /// |g_j - S_ji S_ii^-1 g_i|, is at most this many pixels (> 0). Supporters
@@ -53,23 +53,23 @@ struct ValidationOptions {
   /// inlier's residual keeps at least the noise R = sigma_px² I, and falls
   /// within 3 sigma_px with probability 1 - exp(-4.5) = 98.9 %; a wider gate
   /// lets outliers in untested (see onepoint_ransac.cpp for the measured
-  /// trade-off). Scale it with sigma_px. Float, as onePointSuccess: they
+  /// trade-off). Scale it with sigma_px. Float, as one_point_success: they
   /// are read on every call, and on a single-precision FPU double is software.
-  float onePointThreshold_px = 3.0f;
+  float one_point_threshold_px = 3.0f;
   /// 1-point RANSAC: the probability p that at least one hypothesis is drawn
   /// from an inlier, in (0, 1]; n_hyp = log(1 - p) / log(1 - epsilon) with
   /// epsilon the best support ratio so far (1: every individually compatible
-  /// pair is tried, up to onePointMaxHypotheses).
-  float onePointSuccess = 0.99f;
+  /// pair is tried, up to one_point_max_hypotheses).
+  float one_point_success = 0.99f;
   /// 1-point RANSAC: hypotheses allowed (>= 1); at the cap it keeps its best
   /// so far (flagged). Never more than the individually compatible pairs.
-  int onePointMaxHypotheses = 100;
+  int one_point_max_hypotheses = 100;
   /// 1-point RANSAC: seed of its generator, applied afresh on every call, so
   /// the same problem always gets the same answer.
-  std::uint64_t onePointSeed = 0x1f0e5eedULL;
+  std::uint64_t one_point_seed = 0x1f0e5eedULL;
 };
 
-/// Deepest exact HOHCT level supported (the bound of options.maxRejected).
+/// Deepest exact HOHCT level supported (the bound of options.max_rejected).
 inline constexpr int kMaxRejectDepth = 16;
 
 /// What one validation call decided and what it cost.
@@ -97,7 +97,7 @@ struct ValidationResult {
   /// accepted set is jointly compatible either way. 1-point RANSAC: the
   /// hypothesis cap stopped it before the adaptive count was reached (its
   /// accepted set is not guaranteed jointly compatible in any case).
-  bool budgetHit = false;
+  bool budget_hit = false;
 };
 
 namespace validation {
@@ -108,18 +108,18 @@ template <typename S>
 struct Workspace {
   int capacity = 0;            ///< M: pairs the storage is sized for
   S* matrix = nullptr;         ///< (2M)^2: factor, inverse, information matrix
-  S* vecA = nullptr;           ///< 2M
-  S* vecB = nullptr;           ///< 2M
-  S* vecC = nullptr;           ///< 2M
-  S* vecD = nullptr;           ///< 2M
-  S* pairBlocks = nullptr;     ///< 3M: per-pair 2x2 blocks (00, 10, 11)
-  S* depthFactor = nullptr;    ///< (2 kMaxRejectDepth)^2: HOHCT level factor
-  S* depthVec = nullptr;       ///< 2 kMaxRejectDepth + 2
-  S* depthD2 = nullptr;        ///< kMaxRejectDepth + 1
-  S* nodeD2 = nullptr;         ///< M + 1: JCBB D² per depth
+  S* vec_a = nullptr;           ///< 2M
+  S* vec_b = nullptr;           ///< 2M
+  S* vec_c = nullptr;           ///< 2M
+  S* vec_d = nullptr;           ///< 2M
+  S* pair_blocks = nullptr;     ///< 3M: per-pair 2x2 blocks (00, 10, 11)
+  S* depth_factor = nullptr;    ///< (2 kMaxRejectDepth)^2: HOHCT level factor
+  S* depth_vec = nullptr;       ///< 2 kMaxRejectDepth + 2
+  S* depth_d2 = nullptr;        ///< kMaxRejectDepth + 1
+  S* node_d2 = nullptr;         ///< M + 1: JCBB D² per depth
   int* index = nullptr;        ///< M + 1
-  int* nodeCount = nullptr;    ///< M + 1: JCBB accepted count per depth
-  int* bestIndex = nullptr;    ///< M + 1
+  int* node_count = nullptr;    ///< M + 1: JCBB accepted count per depth
+  int* best_index = nullptr;    ///< M + 1
   std::uint8_t* stage = nullptr;  ///< M + 1
 };
 
@@ -216,18 +216,18 @@ class BatchValidator {
   ValidationOptions options_;
   Scalar thresholds_[kRows + 1] = {};  // zero until configure() fills them
   Scalar matrix_[kRows * kRows];
-  Scalar vecA_[kRows];
-  Scalar vecB_[kRows];
-  Scalar vecC_[kRows];
-  Scalar vecD_[kRows];
-  Scalar pairBlocks_[3 * kMaxPairs];
-  Scalar depthFactor_[4 * kMaxRejectDepth * kMaxRejectDepth];
-  Scalar depthVec_[2 * kMaxRejectDepth + 2];
-  Scalar depthD2_[kMaxRejectDepth + 1];
-  Scalar nodeD2_[kMaxPairs + 1];
+  Scalar vec_a_[kRows];
+  Scalar vec_b_[kRows];
+  Scalar vec_c_[kRows];
+  Scalar vec_d_[kRows];
+  Scalar pair_blocks_[3 * kMaxPairs];
+  Scalar depth_factor_[4 * kMaxRejectDepth * kMaxRejectDepth];
+  Scalar depth_vec_[2 * kMaxRejectDepth + 2];
+  Scalar depth_d2_[kMaxRejectDepth + 1];
+  Scalar node_d2_[kMaxPairs + 1];
   int index_[kMaxPairs + 1];
-  int nodeCount_[kMaxPairs + 1];
-  int bestIndex_[kMaxPairs + 1];
+  int node_count_[kMaxPairs + 1];
+  int best_index_[kMaxPairs + 1];
   std::uint8_t stage_[kMaxPairs + 1];
 };
 

@@ -135,7 +135,7 @@ void Engine<C>::validateAndUpdate(FrameResult<S>& out) {
   }
   out.rejected = vr.r;
   out.validator_evaluated = vr.evaluated;
-  out.validator_budget_hit = vr.budgetHit;
+  out.validator_budget_hit = vr.budget_hit;
   if (sink_)
     sink_(sink_context_, AssociationProblemView<S>{frame_index_, m, filter_.innovation(),
                                                    filter_.innovationCovariance()});

@@ -49,11 +49,11 @@ BatchValidator<ConfigT>::BatchValidator() {
 
 template <typename ConfigT>
 Status BatchValidator<ConfigT>::configure(const ValidationOptions& options) {
-  if (!(options.confidence > 0.0) || !(options.confidence < 1.0) || options.maxRejected < 0 ||
-      options.maxRejected > kMaxRejectDepth || options.hypothesisBudget < 1 ||
-      options.nodeBudget < 1 || !(options.onePointThreshold_px > 0.0f) ||
-      !std::isfinite(options.onePointThreshold_px) || !(options.onePointSuccess > 0.0f) ||
-      !(options.onePointSuccess <= 1.0f) || options.onePointMaxHypotheses < 1)
+  if (!(options.confidence > 0.0) || !(options.confidence < 1.0) || options.max_rejected < 0 ||
+      options.max_rejected > kMaxRejectDepth || options.hypothesis_budget < 1 ||
+      options.node_budget < 1 || !(options.one_point_threshold_px > 0.0f) ||
+      !std::isfinite(options.one_point_threshold_px) || !(options.one_point_success > 0.0f) ||
+      !(options.one_point_success <= 1.0f) || options.one_point_max_hypotheses < 1)
     return Status::kInvalidArgument;
   // Recompute the gates only when tau changes: ~2 M_max quantiles.
   if (options.confidence != options_.confidence || thresholds_[1] == Scalar(0)) {
@@ -72,18 +72,18 @@ BatchValidator<ConfigT>::workspace() {
   validation::Workspace<Scalar> ws;
   ws.capacity = kMaxPairs;
   ws.matrix = matrix_;
-  ws.vecA = vecA_;
-  ws.vecB = vecB_;
-  ws.vecC = vecC_;
-  ws.vecD = vecD_;
-  ws.pairBlocks = pairBlocks_;
-  ws.depthFactor = depthFactor_;
-  ws.depthVec = depthVec_;
-  ws.depthD2 = depthD2_;
-  ws.nodeD2 = nodeD2_;
+  ws.vec_a = vec_a_;
+  ws.vec_b = vec_b_;
+  ws.vec_c = vec_c_;
+  ws.vec_d = vec_d_;
+  ws.pair_blocks = pair_blocks_;
+  ws.depth_factor = depth_factor_;
+  ws.depth_vec = depth_vec_;
+  ws.depth_d2 = depth_d2_;
+  ws.node_d2 = node_d2_;
   ws.index = index_;
-  ws.nodeCount = nodeCount_;
-  ws.bestIndex = bestIndex_;
+  ws.node_count = node_count_;
+  ws.best_index = best_index_;
   ws.stage = stage_;
   return ws;
 }

@@ -25,7 +25,7 @@
 // budget, so the cut is deterministic. Past them HOHCT falls back to greedy
 // removal — starting from the best hypothesis of the deepest completed
 // level, repeatedly drop the pair whose removal lowers D² most, until the
-// remainder is jointly compatible — and flags the result (budgetHit).
+// remainder is jointly compatible — and flags the result (budget_hit).
 #include <didslam/validation.hpp>
 
 #include "dense.hpp"
@@ -50,7 +50,7 @@ using detail::removePair;
 // compile time (levels 1..3, unrolled; a call costs more than its arithmetic
 // there); kRows < 0 takes it at run time. Updates the level's best.
 template <int kRows, typename S>
-void sweepLeaves(ConstMatrixView<S> L, const S* w, const S* pairBlocks, int m, int rowsRuntime,
+void sweepLeaves(ConstMatrixView<S> L, const S* w, const S* pair_blocks, int m, int rowsRuntime,
                  const int* prefixRows, const S* invDiag, ConstMatrixView<S> C, const S* yP,
                  S d2Full, S removedP, int first, const int* prefix, const Workspace<S>& ws,
                  std::int64_t* leaves, bool* found, S* bestD2) {
@@ -64,7 +64,7 @@ void sweepLeaves(ConstMatrixView<S> L, const S* w, const S* pairBlocks, int m, i
       x0[l] = col[2 * j];
       x1[l] = col[2 * j + 1];
     }
-    S s00 = pairBlocks[3 * j], s10 = pairBlocks[3 * j + 1], s11 = pairBlocks[3 * j + 2];
+    S s00 = pair_blocks[3 * j], s10 = pair_blocks[3 * j + 1], s11 = pair_blocks[3 * j + 2];
     S r0 = w[2 * j], r1 = w[2 * j + 1];
     for (int l = 0; l < rows; ++l) {  // X = C^-1 L_Pj, and the Schur terms on the fly
       S a0 = x0[l], a1 = x1[l];
@@ -89,8 +89,8 @@ void sweepLeaves(ConstMatrixView<S> L, const S* w, const S* pairBlocks, int m, i
     if (!*found || d2 < *bestD2) {
       *found = true;
       *bestD2 = d2;
-      for (int a = 0; a < rows / 2; ++a) ws.bestIndex[a] = prefix[a];
-      ws.bestIndex[rows / 2] = j;
+      for (int a = 0; a < rows / 2; ++a) ws.best_index[a] = prefix[a];
+      ws.best_index[rows / 2] = j;
     }
   }
 }
@@ -99,41 +99,41 @@ void sweepLeaves(ConstMatrixView<S> L, const S* w, const S* pairBlocks, int m, i
 // lexicographic order, depth-first over the prefixes of level - 1 pairs; the
 // leaves below each prefix are swept by sweepLeaves. Prefix depth d holds
 // pair index[d] and rows 2d, 2d+1 of the Cholesky factor of L_PP (in
-// ws.depthFactor); depthD2[d + 1] accumulates w_P^T L_PP^-1 w_P. Writes the
-// smallest D²_(all but R) and its R (ws.bestIndex); returns the leaves.
+// ws.depth_factor); depth_d2[d + 1] accumulates w_P^T L_PP^-1 w_P. Writes the
+// smallest D²_(all but R) and its R (ws.best_index); returns the leaves.
 template <typename S>
-std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const S* pairBlocks, int m, int level,
+std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const S* pair_blocks, int m, int level,
                          S d2Full, const Workspace<S>& ws, S* bestD2) {
   const int ld = 2 * kMaxRejectDepth;
-  const MatrixView<S> C{ws.depthFactor, ld, ld, ld};
-  S* t0 = ws.vecC;
-  S* t1 = ws.vecD;
+  const MatrixView<S> C{ws.depth_factor, ld, ld, ld};
+  S* t0 = ws.vec_c;
+  S* t1 = ws.vec_d;
   int* index = ws.index;
   int prefixRows[2 * kMaxRejectDepth];
   S invDiag[2 * kMaxRejectDepth];
   std::int64_t leaves = 0;
   bool found = false;
-  ws.depthD2[0] = S(0);
+  ws.depth_d2[0] = S(0);
   const int prefixSize = level - 1;
   auto sweep = [&](int first) {
     const int rows = 2 * prefixSize;
     const ConstMatrixView<S> Cc(C);
-    const S removedP = ws.depthD2[prefixSize];
+    const S removedP = ws.depth_d2[prefixSize];
     switch (rows) {
       case 0:
-        sweepLeaves<0>(L, w, pairBlocks, m, rows, prefixRows, invDiag, Cc, ws.depthVec, d2Full,
+        sweepLeaves<0>(L, w, pair_blocks, m, rows, prefixRows, invDiag, Cc, ws.depth_vec, d2Full,
                        removedP, first, index, ws, &leaves, &found, bestD2);
         break;
       case 2:
-        sweepLeaves<2>(L, w, pairBlocks, m, rows, prefixRows, invDiag, Cc, ws.depthVec, d2Full,
+        sweepLeaves<2>(L, w, pair_blocks, m, rows, prefixRows, invDiag, Cc, ws.depth_vec, d2Full,
                        removedP, first, index, ws, &leaves, &found, bestD2);
         break;
       case 4:
-        sweepLeaves<4>(L, w, pairBlocks, m, rows, prefixRows, invDiag, Cc, ws.depthVec, d2Full,
+        sweepLeaves<4>(L, w, pair_blocks, m, rows, prefixRows, invDiag, Cc, ws.depth_vec, d2Full,
                        removedP, first, index, ws, &leaves, &found, bestD2);
         break;
       default:
-        sweepLeaves<-1>(L, w, pairBlocks, m, rows, prefixRows, invDiag, Cc, ws.depthVec, d2Full,
+        sweepLeaves<-1>(L, w, pair_blocks, m, rows, prefixRows, invDiag, Cc, ws.depth_vec, d2Full,
                         removedP, first, index, ws, &leaves, &found, bestD2);
     }
   };
@@ -158,14 +158,14 @@ std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const S* pairBlocks, 
         t1[2 * a + 1] = L(pa + 1, 2 * j + 1);
       }
       PairExtension<S> e;
-      if (!detail::extendByPair<S>(C, rows, t0, t1, pairBlocks[3 * j], pairBlocks[3 * j + 1],
-                                   pairBlocks[3 * j + 2], ws.depthVec, w[2 * j], w[2 * j + 1],
+      if (!detail::extendByPair<S>(C, rows, t0, t1, pair_blocks[3 * j], pair_blocks[3 * j + 1],
+                                   pair_blocks[3 * j + 2], ws.depth_vec, w[2 * j], w[2 * j + 1],
                                    &e))
         continue;  // L_PP numerically singular: no hypothesis below this one
       detail::storeExtension(C, rows, t0, t1, e);
-      ws.depthVec[rows] = e.y0;
-      ws.depthVec[rows + 1] = e.y1;
-      ws.depthD2[d + 1] = ws.depthD2[d] + e.d2Increment;
+      ws.depth_vec[rows] = e.y0;
+      ws.depth_vec[rows + 1] = e.y1;
+      ws.depth_d2[d + 1] = ws.depth_d2[d] + e.d2Increment;
       prefixRows[rows] = 2 * j;
       prefixRows[rows + 1] = 2 * j + 1;
       invDiag[rows] = S(1) / e.c00;
@@ -203,8 +203,8 @@ Status validateHohct(const Problem<S>& problem, const ValidationOptions& options
                      ValidationResult<S>* result) {
   const Status checked = checkProblem(problem, ws.capacity);
   if (!ok(checked)) return checked;
-  if (options.maxRejected < 0 || options.maxRejected > kMaxRejectDepth ||
-      options.hypothesisBudget < 1)
+  if (options.max_rejected < 0 || options.max_rejected > kMaxRejectDepth ||
+      options.hypothesis_budget < 1)
     return Status::kInvalidArgument;
   const int m = problem.m;
   const int n = 2 * m;
@@ -221,7 +221,7 @@ Status validateHohct(const Problem<S>& problem, const ValidationOptions& options
   const MatrixView<S> A{ws.matrix, n, n, n};
   copyLower(problem.S_joint, A);
   if (!ok(dense::choleskyInPlace(A))) return Status::kNotPositiveDefinite;
-  S* y = ws.vecA;
+  S* y = ws.vec_a;
   for (int p = 0; p < n; ++p) y[p] = problem.g[p];
   dense::solveLowerInPlace(ConstMatrixView<S>(A), y);
   S d2 = S(0);
@@ -234,29 +234,29 @@ Status validateHohct(const Problem<S>& problem, const ValidationOptions& options
 
   // Levels 1..r_max (Algorithm 8's reducer loop, "while i < m").
   invertLowerInPlace(A);
-  S* w = ws.vecB;
-  levelOneTerms(ConstMatrixView<S>(A), y, w, ws.pairBlocks, m);
+  S* w = ws.vec_b;
+  levelOneTerms(ConstMatrixView<S>(A), y, w, ws.pair_blocks, m);
   bool haveInformation = false;
-  const int lastLevel = options.maxRejected < m - 1 ? options.maxRejected : m - 1;
+  const int lastLevel = options.max_rejected < m - 1 ? options.max_rejected : m - 1;
   int completed = 0;
-  bool cut = options.maxRejected < m - 1;
+  bool cut = options.max_rejected < m - 1;
   for (int level = 1; level <= lastLevel; ++level) {
-    if (detail::binomial(m, level) > options.hypothesisBudget - result->evaluated) {
+    if (detail::binomial(m, level) > options.hypothesis_budget - result->evaluated) {
       cut = true;
       break;
     }
     if (level >= 2 && !haveInformation) {
-      buildInformation(A, ws.vecC);
+      buildInformation(A, ws.vec_c);
       haveInformation = true;
     }
     S best = S(0);
     const std::int64_t leaves =
-        searchLevel(ConstMatrixView<S>(A), w, ws.pairBlocks, m, level, d2, ws, &best);
+        searchLevel(ConstMatrixView<S>(A), w, ws.pair_blocks, m, level, d2, ws, &best);
     result->evaluated += leaves;
     result->leaves += leaves;
     completed = level;
     if (best <= thresholds[2 * (m - level)]) {
-      for (int a = 0; a < level; ++a) accepted[ws.bestIndex[a]] = 0;
+      for (int a = 0; a < level; ++a) accepted[ws.best_index[a]] = 0;
       finish(result, m, m - level, best, thresholds);
       return Status::kOk;
     }
@@ -270,17 +270,17 @@ Status validateHohct(const Problem<S>& problem, const ValidationOptions& options
   }
 
   // Greedy fallback (flagged), on the information form.
-  result->budgetHit = true;
-  if (!haveInformation) buildInformation(A, ws.vecC);
+  result->budget_hit = true;
+  if (!haveInformation) buildInformation(A, ws.vec_c);
   int active = m;
   S d2Active = d2;
   if (completed >= 1) {
     // Start from the best hypothesis of the deepest completed level (still
-    // in ws.bestIndex: no later level was started): it is the smallest-D²
+    // in ws.best_index: no later level was started): it is the smallest-D²
     // set of that size, a better start than the full set.
     for (int a = 0; a < completed; ++a) {
-      const int j = ws.bestIndex[a];
-      if (!removePair(A, w, &d2Active, accepted, m, j, ws.vecC, ws.vecD))
+      const int j = ws.best_index[a];
+      if (!removePair(A, w, &d2Active, accepted, m, j, ws.vec_c, ws.vec_d))
         return Status::kNotPositiveDefinite;
       accepted[j] = 0;
       --active;
@@ -302,7 +302,7 @@ Status validateHohct(const Problem<S>& problem, const ValidationOptions& options
       }
     }
     if (bestPair < 0) return Status::kNotPositiveDefinite;
-    if (!removePair(A, w, &d2Active, accepted, m, bestPair, ws.vecC, ws.vecD))
+    if (!removePair(A, w, &d2Active, accepted, m, bestPair, ws.vec_c, ws.vec_d))
       return Status::kNotPositiveDefinite;
     accepted[bestPair] = 0;
     --active;

@@ -39,7 +39,7 @@ void invertLowerInPlace(MatrixView<S> A) {
 // diagonal blocks of L = S^-1 = C^-T C^-1, L(p, q) = sum_{k >= max(p,q)}
 // A(k, p) A(k, q): contiguous column dot products, O(m^2).
 template <typename S>
-void levelOneTerms(ConstMatrixView<S> A, const S* y, S* w, S* pairBlocks, int m) {
+void levelOneTerms(ConstMatrixView<S> A, const S* y, S* w, S* pair_blocks, int m) {
   const int n = 2 * m;
   for (int p = 0; p < n; ++p) {
     const S* ap = &A(0, p);
@@ -56,9 +56,9 @@ void levelOneTerms(ConstMatrixView<S> A, const S* y, S* w, S* pairBlocks, int m)
       s10 += a0[k] * a1[k];
       s11 += a1[k] * a1[k];
     }
-    pairBlocks[3 * j + 0] = s00;
-    pairBlocks[3 * j + 1] = s10;
-    pairBlocks[3 * j + 2] = s11;
+    pair_blocks[3 * j + 0] = s00;
+    pair_blocks[3 * j + 1] = s10;
+    pair_blocks[3 * j + 2] = s11;
   }
 }
 

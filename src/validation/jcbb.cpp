@@ -34,7 +34,7 @@ Status validateJcbb(const Problem<S>& problem, const ValidationOptions& options,
                     ValidationResult<S>* result) {
   const Status checked = checkProblem(problem, ws.capacity);
   if (!ok(checked)) return checked;
-  if (options.nodeBudget < 1) return Status::kInvalidArgument;
+  if (options.node_budget < 1) return Status::kInvalidArgument;
   const int m = problem.m;
   const int n = 2 * m;
   const ConstMatrixView<S> Sj = problem.S_joint;
@@ -44,32 +44,32 @@ Status validateJcbb(const Problem<S>& problem, const ValidationOptions& options,
   result->m = m;
 
   const MatrixView<S> C{ws.matrix, n, n, n > 0 ? n : 1};  // factor of S_KK
-  S* yK = ws.vecA;          // C^-1 g_K
-  S* t0 = ws.vecC;
-  S* t1 = ws.vecD;
+  S* yK = ws.vec_a;          // C^-1 g_K
+  S* t0 = ws.vec_c;
+  S* t1 = ws.vec_d;
   int* K = ws.index;        // accepted pairs along the branch
-  int* count = ws.nodeCount;  // |K| at each depth
-  S* nodeD2 = ws.nodeD2;      // D²_K at each depth
+  int* count = ws.node_count;  // |K| at each depth
+  S* node_d2 = ws.node_d2;      // D²_K at each depth
   std::uint8_t* stage = ws.stage;  // 0: fresh, 1: accept tried, 2: both tried
 
   int bestCount = 0;
   S bestD2 = S(0);  // the empty hypothesis: jointly compatible
   std::int64_t nodes = 1;
   std::int64_t leaves = 0;
-  bool budgetHit = false;
+  bool budget_hit = false;
 
   count[0] = 0;
-  nodeD2[0] = S(0);
+  node_d2[0] = S(0);
   stage[0] = 0;
   int j = 0;
   while (true) {
     if (j == m) {  // leaf: a complete hypothesis
       ++leaves;
       const int k = count[m];
-      if (k > bestCount || (k == bestCount && nodeD2[m] < bestD2)) {
+      if (k > bestCount || (k == bestCount && node_d2[m] < bestD2)) {
         bestCount = k;
-        bestD2 = nodeD2[m];
-        for (int a = 0; a < k; ++a) ws.bestIndex[a] = K[a];
+        bestD2 = node_d2[m];
+        for (int a = 0; a < k; ++a) ws.best_index[a] = K[a];
       }
       if (j == 0) break;
       --j;
@@ -79,8 +79,8 @@ Status validateJcbb(const Problem<S>& problem, const ValidationOptions& options,
     if (stage[j] == 0) {
       stage[j] = 1;
       if (k + (m - j) <= bestCount) continue;  // accept child cannot win
-      if (nodes >= options.nodeBudget) {
-        budgetHit = true;
+      if (nodes >= options.node_budget) {
+        budget_hit = true;
         break;
       }
       ++nodes;
@@ -89,14 +89,14 @@ Status validateJcbb(const Problem<S>& problem, const ValidationOptions& options,
       detail::PairExtension<S> e;
       if (!detail::joinPair<S>(Sj, g, C, K, k, j, yK, t0, t1, &e))
         return Status::kNotPositiveDefinite;  // S_KK is a principal block of S: S is not SPD
-      const S d2 = nodeD2[j] + e.d2Increment;
+      const S d2 = node_d2[j] + e.d2Increment;
       if (!(d2 <= thresholds[rows + 2])) continue;  // not jointly compatible
       detail::storeExtension(C, rows, t0, t1, e);
       yK[rows] = e.y0;
       yK[rows + 1] = e.y1;
       K[k] = j;
       count[j + 1] = k + 1;
-      nodeD2[j + 1] = d2;
+      node_d2[j + 1] = d2;
       stage[j + 1] = 0;
       ++j;
       continue;
@@ -104,13 +104,13 @@ Status validateJcbb(const Problem<S>& problem, const ValidationOptions& options,
     if (stage[j] == 1) {
       stage[j] = 2;
       if (k + (m - j - 1) <= bestCount) continue;  // reject child cannot win
-      if (nodes >= options.nodeBudget) {
-        budgetHit = true;
+      if (nodes >= options.node_budget) {
+        budget_hit = true;
         break;
       }
       ++nodes;
       count[j + 1] = k;
-      nodeD2[j + 1] = nodeD2[j];
+      node_d2[j + 1] = node_d2[j];
       stage[j + 1] = 0;
       ++j;
       continue;
@@ -120,13 +120,13 @@ Status validateJcbb(const Problem<S>& problem, const ValidationOptions& options,
   }
 
   for (int a = 0; a < m; ++a) accepted[a] = 0;
-  for (int a = 0; a < bestCount; ++a) accepted[ws.bestIndex[a]] = 1;
+  for (int a = 0; a < bestCount; ++a) accepted[ws.best_index[a]] = 1;
   result->r = m - bestCount;
   result->d2 = bestD2;
   result->threshold = thresholds[2 * bestCount];
   result->evaluated = nodes;
   result->leaves = leaves;
-  result->budgetHit = budgetHit;
+  result->budget_hit = budget_hit;
   return Status::kOk;
 }
 

@@ -35,7 +35,7 @@ Status subsetD2(const Problem<S>& problem, const std::uint8_t* mask, const Works
   if (k == 0) return Status::kOk;
   const int n = 2 * k;
   const MatrixView<S> A{ws.matrix, n, n, n};
-  S* y = ws.vecA;
+  S* y = ws.vec_a;
   for (int b = 0; b < k; ++b) {
     for (int c = 0; c < 2; ++c) {
       const int col = 2 * idx[b] + c;

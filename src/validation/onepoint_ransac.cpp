@@ -11,7 +11,7 @@
 // H_j K_i g_i = S_ji S_ii^-1 g_i: R is block-diagonal, so the off-diagonal
 // block S_ji = H_j P H_i^T. Pair j's residual under hypothesis i is then
 //     e_j|i = g_j - S_ji S_ii^-1 g_i,
-// and j supports i when |e_j|i| <= onePointThreshold_px. Pair i supports
+// and j supports i when |e_j|i| <= one_point_threshold_px. Pair i supports
 // itself: its own residual, R_i S_ii^-1 g_i, needs R_i, which S does not
 // separate out, and is small whenever the prediction's uncertainty dominates
 // R, the case 1-point RANSAC is built for. The best hypothesis has the most
@@ -24,8 +24,8 @@
 // each new best the count needed is the paper's
 //     n_hyp = log(1 - p) / log(1 - epsilon),
 // epsilon = best support / candidates (the support counts candidates only);
-// it never exceeds the candidates, and onePointMaxHypotheses caps it
-// (budgetHit when the cap stops the search early).
+// it never exceeds the candidates, and one_point_max_hypotheses caps it
+// (budget_hit when the cap stops the search early).
 //
 // Rescue of the high-innovation inliers, linearised. The supporters A of the
 // best hypothesis, the low-innovation inliers, are accepted. Every other pair
@@ -43,7 +43,7 @@
 // individual compatibility, so a replay can hold it against chi2(2 (m - r)).
 // Cost: O(m) per hypothesis, O(|A|^3 + m |A|^2) for the rescue.
 //
-// The gate onePointThreshold_px (default 3 px = 3 sigma_px), measured on 3000
+// The gate one_point_threshold_px (default 3 px = 3 sigma_px), measured on 3000
 // generated problems (m = 2..20, tests/validation/test_onepoint_ransac.cpp):
 //   gate               0.5 px  1 px   2 px   3 px   5 px   10 px
 //   outliers accepted  1.94 %  1.76   1.56   1.48   1.75   3.16  (HOHCT 2.56)
@@ -157,9 +157,9 @@ Status validateOnePointRansac(const Problem<S>& problem, const ValidationOptions
                               std::uint8_t* accepted, ValidationResult<S>* result) {
   const Status checked = checkProblem(problem, ws.capacity);
   if (!ok(checked)) return checked;
-  if (!(options.onePointThreshold_px > 0.0f) || !std::isfinite(options.onePointThreshold_px) ||
-      !(options.onePointSuccess > 0.0f) || !(options.onePointSuccess <= 1.0f) ||
-      options.onePointMaxHypotheses < 1)
+  if (!(options.one_point_threshold_px > 0.0f) || !std::isfinite(options.one_point_threshold_px) ||
+      !(options.one_point_success > 0.0f) || !(options.one_point_success <= 1.0f) ||
+      options.one_point_max_hypotheses < 1)
     return Status::kInvalidArgument;
   const int m = problem.m;
   const ConstMatrixView<S> Sj = problem.S_joint;
@@ -170,7 +170,7 @@ Status validateOnePointRansac(const Problem<S>& problem, const ValidationOptions
   result->threshold = thresholds[2];
 
   // Individual gates: factor every S_jj once (kept for the hypotheses).
-  S* factors = ws.pairBlocks;
+  S* factors = ws.pair_blocks;
   std::uint8_t* flags = ws.stage;
   int* candidates = ws.index;
   int nCandidates = 0;
@@ -196,16 +196,16 @@ Status validateOnePointRansac(const Problem<S>& problem, const ValidationOptions
 
   // Hypotheses, drawn without replacement until the adaptive count or the cap.
   const S threshold2 =
-      static_cast<S>(options.onePointThreshold_px) * static_cast<S>(options.onePointThreshold_px);
-  HypothesisRng rng(options.onePointSeed);
+      static_cast<S>(options.one_point_threshold_px) * static_cast<S>(options.one_point_threshold_px);
+  HypothesisRng rng(options.one_point_seed);
   int best = -1;
   Support<S> bestSupport;
   int needed = nCandidates;  // epsilon unknown: at most every candidate
   int drawn = 0;
-  bool budgetHit = false;
+  bool budget_hit = false;
   while (drawn < needed) {
-    if (drawn >= options.onePointMaxHypotheses) {
-      budgetHit = true;
+    if (drawn >= options.one_point_max_hypotheses) {
+      budget_hit = true;
       break;
     }
     const int k = drawn + rng.below(nCandidates - drawn);
@@ -216,14 +216,14 @@ Status validateOnePointRansac(const Problem<S>& problem, const ValidationOptions
     const Support<S> s = supportOf(problem, factors, flags, i, threshold2, false);
     if (best < 0 || better(s, bestSupport)) {
       if (s.count > bestSupport.count)
-        needed = adaptiveCount(options.onePointSuccess, s.count, nCandidates);
+        needed = adaptiveCount(options.one_point_success, s.count, nCandidates);
       best = i;
       bestSupport = s;
     }
   }
 
   // The low-innovation inliers A, in pair order.
-  int* A = ws.bestIndex;
+  int* A = ws.best_index;
   int nA = 0;
   if (best >= 0) (void)supportOf(problem, factors, flags, best, threshold2, true);
   for (int j = 0; j < m; ++j)
@@ -232,7 +232,7 @@ Status validateOnePointRansac(const Problem<S>& problem, const ValidationOptions
   // Rescue: factor S_AA once, then test every other pair conditioned on A.
   const int rows = 2 * nA;
   const MatrixView<S> C{ws.matrix, rows, rows, rows > 0 ? rows : 1};
-  S* y = ws.vecA;  // C^-1 g_A
+  S* y = ws.vec_a;  // C^-1 g_A
   for (int b = 0; b < nA; ++b) {
     for (int c = 0; c < 2; ++c) {
       const int col = 2 * A[b] + c;
@@ -246,8 +246,8 @@ Status validateOnePointRansac(const Problem<S>& problem, const ValidationOptions
     if (!ok(dense::choleskyInPlace(C))) return Status::kNotPositiveDefinite;
     dense::solveLowerInPlace(ConstMatrixView<S>(C), y);
   }
-  S* t0 = ws.vecC;
-  S* t1 = ws.vecD;
+  S* t0 = ws.vec_c;
+  S* t1 = ws.vec_d;
   int kept = 0;
   for (int j = 0; j < m; ++j) {
     if (flags[j] & kLowInnovation) {
@@ -269,7 +269,7 @@ Status validateOnePointRansac(const Problem<S>& problem, const ValidationOptions
   result->r = m - kept;
   result->d2 = d2;
   result->evaluated = drawn;
-  result->budgetHit = budgetHit;
+  result->budget_hit = budget_hit;
   return Status::kOk;
 }
 

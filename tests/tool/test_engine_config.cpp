@@ -38,7 +38,7 @@ TEST_CASE("every key written is read back to the same value") {
   p.b_min = 0.03f;
   p.tau_ncc = 0.75f;
   p.validator = ValidationMethod::kJcbb;
-  p.validation.hypothesisBudget = 123456789012LL;
+  p.validation.hypothesis_budget = 123456789012LL;
   p.detector.cell_size_px = 17;
   p.lost_frames = 9;
   const std::string text = written(p);
@@ -52,7 +52,7 @@ TEST_CASE("every key written is read back to the same value") {
   CHECK(q.b_min == 0.03f);
   CHECK(q.tau_ncc == 0.75f);
   CHECK(q.validator == ValidationMethod::kJcbb);
-  CHECK(q.validation.hypothesisBudget == 123456789012LL);
+  CHECK(q.validation.hypothesis_budget == 123456789012LL);
   CHECK(q.detector.cell_size_px == 17);
   CHECK(q.lost_frames == 9);
   CHECK(sameBytes(p, q));

@@ -19,8 +19,8 @@ namespace {
 BatchValidator<ConfigD>& exactValidatorD() {
   static BatchValidator<ConfigD> v;
   ValidationOptions o;
-  o.maxRejected = kMaxRejectDepth;  // >= m - 1 for m <= 14: always exact
-  o.hypothesisBudget = std::int64_t(1) << 40;
+  o.max_rejected = kMaxRejectDepth;  // >= m - 1 for m <= 14: always exact
+  o.hypothesis_budget = std::int64_t(1) << 40;
   REQUIRE(ok(v.configure(o)));
   return v;
 }
@@ -51,7 +51,7 @@ TEST_CASE("HOHCT equals brute-force enumeration on seeded EKF-like problems (dou
     std::uint8_t accepted[ConfigD::kMaxPairs];
     ValidationResult<double> res;
     REQUIRE(ok(v.validate(ValidationMethod::kHohct, viewOf(p.S), p.g.data(), accepted, &res)));
-    CHECK_FALSE(res.budgetHit);
+    CHECK_FALSE(res.budget_hit);
     const BruteForce bf = bruteForce(p, [&](int d) { return v.threshold(d); });
     const std::uint64_t mask = maskOf(accepted, m);
     const double direct = directD2(p, mask);
@@ -87,8 +87,8 @@ TEST_CASE("HOHCT equals brute-force enumeration on seeded EKF-like problems (dou
 TEST_CASE("HOHCT in float agrees with double brute force on the rejected count") {
   static BatchValidator<ConfigF> v;
   ValidationOptions o;
-  o.maxRejected = kMaxRejectDepth;
-  o.hypothesisBudget = std::int64_t(1) << 40;
+  o.max_rejected = kMaxRejectDepth;
+  o.hypothesis_budget = std::int64_t(1) << 40;
   REQUIRE(ok(v.configure(o)));
   BatchValidator<ConfigD>& vd = exactValidatorD();
   ProblemRng rng(77);
@@ -175,7 +175,7 @@ TEST_CASE("HOHCT's reported D² equals the direct D² for large m and for the gr
     CHECK(direct <= v.threshold(2 * kept));  // jointly compatible, also when greedy
     CHECK(res.r == m - kept);
     worst = std::max(worst, rel);
-    greedy += res.budgetHit ? 1 : 0;
+    greedy += res.budget_hit ? 1 : 0;
   }
   std::printf("HOHCT m=15..64: worst |d2 - direct| / direct = %.3g; %d greedy fallbacks\n", worst,
               greedy);

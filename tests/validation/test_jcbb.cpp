@@ -18,9 +18,9 @@ namespace {
 BatchValidator<ConfigD>& exactValidator() {
   static BatchValidator<ConfigD> v;
   ValidationOptions o;
-  o.maxRejected = kMaxRejectDepth;
-  o.hypothesisBudget = std::int64_t(1) << 40;
-  o.nodeBudget = std::int64_t(1) << 40;
+  o.max_rejected = kMaxRejectDepth;
+  o.hypothesis_budget = std::int64_t(1) << 40;
+  o.node_budget = std::int64_t(1) << 40;
   REQUIRE(ok(v.configure(o)));
   return v;
 }
@@ -43,7 +43,7 @@ TEST_CASE("JCBB is jointly compatible and never larger than HOHCT; how often it 
     ValidationResult<double> rj, rh;
     REQUIRE(ok(v.validate(ValidationMethod::kJcbb, viewOf(p.S), p.g.data(), accJ, &rj)));
     REQUIRE(ok(v.validate(ValidationMethod::kHohct, viewOf(p.S), p.g.data(), accH, &rh)));
-    CHECK_FALSE(rj.budgetHit);
+    CHECK_FALSE(rj.budget_hit);
     const std::uint64_t mask = maskOf(accJ, m);
     const int kept = popcount(mask);
     const double direct = directD2(p, mask);

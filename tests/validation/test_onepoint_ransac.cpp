@@ -34,9 +34,9 @@ BatchValidator<ConfigD>& validatorD(const ValidationOptions& o = ValidationOptio
 // Exact reference options for HOHCT and JCBB.
 ValidationOptions exactOptions() {
   ValidationOptions o;
-  o.maxRejected = kMaxRejectDepth;
-  o.hypothesisBudget = std::int64_t(1) << 40;
-  o.nodeBudget = std::int64_t(1) << 40;
+  o.max_rejected = kMaxRejectDepth;
+  o.hypothesis_budget = std::int64_t(1) << 40;
+  o.node_budget = std::int64_t(1) << 40;
   return o;
 }
 
@@ -106,13 +106,13 @@ std::vector<std::uint8_t> referenceOnePoint(const GeneratedProblem& p, double th
 
 TEST_CASE("1-point RANSAC equals its Eigen reference when every hypothesis is tried") {
   // The default gate and a tight one (fewer supporters, more rescues).
-  float threshold_px = ValidationOptions{}.onePointThreshold_px;
+  float threshold_px = ValidationOptions{}.one_point_threshold_px;
   SUBCASE("default threshold") {}
   SUBCASE("1 px") { threshold_px = 1.0f; }
   ValidationOptions o;
-  o.onePointThreshold_px = threshold_px;
-  o.onePointSuccess = 1.0f;  // the adaptive count reaches every candidate
-  o.onePointMaxHypotheses = ConfigD::kMaxPairs;
+  o.one_point_threshold_px = threshold_px;
+  o.one_point_success = 1.0f;  // the adaptive count reaches every candidate
+  o.one_point_max_hypotheses = ConfigD::kMaxPairs;
   BatchValidator<ConfigD>& v = validatorD(o);
   ProblemRng rng(2010);
   const int kProblems = kSlowBuild ? 300 : 1500;
@@ -133,12 +133,12 @@ TEST_CASE("1-point RANSAC equals its Eigen reference when every hypothesis is tr
                           &res)));
     int nc = 0, support = 0;
     const std::vector<std::uint8_t> want =
-        referenceOnePoint(p, o.onePointThreshold_px, v.threshold(2), &nc, &support);
+        referenceOnePoint(p, o.one_point_threshold_px, v.threshold(2), &nc, &support);
     // Every candidate is drawn unless a hypothesis is supported by them all.
     if (support < nc) CHECK(res.evaluated == nc);
     CHECK(res.evaluated <= nc);
     if (res.evaluated == nc) ++exhaustive;
-    CHECK_FALSE(res.budgetHit);
+    CHECK_FALSE(res.budget_hit);
     const bool equal = std::equal(want.begin(), want.end(), acc);
     same += equal ? 1 : 0;
     CHECK(res.r == m - popcount(maskOf(acc, m)));
@@ -267,12 +267,12 @@ TEST_CASE("1-point RANSAC against HOHCT (= brute force) and JCBB: agreement figu
     usOp += std::chrono::duration<double, std::micro>(t1 - t0).count();
     usHo += std::chrono::duration<double, std::micro>(t2 - t1).count();
     usJc += std::chrono::duration<double, std::micro>(t3 - t2).count();
-    REQUIRE_FALSE(rh.budgetHit);
+    REQUIRE_FALSE(rh.budget_hit);
     const std::uint64_t mo = maskOf(accO, m), mh = maskOf(accH, m), mj = maskOf(accJ, m);
     sameAsHohct += mo == mh ? 1 : 0;
     sameAsJcbb += mo == mj ? 1 : 0;
     compatible += directD2(p, mo) <= v.threshold(2 * popcount(mo)) ? 1 : 0;
-    capped += ro.budgetHit ? 1 : 0;
+    capped += ro.budget_hit ? 1 : 0;
     hypotheses += double(ro.evaluated);
     pairs += m;
     disagreeHohct += popcount(mo ^ mh);
@@ -400,7 +400,7 @@ TEST_CASE_TEMPLATE("1-point RANSAC on degenerate input", T, float, double) {
 TEST_CASE("1-point RANSAC options: the cap is flagged, bad values refused") {
   static BatchValidator<ConfigD> v;
   ValidationOptions o;
-  o.onePointMaxHypotheses = 1;
+  o.one_point_max_hypotheses = 1;
   REQUIRE(ok(v.configure(o)));
   ProblemRng rng(3);
   GeneratorOptions go;
@@ -414,22 +414,22 @@ TEST_CASE("1-point RANSAC options: the cap is flagged, bad values refused") {
     REQUIRE(ok(v.validate(ValidationMethod::kOnePointRansac, viewOf(p.S), p.g.data(), acc,
                           &res)));
     CHECK(res.evaluated <= 1);
-    flagged += res.budgetHit ? 1 : 0;
+    flagged += res.budget_hit ? 1 : 0;
   }
   CHECK(flagged > 0);  // one hypothesis is rarely enough at a third outliers
   for (float t : {0.0f, -1.0f, std::numeric_limits<float>::infinity(),
                    std::numeric_limits<float>::quiet_NaN()}) {
     o = ValidationOptions{};
-    o.onePointThreshold_px = t;
+    o.one_point_threshold_px = t;
     CHECK(v.configure(o) == Status::kInvalidArgument);
   }
   for (float p : {0.0f, -0.5f, 1.5f, std::numeric_limits<float>::quiet_NaN()}) {
     o = ValidationOptions{};
-    o.onePointSuccess = p;
+    o.one_point_success = p;
     CHECK(v.configure(o) == Status::kInvalidArgument);
   }
   o = ValidationOptions{};
-  o.onePointMaxHypotheses = 0;
+  o.one_point_max_hypotheses = 0;
   CHECK(v.configure(o) == Status::kInvalidArgument);
   CHECK(std::string(toString(ValidationMethod::kOnePointRansac)) == "onepoint");
 }

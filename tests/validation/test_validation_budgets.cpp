@@ -38,14 +38,14 @@ void checkCompatible(const GeneratedProblem& p, const std::uint8_t* acc,
 TEST_CASE("HOHCT past r_max: greedy removal, flagged, jointly compatible") {
   static BatchValidator<ConfigD> v;
   ValidationOptions o;
-  o.maxRejected = 2;  // the answer needs 4
+  o.max_rejected = 2;  // the answer needs 4
   REQUIRE(ok(v.configure(o)));
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     const GeneratedProblem p = fourOutliers(seed);
     std::uint8_t acc[ConfigD::kMaxPairs];
     ValidationResult<double> res;
     REQUIRE(ok(v.validate(ValidationMethod::kHohct, viewOf(p.S), p.g.data(), acc, &res)));
-    CHECK(res.budgetHit);
+    CHECK(res.budget_hit);
     CHECK(res.r >= 4);
     checkCompatible(p, acc, res, v);
     for (int j : p.outliers) CHECK(acc[j] == 0);
@@ -59,43 +59,43 @@ TEST_CASE("HOHCT past its hypothesis budget: greedy removal, flagged, jointly co
   static BatchValidator<ConfigD> v;
   for (std::int64_t budget : {std::int64_t(1), std::int64_t(21), std::int64_t(100)}) {
     ValidationOptions o;
-    o.maxRejected = 16;
-    o.hypothesisBudget = budget;  // 1: no level; 21: level 1 only; 100: not level 2 (211)
+    o.max_rejected = 16;
+    o.hypothesis_budget = budget;  // 1: no level; 21: level 1 only; 100: not level 2 (211)
     REQUIRE(ok(v.configure(o)));
     const GeneratedProblem p = fourOutliers(7);
     std::uint8_t acc[ConfigD::kMaxPairs];
     ValidationResult<double> res;
     REQUIRE(ok(v.validate(ValidationMethod::kHohct, viewOf(p.S), p.g.data(), acc, &res)));
-    CHECK(res.budgetHit);
+    CHECK(res.budget_hit);
     CHECK(res.leaves == (budget >= 21 ? 20 : 0));
     checkCompatible(p, acc, res, v);
   }
   // With enough budget the same problem is solved exactly at level 4.
   ValidationOptions o;
-  o.maxRejected = 16;
-  o.hypothesisBudget = 1 + 20 + 190 + 1140 + 4845;
+  o.max_rejected = 16;
+  o.hypothesis_budget = 1 + 20 + 190 + 1140 + 4845;
   REQUIRE(ok(v.configure(o)));
   const GeneratedProblem p = fourOutliers(7);
   std::uint8_t acc[ConfigD::kMaxPairs];
   ValidationResult<double> res;
   REQUIRE(ok(v.validate(ValidationMethod::kHohct, viewOf(p.S), p.g.data(), acc, &res)));
-  CHECK_FALSE(res.budgetHit);
+  CHECK_FALSE(res.budget_hit);
   CHECK(res.r == 4);
-  CHECK(res.evaluated == o.hypothesisBudget);
+  CHECK(res.evaluated == o.hypothesis_budget);
 }
 
 TEST_CASE("JCBB past its node budget: best so far, flagged, jointly compatible") {
   static BatchValidator<ConfigD> v;
   for (std::int64_t budget : {std::int64_t(1), std::int64_t(5), std::int64_t(40)}) {
     ValidationOptions o;
-    o.nodeBudget = budget;
+    o.node_budget = budget;
     REQUIRE(ok(v.configure(o)));
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
       const GeneratedProblem p = fourOutliers(seed);
       std::uint8_t acc[ConfigD::kMaxPairs];
       ValidationResult<double> res;
       REQUIRE(ok(v.validate(ValidationMethod::kJcbb, viewOf(p.S), p.g.data(), acc, &res)));
-      CHECK(res.budgetHit);
+      CHECK(res.budget_hit);
       CHECK(res.evaluated <= budget);
       checkCompatible(p, acc, res, v);
     }
@@ -105,8 +105,8 @@ TEST_CASE("JCBB past its node budget: best so far, flagged, jointly compatible")
 TEST_CASE("the float validators honour the budgets too") {
   static BatchValidator<ConfigF> v;
   ValidationOptions o;
-  o.maxRejected = 1;
-  o.nodeBudget = 10;
+  o.max_rejected = 1;
+  o.node_budget = 10;
   REQUIRE(ok(v.configure(o)));
   const GeneratedProblem p = fourOutliers(3);
   const Eigen::MatrixXf Sf = p.S.cast<float>();
@@ -114,10 +114,10 @@ TEST_CASE("the float validators honour the budgets too") {
   std::uint8_t acc[ConfigF::kMaxPairs];
   ValidationResult<float> res;
   REQUIRE(ok(v.validate(ValidationMethod::kHohct, viewOf(Sf), gf.data(), acc, &res)));
-  CHECK(res.budgetHit);
+  CHECK(res.budget_hit);
   checkCompatible(p, acc, res, v);
   REQUIRE(ok(v.validate(ValidationMethod::kJcbb, viewOf(Sf), gf.data(), acc, &res)));
-  CHECK(res.budgetHit);
+  CHECK(res.budget_hit);
   checkCompatible(p, acc, res, v);
 }
 
@@ -152,10 +152,10 @@ TEST_CASE("bad input and bad options are reported, never crash") {
   o.confidence = 1.0;
   CHECK(v.configure(o) == Status::kInvalidArgument);
   o = ValidationOptions{};
-  o.maxRejected = kMaxRejectDepth + 1;
+  o.max_rejected = kMaxRejectDepth + 1;
   CHECK(v.configure(o) == Status::kInvalidArgument);
   o = ValidationOptions{};
-  o.nodeBudget = 0;
+  o.node_budget = 0;
   CHECK(v.configure(o) == Status::kInvalidArgument);
   CHECK(v.options().confidence == 0.95);  // unchanged by the failed calls
   o = ValidationOptions{};

@@ -44,10 +44,10 @@ TEST_CASE("validators allocate nothing") {
     gf.push_back(problems.back().g.cast<float>());
   }
   ValidationOptions tight;  // budgets small enough to take the flagged paths
-  tight.maxRejected = 1;
-  tight.hypothesisBudget = 10;
-  tight.nodeBudget = 20;
-  tight.onePointMaxHypotheses = 1;
+  tight.max_rejected = 1;
+  tight.hypothesis_budget = 10;
+  tight.node_budget = 20;
+  tight.one_point_max_hypotheses = 1;
   ValidationOptions wide;
   wide.confidence = 0.99;
   const ValidationMethod methods[] = {ValidationMethod::kNone, ValidationMethod::kIndividual,
@@ -68,11 +68,11 @@ TEST_CASE("validators allocate nothing") {
                                             accepted, &rd))
                         ? 0
                         : 1;
-        flagged += rd.budgetHit ? 1 : 0;
+        flagged += rd.budget_hit ? 1 : 0;
         failures += ok(gValidatorF.validate(method, viewOf(Sf[i]), gf[i].data(), accepted, &rf))
                         ? 0
                         : 1;
-        flagged += rf.budgetHit ? 1 : 0;
+        flagged += rf.budget_hit ? 1 : 0;
         calls += 2;
       }
     }
