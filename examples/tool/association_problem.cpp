@@ -71,7 +71,7 @@ class Parser {
       if (t_[i_].text != "problem") {
         AssociationProblem stray;
         stray.index = -1;
-        stray.line = stray.errorLine = t_[i_].line;
+        stray.line = stray.error_line = t_[i_].line;
         stray.error = "expected 'problem', got " + quoted(t_[i_].text) + " outside a problem block";
         out.push_back(std::move(stray));
         while (i_ < t_.size() && t_[i_].text != "problem") ++i_;
@@ -107,7 +107,7 @@ class Parser {
 
   bool fail(AssociationProblem& p, int line, std::string message) {
     p.valid = false;
-    p.errorLine = line;
+    p.error_line = line;
     p.error = std::move(message);
     return false;
   }

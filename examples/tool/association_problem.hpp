@@ -28,8 +28,8 @@ struct AssociationProblem {
   int m = 0;
   std::vector<double> g;     ///< 2m
   std::vector<double> S;     ///< (2m)^2, column-major (S is symmetric)
-  bool valid = false;        ///< false: `error` says why, at `errorLine`
-  int errorLine = 0;
+  bool valid = false;        ///< false: `error` says why, at `error_line`
+  int error_line = 0;
   std::string error;
 };
 

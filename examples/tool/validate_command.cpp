@@ -176,9 +176,9 @@ bool validateProblem(BatchValidator<ConfigD>& validator, const ValidateOptions& 
                      const didslam::tool::AssociationProblem& p) {
   if (!p.valid) {
     if (p.index < 0)
-      std::fprintf(stderr, "%s:%d: %s\n", o.path, p.errorLine, p.error.c_str());
+      std::fprintf(stderr, "%s:%d: %s\n", o.path, p.error_line, p.error.c_str());
     else
-      std::fprintf(stderr, "%s:%d: problem %d: %s\n", o.path, p.errorLine, p.index, p.error.c_str());
+      std::fprintf(stderr, "%s:%d: problem %d: %s\n", o.path, p.error_line, p.index, p.error.c_str());
     return false;
   }
   if (!positiveDefinite(p)) {

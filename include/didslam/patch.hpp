@@ -48,7 +48,7 @@ class Patch {
   std::int32_t sum() const { return sum_; }
   std::int64_t energy() const { return energy_; }
   /// 1 / sqrt(energy()), 0 when flat: saves one square root per evaluation.
-  float inverseNorm() const { return inverseNorm_; }
+  float inverseNorm() const { return inverse_norm_; }
 
  private:
   void computeStatistics();
@@ -56,7 +56,7 @@ class Patch {
   std::uint8_t pixels_[kPixels] = {};
   std::int32_t sum_ = 0;
   std::int64_t energy_ = 0;
-  float inverseNorm_ = 0.0f;
+  float inverse_norm_ = 0.0f;
   bool valid_ = false;
 };
 

@@ -35,7 +35,7 @@ void Patch::computeStatistics() {
   }
   sum_ = sum;
   energy_ = std::int64_t(kPixels) * sumSq - std::int64_t(sum) * sum;
-  inverseNorm_ = energy_ > 0 ? 1.0f / std::sqrt(float(energy_)) : 0.0f;
+  inverse_norm_ = energy_ > 0 ? 1.0f / std::sqrt(float(energy_)) : 0.0f;
   valid_ = true;
 }
 

@@ -56,7 +56,7 @@ TEST_CASE("malformed blocks name index and line and the others still parse") {
     const AssociationProblem& p = ps[1 + k];
     CHECK_FALSE(p.valid);
     CHECK(p.index == bad[k].index);
-    CHECK_MESSAGE(p.errorLine == bad[k].line, p.error);
+    CHECK_MESSAGE(p.error_line == bad[k].line, p.error);
     CHECK_MESSAGE(p.error.find(bad[k].words) != std::string::npos, p.error);
     CHECK(p.g.empty());  // nothing partial
   }
@@ -64,7 +64,7 @@ TEST_CASE("malformed blocks name index and line and the others still parse") {
   CHECK(ps[8].index == 8);
   CHECK_FALSE(ps[9].valid);
   CHECK(ps[9].index == -1);
-  CHECK(ps[9].errorLine == 36);
+  CHECK(ps[9].error_line == 36);
   CHECK_FALSE(ps[10].valid);
   CHECK(ps[10].index == 9);
   CHECK(ps[10].error.find("end of file") != std::string::npos);
@@ -74,7 +74,7 @@ TEST_CASE("asymmetric S is rejected at its line") {
   const auto ps = parseAssociationProblems("problem 1\ng 0 0\nS 1 0.5\n0.25 1\nend\n", 64);
   REQUIRE(ps.size() == 1);
   CHECK_FALSE(ps[0].valid);
-  CHECK(ps[0].errorLine == 3);
+  CHECK(ps[0].error_line == 3);
   CHECK(ps[0].error.find("not symmetric") != std::string::npos);
 }
 
