@@ -104,15 +104,15 @@ class CornerDetector {
 
   /// Detects into out[0 .. count). `occupied` has gridCols(width) x
   /// gridRows(height) bytes, row-major (cell (cx, cy) at cy * cols + cx),
-  /// nonzero for a cell that holds a feature or candidate; `occupiedCount`
-  /// must equal that size. `avoid` (may be null when avoidCount is 0) are
+  /// nonzero for a cell that holds a feature or candidate; `occupied_count`
+  /// must equal that size. `avoid` (may be null when avoid_count is 0) are
   /// pixels new corners keep a patch away from. Scanning starts at cell
-  /// index `startCell` (taken modulo the cell count) and wraps.
+  /// index `start_cell` (taken modulo the cell count) and wraps.
   /// kInvalidArgument for an invalid view, an image larger than the build's
   /// maximum, a wrong occupancy size, null pointers with nonzero counts,
   /// capacity < 0, or before init(). On an error count is 0.
-  Status detect(const GreyImageView& image, const std::uint8_t* occupied, int occupiedCount,
-                const PixelCoord* avoid, int avoidCount, int startCell, Corner* out,
+  Status detect(const GreyImageView& image, const std::uint8_t* occupied, int occupied_count,
+                const PixelCoord* avoid, int avoid_count, int start_cell, Corner* out,
                 int capacity, int& count, DetectionStats* stats = nullptr);
 
  private:

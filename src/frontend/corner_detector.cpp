@@ -145,19 +145,19 @@ int CornerDetector::gridRows(int height_px) const {
 }
 
 Status CornerDetector::detect(const GreyImageView& image, const std::uint8_t* occupied,
-                              int occupiedCount, const PixelCoord* avoid, int avoidCount,
-                              int startCell, Corner* out, int capacity, int& count,
+                              int occupied_count, const PixelCoord* avoid, int avoid_count,
+                              int start_cell, Corner* out, int capacity, int& count,
                               DetectionStats* stats) {
   count = 0;
   if (stats != nullptr) *stats = DetectionStats{};
   if (!initialised_ || !image.valid() || image.width > ConfigF::kMaxImageWidth ||
       image.height > ConfigF::kMaxImageHeight || occupied == nullptr || capacity < 0 ||
-      (capacity > 0 && out == nullptr) || avoidCount < 0 || (avoidCount > 0 && avoid == nullptr))
+      (capacity > 0 && out == nullptr) || avoid_count < 0 || (avoid_count > 0 && avoid == nullptr))
     return Status::kInvalidArgument;
   const int cols = gridCols(image.width);
   const int rows = gridRows(image.height);
   const int cells = cols * rows;
-  if (occupiedCount != cells) return Status::kInvalidArgument;
+  if (occupied_count != cells) return Status::kInvalidArgument;
 
   const int cell = params_.cell_size_px;
   const int bx0 = kBorder_px;
@@ -167,7 +167,7 @@ Status CornerDetector::detect(const GreyImageView& image, const std::uint8_t* oc
   DetectionStats st;
   int nFound = 0;
   if (bx0 <= bx1 && by0 <= by1 && capacity > 0) {
-    const int start = ((startCell % cells) + cells) % cells;
+    const int start = ((start_cell % cells) + cells) % cells;
     for (int k = 0; k < cells && st.cells_scanned < params_.max_cells_per_call; ++k) {
       const int idx = (start + k) % cells;
       if (occupied[idx] != 0) continue;
@@ -198,7 +198,7 @@ Status CornerDetector::detect(const GreyImageView& image, const std::uint8_t* oc
     bool spaced = true;
     for (int j = 0; j < count && spaced; ++j)
       spaced = chebyshev(c.x_px, c.y_px, out[j].x_px, out[j].y_px) >= Patch::kSize;
-    for (int j = 0; j < avoidCount && spaced; ++j)
+    for (int j = 0; j < avoid_count && spaced; ++j)
       spaced = chebyshev(c.x_px, c.y_px, avoid[j].x_px, avoid[j].y_px) >= Patch::kSize;
     if (spaced) out[count++] = c;
   }
