@@ -43,15 +43,14 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
                                         Filter<C>& filter, FeatureMap<C>& map,
                                         FrameResult<S>& out) {
   const EngineParams<S>& params = *ctx.params;
-  TrackParams tp;
-  tp.tau_ncc = params.tau_track;
+  TrackParams tp = params.track;  // its half_window_px is set per candidate below
   const Pose<S> now_pose = filter.pose();
   // The rotation between the previous and this frame is uncertain by about
   // sigma_w dt; three sigma of it in pixels widen every candidate's window.
   const ConstMatrixView<S> P = filter.P();
   S var_w = S(0);
   for (int k = 0; k < 3; ++k) var_w = std::fmax(var_w, P(L::kW + k, L::kW + k));
-  const S margin = S(params.track_half_window_px) +
+  const S margin = S(params.track.half_window_px) +
                    S(3) * ctx.camera->intrinsics().fx * std::sqrt(var_w) * ctx.dt;
   const int visible = map.visibleCount(filter.featureCount());
   // The map's inverse-depth prior, computed when a promotion first needs it
@@ -66,7 +65,7 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
     PatchMatch<S> match;
     CandidateWindow<S> window;
     Status st = predictCandidateWindow<S>(*ctx.camera, ctx.prev_pose, c.uv_last, now_pose,
-                                          params.candidate_min_depth_m, margin, window);
+                                          S(params.track.min_depth_m), margin, window);
     if (st == Status::kOk) {
       tp.half_window_px = window.half_window_px;
       st = trackPatch<S>(c.patch, image, window.centre, tp, match);

@@ -22,78 +22,78 @@ struct Key {
   Kind kind;
   double lo, hi;           // inclusive range of the value
   bool lo_open;            // lo itself excluded (sigmas > 0, probabilities in (0, 1))
-  float P::*real;          // the field, by kind (nullptr where not that kind)
-  int P::*integer;
-  // Nested fields are reached through accessors: member pointers cannot
-  // name a member of a member.
-  float* (*nested_real)(P&);
-  int* (*nested_int)(P&);
-  double* (*nested_double)(P&);
-  std::int64_t* (*nested_int64)(P&);
+  // The field, by kind (nullptr where not that kind). Accessors rather than
+  // member pointers: a member pointer cannot name a member of a member.
+  float* (*real)(P&);
+  int* (*integer)(P&);
+  double* (*real64)(P&);
+  std::int64_t* (*int64)(P&);
 };
 
 constexpr double kInf = 1e300;
 constexpr int kMaxKeys = 64;
 
-Key real(const char* n, float P::*f, double lo, double hi, bool open) {
-  return Key{n, Kind::kReal, lo, hi, open, f, nullptr, nullptr, nullptr, nullptr, nullptr};
+Key real(const char* n, float* (*f)(P&), double lo, double hi, bool open) {
+  return Key{n, Kind::kReal, lo, hi, open, f, nullptr, nullptr, nullptr};
 }
-Key integer(const char* n, int P::*f, double lo, double hi) {
-  return Key{n, Kind::kInt, lo, hi, false, nullptr, f, nullptr, nullptr, nullptr, nullptr};
+Key real64(const char* n, double* (*f)(P&), double lo, double hi, bool open) {
+  return Key{n, Kind::kReal, lo, hi, open, nullptr, nullptr, f, nullptr};
 }
+Key integer(const char* n, int* (*f)(P&), double lo, double hi) {
+  return Key{n, Kind::kInt, lo, hi, false, nullptr, f, nullptr, nullptr};
+}
+Key int64(const char* n, std::int64_t* (*f)(P&), double lo, double hi) {
+  return Key{n, Kind::kInt64, lo, hi, false, nullptr, nullptr, nullptr, f};
+}
+
+// The key of a field is its path in EngineParams.
+#define DIDSLAM_FIELD(path) #path, [](P& p) { return &p.path; }
 
 const Key* keys(int* count) {
   static const Key table[] = {
-      real("sigma_a", &P::sigma_a, 0, kInf, true),
-      real("sigma_alpha", &P::sigma_alpha, 0, kInf, true),
-      real("sigma_px", &P::sigma_px, 0, kInf, true),
-      real("sigma_r0", &P::sigma_r0, 0, kInf, true),
-      real("sigma_q0", &P::sigma_q0, 0, kInf, true),
-      real("sigma_v0", &P::sigma_v0, 0, kInf, true),
-      real("sigma_w0", &P::sigma_w0, 0, kInf, true),
-      real("sigma_reference_m", &P::sigma_reference_m, 0, kInf, true),
-      real("chi2_search", &P::chi2_search, 0, kInf, true),
-      real("n_sigma", &P::n_sigma, 0, kInf, true),
-      real("max_search_area_px", &P::max_search_area_px, 0, kInf, true),
-      Key{"search_budget_windows", Kind::kInt64, 1, 1e15, false, nullptr, nullptr, nullptr,
-          nullptr, nullptr, [](P& p) { return &p.search_budget_windows; }},
-      real("tau_ncc", &P::tau_ncc, -1, 1, false),
-      Key{"validator", Kind::kMethod, 0, 0, false, nullptr, nullptr, nullptr, nullptr, nullptr,
-          nullptr},
-      Key{"validation.confidence", Kind::kReal, 0, 1, true, nullptr, nullptr, nullptr, nullptr,
-          [](P& p) { return &p.validation.confidence; }, nullptr},
-      Key{"validation.max_rejected", Kind::kInt, 0, kMaxRejectDepth, false, nullptr, nullptr,
-          nullptr, [](P& p) { return &p.validation.max_rejected; }, nullptr, nullptr},
-      Key{"validation.hypothesis_budget", Kind::kInt64, 1, 1e15, false, nullptr, nullptr,
-          nullptr, nullptr, nullptr, [](P& p) { return &p.validation.hypothesis_budget; }},
-      Key{"validation.node_budget", Kind::kInt64, 1, 1e15, false, nullptr, nullptr, nullptr,
-          nullptr, nullptr, [](P& p) { return &p.validation.node_budget; }},
-      real("alpha_min", &P::alpha_min, 0, 3.14159265358979, true),
-      real("b_min", &P::b_min, 0, kInf, false),
-      real("candidate_wait_s", &P::candidate_wait_s, 0, kInf, true),
-      real("depth_prior_m", &P::depth_prior_m, 0, kInf, true),
-      real("rho_prior_ratio", &P::rho_prior_ratio, 0, kInf, true),
-      integer("track_half_window_px", &P::track_half_window_px, 1, 1000),
-      real("candidate_min_depth_m", &P::candidate_min_depth_m, 0, kInf, true),
-      real("tau_track", &P::tau_track, -1, 1, false),
-      integer("candidate_max_age", &P::candidate_max_age, 1, 1000000),
-      integer("max_promotions_per_frame", &P::max_promotions_per_frame, 0, 1000000),
-      integer("min_features_on_screen", &P::min_features_on_screen, 0, 1000000),
-      Key{"detector.cell_size_px", Kind::kInt, 1, 100000, false, nullptr, nullptr, nullptr,
-          [](P& p) { return &p.detector.cell_size_px; }, nullptr, nullptr},
-      Key{"detector.min_score", Kind::kReal, 0, kInf, false, nullptr, nullptr,
-          [](P& p) { return &p.detector.min_score; }, nullptr, nullptr, nullptr},
-      Key{"detector.max_cells_per_call", Kind::kInt, 1, 1000000, false, nullptr, nullptr,
-          nullptr, [](P& p) { return &p.detector.max_cells_per_call; }, nullptr, nullptr},
-      integer("age_max", &P::age_max, 1, 1000000),
-      integer("reject_max", &P::reject_max, 1, 1000000),
-      real("max_gap_s", &P::max_gap_s, 0, kInf, true),
-      integer("lost_frames", &P::lost_frames, 1, 1000000),
+      real(DIDSLAM_FIELD(sigma_a), 0, kInf, true),
+      real(DIDSLAM_FIELD(sigma_alpha), 0, kInf, true),
+      real(DIDSLAM_FIELD(sigma_px), 0, kInf, true),
+      real(DIDSLAM_FIELD(sigma_r0), 0, kInf, true),
+      real(DIDSLAM_FIELD(sigma_q0), 0, kInf, true),
+      real(DIDSLAM_FIELD(sigma_v0), 0, kInf, true),
+      real(DIDSLAM_FIELD(sigma_w0), 0, kInf, true),
+      real(DIDSLAM_FIELD(sigma_reference_m), 0, kInf, true),
+      real(DIDSLAM_FIELD(search.chi2_gate), 0, kInf, true),
+      real(DIDSLAM_FIELD(search.n_sigma), 0, kInf, true),
+      real(DIDSLAM_FIELD(search.max_search_area_px), 0, kInf, true),
+      int64(DIDSLAM_FIELD(search.budget_windows), 1, 1e15),
+      real(DIDSLAM_FIELD(search.tau_ncc), -1, 1, false),
+      Key{"validator", Kind::kMethod, 0, 0, false, nullptr, nullptr, nullptr, nullptr},
+      real64(DIDSLAM_FIELD(validation.confidence), 0, 1, true),
+      integer(DIDSLAM_FIELD(validation.max_rejected), 0, kMaxRejectDepth),
+      int64(DIDSLAM_FIELD(validation.hypothesis_budget), 1, 1e15),
+      int64(DIDSLAM_FIELD(validation.node_budget), 1, 1e15),
+      real(DIDSLAM_FIELD(alpha_min), 0, 3.14159265358979, true),
+      real(DIDSLAM_FIELD(b_min), 0, kInf, false),
+      real(DIDSLAM_FIELD(candidate_wait_s), 0, kInf, true),
+      real(DIDSLAM_FIELD(depth_prior_m), 0, kInf, true),
+      real(DIDSLAM_FIELD(rho_prior_ratio), 0, kInf, true),
+      integer(DIDSLAM_FIELD(track.half_window_px), 1, 1000),
+      real(DIDSLAM_FIELD(track.min_depth_m), 0, kInf, true),
+      real(DIDSLAM_FIELD(track.tau_ncc), -1, 1, false),
+      integer(DIDSLAM_FIELD(candidate_max_age), 1, 1000000),
+      integer(DIDSLAM_FIELD(max_promotions_per_frame), 0, 1000000),
+      integer(DIDSLAM_FIELD(min_features_on_screen), 0, 1000000),
+      integer(DIDSLAM_FIELD(detector.cell_size_px), 1, 100000),
+      real(DIDSLAM_FIELD(detector.min_score), 0, kInf, false),
+      integer(DIDSLAM_FIELD(detector.max_cells_per_call), 1, 1000000),
+      integer(DIDSLAM_FIELD(age_max), 1, 1000000),
+      integer(DIDSLAM_FIELD(reject_max), 1, 1000000),
+      real(DIDSLAM_FIELD(max_gap_s), 0, kInf, true),
+      integer(DIDSLAM_FIELD(lost_frames), 1, 1000000),
   };
   static_assert(sizeof table / sizeof table[0] <= kMaxKeys, "seen[] holds every key");
   *count = int(sizeof table / sizeof table[0]);
   return table;
 }
+
+#undef DIDSLAM_FIELD
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
@@ -151,16 +151,14 @@ bool apply(const Key& k, std::string_view value, P& p, std::string* why) {
   }
   switch (k.kind) {
     case Kind::kReal:
-      if (k.real) p.*k.real = float(d);
-      else if (k.nested_real) *k.nested_real(p) = float(d);
-      else *k.nested_double(p) = d;
+      if (k.real) *k.real(p) = float(d);
+      else *k.real64(p) = d;
       break;
     case Kind::kInt:
-      if (k.integer) p.*k.integer = int(d);
-      else *k.nested_int(p) = int(d);
+      *k.integer(p) = int(d);
       break;
     case Kind::kInt64:
-      *k.nested_int64(p) = std::int64_t(d);
+      *k.int64(p) = std::int64_t(d);
       break;
     case Kind::kMethod:
       break;
@@ -235,15 +233,14 @@ void writeEngineConfig(std::FILE* out, const P& params) {
         std::fprintf(out, "%s = %s\n", k.name, toString(p.validator));
         break;
       case Kind::kReal:
-        if (k.real) std::fprintf(out, "%s = %.9g\n", k.name, double(p.*k.real));
-        else if (k.nested_real) std::fprintf(out, "%s = %.9g\n", k.name, double(*k.nested_real(p)));
-        else std::fprintf(out, "%s = %.17g\n", k.name, *k.nested_double(p));
+        if (k.real) std::fprintf(out, "%s = %.9g\n", k.name, double(*k.real(p)));
+        else std::fprintf(out, "%s = %.17g\n", k.name, *k.real64(p));
         break;
       case Kind::kInt:
-        std::fprintf(out, "%s = %d\n", k.name, k.integer ? p.*k.integer : *k.nested_int(p));
+        std::fprintf(out, "%s = %d\n", k.name, *k.integer(p));
         break;
       case Kind::kInt64:
-        std::fprintf(out, "%s = %lld\n", k.name, static_cast<long long>(*k.nested_int64(p)));
+        std::fprintf(out, "%s = %lld\n", k.name, static_cast<long long>(*k.int64(p)));
         break;
     }
   }

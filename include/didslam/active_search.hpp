@@ -62,6 +62,12 @@ struct ActiveSearchParams {
   S max_search_area_px = S(1000);
   static constexpr int kMaxStride = 8;
   static constexpr int kCoarseKept = 3;
+  /// The ZNCC windows the searches of one frame may evaluate together
+  /// (>= 1): the per-frame bound on the search's cost. The engine shares it
+  /// among the visible features, lowering each one's max_search_area_px to
+  /// what is left per feature still to search; activeSearch(), one feature's
+  /// search, does not read it.
+  std::int64_t budget_windows = 20000;
   /// tau_ncc: the least ZNCC accepted as a match, in [-1, 1].
   float tau_ncc = 0.8f;
   /// Refine the integer peak to sub-pixel (a 2-D quadratic over its 3x3

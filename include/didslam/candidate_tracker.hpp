@@ -23,6 +23,10 @@ struct TrackParams {
   float tau_ncc = 0.8f;
   /// Refine the peak to sub-pixel (as active search does).
   bool subpixel = true;
+  /// The nearest depth a candidate may have, metres (> 0): the min_depth_m
+  /// of predictCandidateWindow() when the engine places the window;
+  /// trackPatch() does not read it.
+  float min_depth_m = 0.25f;
 };
 
 /// The window in which a candidate is searched this frame (SPEC §7).

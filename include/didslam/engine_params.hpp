@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include <didslam/active_search.hpp>
+#include <didslam/candidate_tracker.hpp>
 #include <didslam/corner_detector.hpp>
 #include <didslam/validation.hpp>
 
@@ -29,17 +30,14 @@ struct EngineParams {
   /// Reference points' world positions are known to this, metres; it sets
   /// their features' ray and inverse-depth variance.
   S sigma_reference_m = S(0.002);
-  // Active search (SPEC §4).
-  S chi2_search = S(5.991);  ///< gate of Eq. 9 (95 % of chi2(2))
-  S n_sigma = S(3);          ///< bounding box of the search
-  /// Larger ellipses are searched coarse-to-fine: on a lattice of about
-  /// this many windows, the best ones refined at full resolution.
-  S max_search_area_px = S(900);
-  /// ZNCC windows the active search of one frame may evaluate, shared among
-  /// the visible features: the per-frame bound on the search's cost (at
-  /// 752x480 the real sequences use at most 12 400, the median 11 100).
-  std::int64_t search_budget_windows = 20000;
-  float tau_ncc = 0.8f;      ///< least ZNCC of a match
+  /// Active search (SPEC §4). The engine's defaults: the gate chi2_gate
+  /// 5.991 (95 % of chi2(2)), the box n_sigma 3, tau_ncc 0.8, ellipses over
+  /// max_search_area_px 900 (not ActiveSearchParams' 1000) searched
+  /// coarse-to-fine, and budget_windows 20000 ZNCC windows a frame (at
+  /// 752x480 the real sequences use at most 12 400, the median 11 100). The
+  /// engine lowers each feature's max_search_area_px to its share of what is
+  /// left of budget_windows.
+  ActiveSearchParams<S> search = defaultSearch();
   // Validation (SPEC §5).
   ValidationMethod validator = ValidationMethod::kHohct;
   ValidationOptions validation{};
@@ -60,12 +58,12 @@ struct EngineParams {
   S depth_prior_m = S(2);
   S rho_prior_ratio = S(1);
   /// Candidate tracking (SPEC §7): a candidate is searched over the image
-  /// band of its ray from candidate_min_depth_m to infinity, seen from the
-  /// current pose, widened by this margin plus three sigma of the rotation
-  /// the filter is unsure of between two frames.
-  int track_half_window_px = 4;
-  S candidate_min_depth_m = S(0.25);  ///< nearest depth a candidate may have
-  float tau_track = 0.85f;         ///< least ZNCC to keep tracking a candidate
+  /// band of its ray from track.min_depth_m (0.25 m) to infinity, seen from
+  /// the current pose, widened by track.half_window_px (4) plus three sigma
+  /// of the rotation the filter is unsure of between two frames (the
+  /// engine sets each call's half_window_px to that window's); track.tau_ncc
+  /// (0.85) is the least ZNCC that keeps a candidate.
+  TrackParams track = defaultTrack();
   int candidate_max_age = 90;      ///< frames a candidate may wait for parallax
   /// Candidates promoted in one frame at most; 0 = no limit (the paper).
   /// Beyond the paper: candidates detected together reach the parallax (or
@@ -83,12 +81,21 @@ struct EngineParams {
   /// Optional monotonic clock for the per-stage times; null gives zeros (the
   /// core reads no clock of its own).
   std::int64_t (*clock_ns)() = nullptr;
-};
 
-/// The active search's parameters of these (Eq. 9: gate, box, ZNCC
-/// threshold, the lattice's area limit).
-template <typename S>
-ActiveSearchParams<S> activeSearchParams(const EngineParams<S>& p);
+  /// The engine's search and tracking defaults (where they differ from
+  /// ActiveSearchParams' and TrackParams' own).
+  static ActiveSearchParams<S> defaultSearch() {
+    ActiveSearchParams<S> a;
+    a.max_search_area_px = S(900);
+    return a;
+  }
+  static TrackParams defaultTrack() {
+    TrackParams t;
+    t.half_window_px = 4;
+    t.tau_ncc = 0.85f;
+    return t;
+  }
+};
 
 /// True when every parameter is in its range (positive and finite sigmas
 /// and thresholds, ZNCC thresholds in [-1, 1], counts at least 1).

@@ -83,14 +83,15 @@ void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) 
   }
   out.predicted = n_visible;
   // Bounded cost (SPEC §4): a large ellipse is searched coarse-to-fine, and
-  // the frame's search_budget_windows is shared: each feature may use what is
+  // the frame's search.budget_windows is shared: each feature may use what is
   // left per feature still to search (not searched past its largest stride).
-  ActiveSearchParams<S> asp = activeSearchParams(params_);
+  ActiveSearchParams<S> asp = params_.search;
   std::int64_t used = 0, t_search = 0;
   int m = 0;
   for (int k = 0; k < n_visible; ++k) {
-    const std::int64_t share = (params_.search_budget_windows - used) / (n_visible - k);
-    asp.max_search_area_px = std::fmin(params_.max_search_area_px, S(std::min(share, kMaxShare)));
+    const std::int64_t share = (params_.search.budget_windows - used) / (n_visible - k);
+    asp.max_search_area_px =
+        std::fmin(params_.search.max_search_area_px, S(std::min(share, kMaxShare)));
     const Measurement<S> mk = meas_[k];  // m <= k: the matched are compacted in place
     typename FeatureMap<C>::Entry& f = map_[mk.feature];
     const std::int64_t a = now();

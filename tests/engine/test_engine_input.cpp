@@ -163,7 +163,7 @@ TEST_CASE("engine: the frame's search budget bounds active search and is shared"
                                (2 * ActiveSearchParams<float>::kMaxStride - 1);
   // A budget that never binds gives the output of no budget at all.
   Pose<float> unbounded[10];
-  p.search_budget_windows = std::int64_t(1) << 40;
+  p.search.budget_windows = std::int64_t(1) << 40;
   REQUIRE(e.init(s.calibration, p, s.frame(0), s.refs, s.n) == Status::kOk);
   std::int64_t most = 0;
   for (int k = 1; k < 10; ++k) {
@@ -173,7 +173,7 @@ TEST_CASE("engine: the frame's search budget bounds active search and is shared"
     most = std::max(most, r.search_windows);
   }
   REQUIRE(most > 0);
-  p.search_budget_windows = most;
+  p.search.budget_windows = most;
   REQUIRE(e.init(s.calibration, p, s.frame(0), s.refs, s.n) == Status::kOk);
   for (int k = 1; k < 10; ++k) {
     const FrameResult<float> r = e.processFrame(s.frame(k));
@@ -183,16 +183,16 @@ TEST_CASE("engine: the frame's search budget bounds active search and is shared"
   // A budget far below what the frames use: every frame stays within it
   // (plus the refinements), fewer features are searched than are visible,
   // and the engine goes on.
-  p.search_budget_windows = most / 8;
+  p.search.budget_windows = most / 8;
   REQUIRE(e.init(s.calibration, p, s.frame(0), s.refs, s.n) == Status::kOk);
   int short_frames = 0;
   for (int k = 1; k < 10; ++k) {
     const FrameResult<float> r = e.processFrame(s.frame(k));
     REQUIRE(r.status == Status::kOk);
-    CHECK(r.search_windows <= p.search_budget_windows + r.predicted * overrun);
+    CHECK(r.search_windows <= p.search.budget_windows + r.predicted * overrun);
     short_frames += r.searched < r.predicted ? 1 : 0;
   }
   CHECK(short_frames > 0);
-  p.search_budget_windows = 0;  // out of range
+  p.search.budget_windows = 0;  // out of range
   CHECK(e.init(s.calibration, p, s.frame(0), s.refs, s.n) == Status::kInvalidArgument);
 }

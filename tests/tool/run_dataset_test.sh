@@ -17,7 +17,7 @@ frames=60
 "${emu[@]}" "${maker}" "${work}/seq" "${frames}" || { echo "FAIL: make_synthetic_dataset"; exit 1; }
 # The synthetic source has its own parameters (sim/engine_params.hpp); a
 # dataset run has the engine defaults, so it is given the same.
-printf 'b_min = 0.05\nsigma_px = 0.5\nmax_promotions_per_frame = 2\nsigma_alpha = 2\ntau_track = 0.9\n' > "${work}/b.conf"
+printf 'b_min = 0.05\nsigma_px = 0.5\nmax_promotions_per_frame = 2\nsigma_alpha = 2\ntrack.tau_ncc = 0.9\n' > "${work}/b.conf"
 "${emu[@]}" "${tool}" run --max-frames "${frames}" --out "${work}/mem" --quiet > "${work}/mem.stdout" 2>&1 ||
   fail "in-memory run: $(tail -n 1 "${work}/mem.stdout")"
 "${emu[@]}" "${tool}" run --dataset "${work}/seq" --config "${work}/b.conf" --out "${work}/file" --quiet \

@@ -36,7 +36,7 @@ TEST_CASE("every key written is read back to the same value") {
   p.sigma_a = 3.5f;
   p.sigma_alpha = 4.25f;
   p.b_min = 0.03f;
-  p.tau_ncc = 0.75f;
+  p.search.tau_ncc = 0.75f;
   p.validator = ValidationMethod::kJcbb;
   p.validation.hypothesis_budget = 123456789012LL;
   p.detector.cell_size_px = 17;
@@ -50,7 +50,7 @@ TEST_CASE("every key written is read back to the same value") {
   CHECK(q.sigma_a == 3.5f);
   CHECK(q.sigma_alpha == 4.25f);
   CHECK(q.b_min == 0.03f);
-  CHECK(q.tau_ncc == 0.75f);
+  CHECK(q.search.tau_ncc == 0.75f);
   CHECK(q.validator == ValidationMethod::kJcbb);
   CHECK(q.validation.hypothesis_budget == 123456789012LL);
   CHECK(q.detector.cell_size_px == 17);
@@ -91,7 +91,7 @@ TEST_CASE("each bad line is an error naming file and line, and nothing is applie
       {"sigma_a = inf\n", 1, "sigma_a"},
       {"sigma_a = -1\n", 1, "sigma_a"},
       {"sigma_a = 0\n", 1, "sigma_a"},
-      {"\n\ntau_ncc = 1.5\n", 3, "tau_ncc"},
+      {"\n\nsearch.tau_ncc = 1.5\n", 3, "search.tau_ncc"},
       {"validator = ransac\n", 1, "validator"},
       {"age_max = 2.5\n", 1, "age_max"},
       {"sigma_a 3\n", 1, ""},

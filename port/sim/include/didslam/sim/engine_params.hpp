@@ -24,7 +24,7 @@ namespace didslam::sim {
 ///   the parallax in one frame, and a burst of promotions distorted the map.
 /// - sigma_alpha = 2 rad/s²: the synthetic trajectories turn as smoothly as
 ///   the paper's (sigma² = 4); the library default is set for real footage.
-/// - tau_track = 0.9: the renderer's patches match their true track almost
+/// - track.tau_ncc = 0.9: the renderer's patches match their true track almost
 ///   exactly, so a stricter candidate threshold costs nothing and keeps the
 ///   moving panel's look-alikes out of the map (panel from 4 s, seeds 1-3,
 ///   HOHCT / none: 22.6 / 46.7, 22.4 / 79.8, 27.0 / 67.6 mm; with the
@@ -37,7 +37,7 @@ EngineParams<S> syntheticEngineParams() {
   p.sigma_px = S(0.5);
   p.max_promotions_per_frame = 2;
   p.sigma_alpha = S(2);
-  p.tau_track = 0.9f;
+  p.track.tau_ncc = 0.9f;
   return p;
 }
 
