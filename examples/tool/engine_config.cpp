@@ -168,6 +168,21 @@ bool apply(const Key& k, std::string_view value, P& p, std::string* why) {
 
 }  // namespace
 
+const RenamedKey* renamedEngineConfigKeys(int* count) {
+  static const RenamedKey table[] = {
+      {"chi2_search", "search.chi2_gate"},
+      {"n_sigma", "search.n_sigma"},
+      {"max_search_area_px", "search.max_search_area_px"},
+      {"search_budget_windows", "search.budget_windows"},
+      {"tau_ncc", "search.tau_ncc"},
+      {"track_half_window_px", "track.half_window_px"},
+      {"candidate_min_depth_m", "track.min_depth_m"},
+      {"tau_track", "track.tau_ncc"},
+  };
+  *count = int(sizeof table / sizeof table[0]);
+  return table;
+}
+
 bool parseEngineConfig(std::string_view text, const std::string& name, P* params,
                        std::string* error) {
   int n_keys = 0;
@@ -197,7 +212,14 @@ bool parseEngineConfig(std::string_view text, const std::string& name, P* params
     int found = -1;
     for (int i = 0; i < n_keys; ++i)
       if (key == table[i].name) found = i;
-    if (found < 0) return fail("unknown key '" + std::string(key) + "'");
+    if (found < 0) {
+      int n_renamed = 0;
+      const RenamedKey* renamed = renamedEngineConfigKeys(&n_renamed);
+      for (int i = 0; i < n_renamed; ++i)
+        if (key == renamed[i].old_key)
+          return fail("'" + std::string(key) + "' was renamed '" + renamed[i].new_key + "'");
+      return fail("unknown key '" + std::string(key) + "'");
+    }
     if (seen[found]) return fail("key '" + std::string(key) + "' given twice");
     seen[found] = true;
     std::string why;
