@@ -127,8 +127,8 @@ void runTable(int problems, int onlyM, int onlyR) {
       if (onlyM >= 0 && (m != onlyM || r != onlyR)) continue;
       ProblemRng rng(1000u * m + r);
       GeneratorOptions go;
-      go.outlierMinSigma = gOutlierMin;
-      go.outlierMaxSigma = gOutlierMax;
+      go.outlier_min_sigma = gOutlierMin;
+      go.outlier_max_sigma = gOutlierMax;
       std::vector<double> us[4], ev[4], lf[4], rh;
       int cut[4] = {};
       for (int p = 0; p < problems; ++p) {

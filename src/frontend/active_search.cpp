@@ -46,24 +46,24 @@ template <typename S>
 struct SearchRegion {
   S hx, hy;
   S s11, s12, s22, det;
-  S gate, gateDet;
-  S boxU, boxV;  // half-widths n_sigma sqrt(S_i(k, k))
-  int xMin, xMax, yMin, yMax;  // where a patch window fits
+  S gate, gate_det;
+  S box_u, box_v;  // half-widths n_sigma sqrt(S_i(k, k))
+  int x_min, x_max, y_min, y_max;  // where a patch window fits
 
   bool inside(int x, int y) const {
     const S dx = S(x) - hx;
     const S dy = S(y) - hy;
-    if (std::abs(dx) > boxU || std::abs(dy) > boxV) return false;
-    return s22 * dx * dx - S(2) * s12 * dx * dy + s11 * dy * dy <= gateDet;  // Eq. 9
+    if (std::abs(dx) > box_u || std::abs(dy) > box_v) return false;
+    return s22 * dx * dx - S(2) * s12 * dx * dy + s11 * dy * dy <= gate_det;  // Eq. 9
   }
 
   // Rows that can hold region pixels: the ellipse spans |dy| <= sqrt(chi2
   // S_22), cut by the box; one row of slack either side, the exact test
   // decides.
   void rows(int& y0, int& y1) const {
-    const S ext = std::fmin(boxV, std::sqrt(gate * s22));
-    y0 = clampToInt(std::ceil(hy - ext) - S(1), yMin, yMax + 1);
-    y1 = clampToInt(std::floor(hy + ext) + S(1), yMin - 1, yMax);
+    const S ext = std::fmin(box_v, std::sqrt(gate * s22));
+    y0 = clampToInt(std::ceil(hy - ext) - S(1), y_min, y_max + 1);
+    y1 = clampToInt(std::floor(hy + ext) + S(1), y_min - 1, y_max);
   }
 
   // The region's pixels in row y are [x0, x1] (empty when x0 > x1): the
@@ -77,10 +77,10 @@ struct SearchRegion {
     if (disc < S(0)) disc = S(0);
     const S half = std::sqrt(disc) / s22;
     const S centre = hx + s12 * dy / s22;
-    const S lo = std::fmax(centre - half, hx - boxU);
-    const S hi = std::fmin(centre + half, hx + boxU);
-    x0 = clampToInt(std::ceil(lo) - S(1), xMin, xMax + 1);
-    x1 = clampToInt(std::floor(hi) + S(1), xMin - 1, xMax);
+    const S lo = std::fmax(centre - half, hx - box_u);
+    const S hi = std::fmin(centre + half, hx + box_u);
+    x0 = clampToInt(std::ceil(lo) - S(1), x_min, x_max + 1);
+    x1 = clampToInt(std::floor(hi) + S(1), x_min - 1, x_max);
     while (x0 <= x1 && !inside(x0, y)) ++x0;
     while (x1 >= x0 && !inside(x1, y)) --x1;
   }
@@ -115,8 +115,8 @@ Status coarseToFine(const Patch& patch, const GreyImageView& image, const Search
   for (int k = 0; k < kKept; ++k) {
     if (kept[k].score == kZnccNoScore) break;
     const int reach = stride - 1;
-    const int ya = std::max(kept[k].y - reach, region.yMin);
-    const int yb = std::min(kept[k].y + reach, region.yMax);
+    const int ya = std::max(kept[k].y - reach, region.y_min);
+    const int yb = std::min(kept[k].y + reach, region.y_max);
     for (int y = ya; y <= yb; ++y) {
       int x0, x1;
       region.span(y, x0, x1);
@@ -164,13 +164,13 @@ Status activeSearch(const Patch& patch, const GreyImageView& image, const Vec2<S
   if (!std::isfinite(region.det)) return Status::kNonFinite;
   if (!(region.s11 > S(0)) || !(region.det > S(0))) return Status::kNotPositiveDefinite;
   region.gate = params.chi2_gate;
-  region.gateDet = params.chi2_gate * region.det;
-  region.boxU = params.n_sigma * std::sqrt(region.s11);
-  region.boxV = params.n_sigma * std::sqrt(region.s22);
-  region.xMin = Patch::kHalf;
-  region.xMax = image.width - 1 - Patch::kHalf;
-  region.yMin = Patch::kHalf;
-  region.yMax = image.height - 1 - Patch::kHalf;
+  region.gate_det = params.chi2_gate * region.det;
+  region.box_u = params.n_sigma * std::sqrt(region.s11);
+  region.box_v = params.n_sigma * std::sqrt(region.s22);
+  region.x_min = Patch::kHalf;
+  region.x_max = image.width - 1 - Patch::kHalf;
+  region.y_min = Patch::kHalf;
+  region.y_max = image.height - 1 - Patch::kHalf;
 
   // Bounded cost: the analytic area first (O(1), refuses a huge ellipse
   // before walking its rows), then the exact pixel count (a thin ellipse
@@ -183,7 +183,7 @@ Status activeSearch(const Patch& patch, const GreyImageView& image, const Vec2<S
   }
   int y0 = 0;
   int y1 = -1;
-  if (region.xMin <= region.xMax && region.yMin <= region.yMax) region.rows(y0, y1);
+  if (region.x_min <= region.x_max && region.y_min <= region.y_max) region.rows(y0, y1);
   // The spans of the first kCachedRows rows are kept from the count for the
   // scan (span() is a few square roots and exact tests per row; recomputing
   // it gives the same span, so the cache changes nothing but the cost).

@@ -165,7 +165,7 @@ std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const S* pair_blocks,
       detail::storeExtension(C, rows, t0, t1, e);
       ws.depth_vec[rows] = e.y0;
       ws.depth_vec[rows + 1] = e.y1;
-      ws.depth_d2[d + 1] = ws.depth_d2[d] + e.d2Increment;
+      ws.depth_d2[d + 1] = ws.depth_d2[d] + e.d2_increment;
       prefixRows[rows] = 2 * j;
       prefixRows[rows + 1] = 2 * j + 1;
       invDiag[rows] = S(1) / e.c00;

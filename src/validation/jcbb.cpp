@@ -89,7 +89,7 @@ Status validateJcbb(const Problem<S>& problem, const ValidationOptions& options,
       detail::PairExtension<S> e;
       if (!detail::joinPair<S>(Sj, g, C, K, k, j, yK, t0, t1, &e))
         return Status::kNotPositiveDefinite;  // S_KK is a principal block of S: S is not SPD
-      const S d2 = node_d2[j] + e.d2Increment;
+      const S d2 = node_d2[j] + e.d2_increment;
       if (!(d2 <= thresholds[rows + 2])) continue;  // not jointly compatible
       detail::storeExtension(C, rows, t0, t1, e);
       yK[rows] = e.y0;

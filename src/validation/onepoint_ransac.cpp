@@ -259,7 +259,7 @@ Status validateOnePointRansac(const Problem<S>& problem, const ValidationOptions
     detail::PairExtension<S> e;
     if (!detail::joinPair<S>(Sj, g, C, A, nA, j, y, t0, t1, &e))
       return Status::kNotPositiveDefinite;  // S_{A+j} is a principal block: S is not SPD
-    accepted[j] = e.d2Increment <= thresholds[2] ? 1 : 0;
+    accepted[j] = e.d2_increment <= thresholds[2] ? 1 : 0;
     kept += accepted[j];
   }
 

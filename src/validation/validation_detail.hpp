@@ -25,7 +25,7 @@ template <typename S>
 struct PairExtension {
   S c00, c10, c11;  ///< lower 2x2 Cholesky factor of the Schur complement
   S y0, y1;         ///< new entries of C^-1 v (v = g for S, w for L = S^-1)
-  S d2Increment;    ///< y0^2 + y1^2: the growth of the quadratic form
+  S d2_increment;    ///< y0^2 + y1^2: the growth of the quadratic form
 };
 
 /// Extend the Cholesky factor C (rows x rows, lower, rows even) of a
@@ -71,7 +71,7 @@ inline bool extendByPair(ConstMatrixView<S> C, int rows, S* t0, S* t1, S a00, S 
   out->c11 = c11;
   out->y0 = r0 / c00;
   out->y1 = (r1 - c10 * out->y0) / c11;
-  out->d2Increment = out->y0 * out->y0 + out->y1 * out->y1;
+  out->d2_increment = out->y0 * out->y0 + out->y1 * out->y1;
   return true;
 }
 

@@ -26,7 +26,7 @@ constexpr int kRows = H / kCell;  // 6
 struct Square {
   int x0, y0, side;
   std::uint8_t grey;
-  int cellX, cellY;  // the cell that holds all four corners (-1: spans two)
+  int cell_x, cell_y;  // the cell that holds all four corners (-1: spans two)
 };
 // All four corners of most squares lie in one cell; the last pair straddles
 // the boundary between cells (0, 5) and (1, 5); the first sits in the border.
@@ -109,7 +109,7 @@ TEST_CASE("corners of rendered squares: within 1 px, empty cells only, strongest
   // Every empty cell holding a square found it; the occupied one did not;
   // the border square's cell found nothing.
   for (const Square& s : kSquares)
-    if (s.cellX >= 0) CHECK(cellHit[s.cellY * kCols + s.cellX] == (gOccupied[s.cellY * kCols + s.cellX] == 0));
+    if (s.cell_x >= 0) CHECK(cellHit[s.cell_y * kCols + s.cell_x] == (gOccupied[s.cell_y * kCols + s.cell_x] == 0));
   CHECK_FALSE(cellHit[0]);
   // Strongest first: the brightest square's cell comes first, the dimmest
   // single square after the brighter ones.

@@ -27,8 +27,8 @@ class ProblemRng {
     return lo + int(engine_() % std::uint64_t(hi - lo + 1));
   }
   double normal() {  // Box–Muller
-    if (haveSpare_) {
-      haveSpare_ = false;
+    if (have_spare_) {
+      have_spare_ = false;
       return spare_;
     }
     double u1 = uniform();
@@ -36,13 +36,13 @@ class ProblemRng {
     const double u2 = uniform();
     const double rad = std::sqrt(-2.0 * std::log(u1));
     spare_ = rad * std::sin(6.283185307179586 * u2);
-    haveSpare_ = true;
+    have_spare_ = true;
     return rad * std::cos(6.283185307179586 * u2);
   }
 
  private:
   std::mt19937_64 engine_;
-  bool haveSpare_ = false;
+  bool have_spare_ = false;
   double spare_ = 0.0;
 };
 
@@ -54,9 +54,9 @@ struct GeneratedProblem {
 };
 
 struct GeneratorOptions {
-  double outlierMinSigma = 1.0;   // offsets from k sigma ...
-  double outlierMaxSigma = 30.0;  // ... to this
-  double poseScale = 1.0;         // scales the shared pose uncertainty
+  double outlier_min_sigma = 1.0;   // offsets from k sigma ...
+  double outlier_max_sigma = 30.0;  // ... to this
+  double pose_scale = 1.0;         // scales the shared pose uncertainty
 };
 
 /// One problem with m pairs and `outlierCount` planted outliers.
@@ -71,7 +71,7 @@ inline GeneratedProblem generateProblem(ProblemRng& rng, int m, int outlierCount
     for (int c = 0; c < 6; ++c) Apose(r, c) = rng.normal();
   Eigen::Matrix<double, 6, 1> sig;
   sig << 0.01, 0.01, 0.01, 0.004, 0.004, 0.004;
-  sig *= opt.poseScale;
+  sig *= opt.pose_scale;
   Eigen::Matrix<double, 6, 6> Ppose = sig.asDiagonal() * (Apose * Apose.transpose() / 6.0 +
                                                            0.2 * Eigen::Matrix<double, 6, 6>::Identity()) *
                                       sig.asDiagonal();
@@ -111,7 +111,7 @@ inline GeneratedProblem generateProblem(ProblemRng& rng, int m, int outlierCount
   for (int o = 0; o < outlierCount; ++o) {
     const int j = order[o];
     p.outliers.push_back(j);
-    const double k = rng.uniform(opt.outlierMinSigma, opt.outlierMaxSigma);
+    const double k = rng.uniform(opt.outlier_min_sigma, opt.outlier_max_sigma);
     const double a = rng.uniform(0.0, 6.283185307179586);
     const double sa = p.S(2 * j, 2 * j), sb = p.S(2 * j + 1, 2 * j), sc = p.S(2 * j + 1, 2 * j + 1);
     const double lambdaMax = 0.5 * (sa + sc) + std::sqrt(0.25 * (sa - sc) * (sa - sc) + sb * sb);

@@ -44,9 +44,9 @@ TEST_CASE("HOHCT equals brute-force enumeration on seeded EKF-like problems (dou
     const int m = 1 + i % 14;
     const int planted = rng.uniformInt(0, std::min(m, 6));
     GeneratorOptions go;
-    go.outlierMinSigma = rng.uniform(0.5, 4.0);  // from invisible to blatant
-    go.outlierMaxSigma = go.outlierMinSigma + rng.uniform(0.0, 30.0);
-    go.poseScale = rng.uniform(0.3, 3.0);
+    go.outlier_min_sigma = rng.uniform(0.5, 4.0);  // from invisible to blatant
+    go.outlier_max_sigma = go.outlier_min_sigma + rng.uniform(0.0, 30.0);
+    go.pose_scale = rng.uniform(0.3, 3.0);
     const GeneratedProblem p = generateProblem(rng, m, planted, go);
     std::uint8_t accepted[ConfigD::kMaxPairs];
     ValidationResult<double> res;
@@ -158,7 +158,7 @@ TEST_CASE("HOHCT's reported D² equals the direct D² for large m and for the gr
     const int m = rng.uniformInt(15, 64);
     const int planted = rng.uniformInt(0, 6);  // beyond r_max = 3 sometimes
     GeneratorOptions go;
-    go.outlierMinSigma = 5.0;
+    go.outlier_min_sigma = 5.0;
     const GeneratedProblem p = generateProblem(rng, m, planted, go);
     std::uint8_t accepted[ConfigD::kMaxPairs];
     ValidationResult<double> res;

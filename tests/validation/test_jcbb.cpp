@@ -36,8 +36,8 @@ TEST_CASE("JCBB is jointly compatible and never larger than HOHCT; how often it 
   for (int i = 0; i < kProblems; ++i) {
     const int m = 1 + i % 20;
     GeneratorOptions go;
-    go.outlierMinSigma = rng.uniform(0.5, 3.0);
-    go.outlierMaxSigma = go.outlierMinSigma + rng.uniform(0.0, 12.0);
+    go.outlier_min_sigma = rng.uniform(0.5, 3.0);
+    go.outlier_max_sigma = go.outlier_min_sigma + rng.uniform(0.0, 12.0);
     const GeneratedProblem p = generateProblem(rng, m, rng.uniformInt(0, std::min(m, 5)), go);
     std::uint8_t accJ[ConfigD::kMaxPairs], accH[ConfigD::kMaxPairs];
     ValidationResult<double> rj, rh;
@@ -97,8 +97,8 @@ TEST_CASE("JCBB and HOHCT both catch blatant outliers") {
   for (int i = 0; i < 300; ++i) {
     const int m = rng.uniformInt(3, 20);
     GeneratorOptions go;
-    go.outlierMinSigma = 40.0;
-    go.outlierMaxSigma = 60.0;
+    go.outlier_min_sigma = 40.0;
+    go.outlier_max_sigma = 60.0;
     const int planted = rng.uniformInt(0, 3);
     const GeneratedProblem p = generateProblem(rng, m, planted, go);
     std::uint8_t accJ[ConfigD::kMaxPairs], accH[ConfigD::kMaxPairs];

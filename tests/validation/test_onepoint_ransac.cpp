@@ -123,9 +123,9 @@ TEST_CASE("1-point RANSAC equals its Eigen reference when every hypothesis is tr
     // all (nc log nc <= 34.5), and then every such one gives the same A.
     const int m = 1 + i % 13;
     GeneratorOptions go;
-    go.outlierMinSigma = rng.uniform(0.5, 4.0);
-    go.outlierMaxSigma = go.outlierMinSigma + rng.uniform(0.0, 30.0);
-    go.poseScale = rng.uniform(0.3, 3.0);
+    go.outlier_min_sigma = rng.uniform(0.5, 4.0);
+    go.outlier_max_sigma = go.outlier_min_sigma + rng.uniform(0.0, 30.0);
+    go.pose_scale = rng.uniform(0.3, 3.0);
     const GeneratedProblem p = generateProblem(rng, m, rng.uniformInt(0, std::min(m, 8)), go);
     std::uint8_t acc[ConfigD::kMaxPairs];
     ValidationResult<double> res;
@@ -162,8 +162,8 @@ TEST_CASE("1-point RANSAC rejects planted gross outliers and keeps clear inliers
   for (int i = 0; i < kProblems; ++i) {
     const int m = 5 + i % 40;
     GeneratorOptions go;
-    go.outlierMinSigma = 20.0;  // gross: 20..40 sigma along the pair's widest axis
-    go.outlierMaxSigma = 40.0;
+    go.outlier_min_sigma = 20.0;  // gross: 20..40 sigma along the pair's widest axis
+    go.outlier_max_sigma = 40.0;
     GeneratedProblem p = generateProblem(rng, m, rng.uniformInt(1, std::max(1, m / 3)), go);
     // Clear inliers: the inlier innovations shrunk to half their spread, so
     // no inlier is near its gate (the unshrunk case is measured below).
@@ -248,9 +248,9 @@ TEST_CASE("1-point RANSAC against HOHCT (= brute force) and JCBB: agreement figu
   for (int i = 0; i < kProblems; ++i) {
     const int m = 2 + i % 19;  // up to 20: HOHCT exact at every level
     GeneratorOptions go;
-    go.outlierMinSigma = rng.uniform(0.5, 5.0);
-    go.outlierMaxSigma = go.outlierMinSigma + rng.uniform(0.0, 25.0);
-    go.poseScale = rng.uniform(0.3, 3.0);
+    go.outlier_min_sigma = rng.uniform(0.5, 5.0);
+    go.outlier_max_sigma = go.outlier_min_sigma + rng.uniform(0.0, 25.0);
+    go.pose_scale = rng.uniform(0.3, 3.0);
     const GeneratedProblem p = generateProblem(rng, m, rng.uniformInt(0, std::min(m - 1, 5)), go);
     std::uint8_t accO[ConfigD::kMaxPairs], accH[ConfigD::kMaxPairs], accJ[ConfigD::kMaxPairs],
         accI[ConfigD::kMaxPairs];
@@ -324,7 +324,7 @@ TEST_CASE("1-point RANSAC against HOHCT (= brute force) and JCBB: agreement figu
 TEST_CASE("1-point RANSAC is deterministic: same problem, same answer") {
   ProblemRng rng(99);
   GeneratorOptions go;
-  go.outlierMinSigma = 2.0;
+  go.outlier_min_sigma = 2.0;
   for (int i = 0; i < 50; ++i) {
     const int m = 3 + i;
     const GeneratedProblem p = generateProblem(rng, m, m / 4, go);
@@ -404,8 +404,8 @@ TEST_CASE("1-point RANSAC options: the cap is flagged, bad values refused") {
   REQUIRE(ok(v.configure(o)));
   ProblemRng rng(3);
   GeneratorOptions go;
-  go.outlierMinSigma = 20.0;
-  go.outlierMaxSigma = 30.0;
+  go.outlier_min_sigma = 20.0;
+  go.outlier_max_sigma = 30.0;
   int flagged = 0;
   for (int i = 0; i < 20; ++i) {
     const GeneratedProblem p = generateProblem(rng, 30, 10, go);

@@ -18,8 +18,8 @@ namespace {
 GeneratedProblem fourOutliers(std::uint64_t seed) {
   ProblemRng rng(seed);
   GeneratorOptions go;
-  go.outlierMinSigma = 25.0;
-  go.outlierMaxSigma = 40.0;
+  go.outlier_min_sigma = 25.0;
+  go.outlier_max_sigma = 40.0;
   return generateProblem(rng, 20, 4, go);
 }
 

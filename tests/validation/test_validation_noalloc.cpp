@@ -38,7 +38,7 @@ TEST_CASE("validators allocate nothing") {
   std::vector<Eigen::VectorXf> gf;
   for (int i = 0; i < 40; ++i) {
     GeneratorOptions go;
-    go.outlierMinSigma = 3.0;
+    go.outlier_min_sigma = 3.0;
     problems.push_back(generateProblem(rng, 1 + (i * 7) % 64, i % 6, go));
     Sf.push_back(problems.back().S.cast<float>());
     gf.push_back(problems.back().g.cast<float>());
