@@ -37,7 +37,10 @@ struct EngineParams {
   /// 752x480 the real sequences use at most 12 400, the median 11 100). The
   /// engine lowers each feature's max_search_area_px to its share of what is
   /// left of budget_windows.
-  ActiveSearchParams<S> search = defaultSearch();
+  /// (In field order: chi2_gate, n_sigma, max_search_area_px,
+  /// budget_windows, tau_ncc, subpixel. Braces rather than a function
+  /// returning them: 700 B less flash on the Cortex-M7.)
+  ActiveSearchParams<S> search{S(5.991), S(3), S(900), 20000, 0.8f, true};
   // Validation (SPEC §5).
   ValidationMethod validator = ValidationMethod::kHohct;
   ValidationOptions validation{};
@@ -63,7 +66,8 @@ struct EngineParams {
   /// of the rotation the filter is unsure of between two frames (the
   /// engine sets each call's half_window_px to that window's); track.tau_ncc
   /// (0.85) is the least ZNCC that keeps a candidate.
-  TrackParams track = defaultTrack();
+  /// (In field order: half_window_px, tau_ncc, subpixel, min_depth_m.)
+  TrackParams track{4, 0.85f, true, 0.25f};
   int candidate_max_age = 90;      ///< frames a candidate may wait for parallax
   /// Candidates promoted in one frame at most; 0 = no limit (the paper).
   /// Beyond the paper: candidates detected together reach the parallax (or
@@ -81,20 +85,6 @@ struct EngineParams {
   /// Optional monotonic clock for the per-stage times; null gives zeros (the
   /// core reads no clock of its own).
   std::int64_t (*clock_ns)() = nullptr;
-
-  /// The engine's search and tracking defaults (where they differ from
-  /// ActiveSearchParams' and TrackParams' own).
-  static ActiveSearchParams<S> defaultSearch() {
-    ActiveSearchParams<S> a;
-    a.max_search_area_px = S(900);
-    return a;
-  }
-  static TrackParams defaultTrack() {
-    TrackParams t;
-    t.half_window_px = 4;
-    t.tau_ncc = 0.85f;
-    return t;
-  }
 };
 
 /// True when every parameter is in its range (positive and finite sigmas

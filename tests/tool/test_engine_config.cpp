@@ -158,6 +158,25 @@ TEST_CASE("every key written parses back, alone, to the value written") {
   CHECK(sameBytes(all, p));
 }
 
+TEST_CASE("the engine's search and tracking defaults") {
+  // EngineParams sets them by position (engine_params.hpp); these are the
+  // values it had as flat fields.
+  const EngineParams<float> p;
+  CHECK(p.search.chi2_gate == 5.991f);
+  CHECK(p.search.n_sigma == 3.0f);
+  CHECK(p.search.max_search_area_px == 900.0f);
+  CHECK(p.search.budget_windows == 20000);
+  CHECK(p.search.tau_ncc == 0.8f);
+  CHECK(p.search.subpixel);
+  CHECK(p.track.half_window_px == 4);
+  CHECK(p.track.tau_ncc == 0.85f);
+  CHECK(p.track.subpixel);
+  CHECK(p.track.min_depth_m == 0.25f);
+  const EngineParams<double> d;
+  CHECK(d.search.chi2_gate == 5.991);
+  CHECK(d.search.max_search_area_px == 900.0);
+}
+
 TEST_CASE("a key of an earlier version is an error naming its new key") {
   EngineParams<float> p;
   const EngineParams<float> before = p;
