@@ -43,15 +43,14 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
                                         Filter<C>& filter, FeatureMap<C>& map,
                                         FrameResult<S>& out) {
   const EngineParams<S>& params = *ctx.params;
-  TrackParams tp;
-  tp.tauNcc = params.tau_track;
+  TrackParams tp = params.track;  // its half_window_px is set per candidate below
   const Pose<S> now_pose = filter.pose();
   // The rotation between the previous and this frame is uncertain by about
   // sigma_w dt; three sigma of it in pixels widen every candidate's window.
   const ConstMatrixView<S> P = filter.P();
   S var_w = S(0);
   for (int k = 0; k < 3; ++k) var_w = std::fmax(var_w, P(L::kW + k, L::kW + k));
-  const S margin = S(params.track_half_window_px) +
+  const S margin = S(params.track.half_window_px) +
                    S(3) * ctx.camera->intrinsics().fx * std::sqrt(var_w) * ctx.dt;
   const int visible = map.visibleCount(filter.featureCount());
   // The map's inverse-depth prior, computed when a promotion first needs it
@@ -66,9 +65,9 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
     PatchMatch<S> match;
     CandidateWindow<S> window;
     Status st = predictCandidateWindow<S>(*ctx.camera, ctx.prev_pose, c.uv_last, now_pose,
-                                          params.candidate_min_depth_m, margin, window);
+                                          S(params.track.min_depth_m), margin, window);
     if (st == Status::kOk) {
-      tp.halfWindow_px = window.halfWindow_px;
+      tp.half_window_px = window.half_window_px;
       st = trackPatch<S>(c.patch, image, window.centre, tp, match);
     }
     const bool lost = st != Status::kOk || match.outcome != MatchOutcome::kMatched ||
@@ -167,7 +166,7 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
   const std::int64_t t0 = now(ctx.params->clock_ns);
   const int cols = detector_.gridCols(image.width), rows = detector_.gridRows(image.height);
   const int cells = cols * rows;
-  const int cell = detector_.params().cellSize_px;
+  const int cell = detector_.params().cell_size_px;
   for (int k = 0; k < cells; ++k) occupied_[k] = 0;
   int n_avoid = 0;
   auto mark = [&](const Vec2<S>& uv) {
@@ -199,7 +198,7 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
   }
   // Rotate the first cell scanned so a bounded scan covers the image over frames.
   detect_start_cell_ =
-      (detect_start_cell_ + detector_.params().maxCellsPerCall) % (cells > 0 ? cells : 1);
+      (detect_start_cell_ + detector_.params().max_cells_per_call) % (cells > 0 ? cells : 1);
   out.times.detection_us += stageMicroseconds(t0, now(ctx.params->clock_ns));
 }
 

@@ -19,8 +19,8 @@ namespace {
 BatchValidator<ConfigD>& exactValidatorD() {
   static BatchValidator<ConfigD> v;
   ValidationOptions o;
-  o.maxRejected = kMaxRejectDepth;  // >= m - 1 for m <= 14: always exact
-  o.hypothesisBudget = std::int64_t(1) << 40;
+  o.max_rejected = kMaxRejectDepth;  // >= m - 1 for m <= 14: always exact
+  o.hypothesis_budget = std::int64_t(1) << 40;
   REQUIRE(ok(v.configure(o)));
   return v;
 }
@@ -44,14 +44,14 @@ TEST_CASE("HOHCT equals brute-force enumeration on seeded EKF-like problems (dou
     const int m = 1 + i % 14;
     const int planted = rng.uniformInt(0, std::min(m, 6));
     GeneratorOptions go;
-    go.outlierMinSigma = rng.uniform(0.5, 4.0);  // from invisible to blatant
-    go.outlierMaxSigma = go.outlierMinSigma + rng.uniform(0.0, 30.0);
-    go.poseScale = rng.uniform(0.3, 3.0);
+    go.outlier_min_sigma = rng.uniform(0.5, 4.0);  // from invisible to blatant
+    go.outlier_max_sigma = go.outlier_min_sigma + rng.uniform(0.0, 30.0);
+    go.pose_scale = rng.uniform(0.3, 3.0);
     const GeneratedProblem p = generateProblem(rng, m, planted, go);
     std::uint8_t accepted[ConfigD::kMaxPairs];
     ValidationResult<double> res;
     REQUIRE(ok(v.validate(ValidationMethod::kHohct, viewOf(p.S), p.g.data(), accepted, &res)));
-    CHECK_FALSE(res.budgetHit);
+    CHECK_FALSE(res.budget_hit);
     const BruteForce bf = bruteForce(p, [&](int d) { return v.threshold(d); });
     const std::uint64_t mask = maskOf(accepted, m);
     const double direct = directD2(p, mask);
@@ -87,8 +87,8 @@ TEST_CASE("HOHCT equals brute-force enumeration on seeded EKF-like problems (dou
 TEST_CASE("HOHCT in float agrees with double brute force on the rejected count") {
   static BatchValidator<ConfigF> v;
   ValidationOptions o;
-  o.maxRejected = kMaxRejectDepth;
-  o.hypothesisBudget = std::int64_t(1) << 40;
+  o.max_rejected = kMaxRejectDepth;
+  o.hypothesis_budget = std::int64_t(1) << 40;
   REQUIRE(ok(v.configure(o)));
   BatchValidator<ConfigD>& vd = exactValidatorD();
   ProblemRng rng(77);
@@ -158,7 +158,7 @@ TEST_CASE("HOHCT's reported D² equals the direct D² for large m and for the gr
     const int m = rng.uniformInt(15, 64);
     const int planted = rng.uniformInt(0, 6);  // beyond r_max = 3 sometimes
     GeneratorOptions go;
-    go.outlierMinSigma = 5.0;
+    go.outlier_min_sigma = 5.0;
     const GeneratedProblem p = generateProblem(rng, m, planted, go);
     std::uint8_t accepted[ConfigD::kMaxPairs];
     ValidationResult<double> res;
@@ -175,7 +175,7 @@ TEST_CASE("HOHCT's reported D² equals the direct D² for large m and for the gr
     CHECK(direct <= v.threshold(2 * kept));  // jointly compatible, also when greedy
     CHECK(res.r == m - kept);
     worst = std::max(worst, rel);
-    greedy += res.budgetHit ? 1 : 0;
+    greedy += res.budget_hit ? 1 : 0;
   }
   std::printf("HOHCT m=15..64: worst |d2 - direct| / direct = %.3g; %d greedy fallbacks\n", worst,
               greedy);
