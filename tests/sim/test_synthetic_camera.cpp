@@ -4,6 +4,7 @@
 
 #include <didslam/sim/synthetic_camera.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -226,4 +227,42 @@ TEST_CASE("camera: two cameras with the same config deliver bit-identical sequen
   }
   CHECK(identical == 20);
   CHECK(differ == 20);
+}
+
+TEST_CASE("camera: a shake turns the ground truth by its angle on its frames only, and open checks it") {
+  SyntheticCameraConfig c = shortRun(12);
+  c.shake.frame = 5;
+  c.shake.degrees = 30.0;
+  c.shake.frames = 3;  // turned on frames 5, 6, 7; back on 8
+  SyntheticCamera cam(c, g_buffer, sizeof g_buffer);
+  REQUIRE(cam.open() == Status::kOk);
+  for (int k = 0; k < 12; ++k) {
+    Pose<double> T, plain = trajectoryPose(TrajectoryKind::kRail, double(cam.frameTime(k)) * 1e-9);
+    REQUIRE(cam.groundTruth(k, &T) == Status::kOk);
+    CHECK((T.r_WC - plain.r_WC).norm() < 1e-12);  // a pure rotation: the centre stays
+    // The relative rotation plain^-1 * T is 30 degrees about the camera's y axis.
+    const Mat3<double> R = rotationMatrix<double>(plain.q_WC).transpose() * rotationMatrix<double>(T.q_WC);
+    const double angle_deg = std::acos(std::min(1.0, 0.5 * (R.trace() - 1.0))) * 180.0 / 3.141592653589793;
+    const bool turned = k >= 5 && k < 8;
+    CHECK(angle_deg == doctest::Approx(turned ? 30.0 : 0.0).epsilon(1e-9));
+    if (turned) CHECK(R(0, 2) == doctest::Approx(std::sin(30.0 * 3.141592653589793 / 180.0)));
+  }
+  SyntheticCameraConfig stays = c;
+  stays.shake.frames = 0;  // stays turned to the end
+  SyntheticCamera turned(stays, g_buffer, sizeof g_buffer);
+  REQUIRE(turned.open() == Status::kOk);
+  Pose<double> T0, T11;
+  REQUIRE(turned.groundTruth(11, &T11) == Status::kOk);
+  T0 = trajectoryPose(TrajectoryKind::kRail, double(turned.frameTime(11)) * 1e-9);
+  CHECK(std::fabs(std::fabs(T11.q_WC.dot(T0.q_WC)) - std::cos(15.0 * 3.141592653589793 / 180.0)) < 1e-9);
+  for (double bad : {181.0, -200.0, std::nan("")}) {
+    SyntheticCameraConfig b = c;
+    b.shake.degrees = bad;
+    SyntheticCamera cb(b, g_buffer, sizeof g_buffer);
+    CHECK(cb.open() == Status::kInvalidArgument);
+  }
+  SyntheticCameraConfig b = c;
+  b.shake.frames = -1;
+  SyntheticCamera cb(b, g_buffer, sizeof g_buffer);
+  CHECK(cb.open() == Status::kInvalidArgument);
 }

@@ -52,7 +52,8 @@ SyntheticCamera::SyntheticCamera(const SyntheticCameraConfig& config, std::uint8
 Status SyntheticCamera::doOpen() {
   const SyntheticCameraConfig& c = config_;
   if (buffer_ == nullptr || !sizeInRange(c.width, c.height) || !(c.fps > 0.0) || !std::isfinite(c.fps) ||
-      c.frame_count < 1 || !(c.noise_sigma >= 0.0) || !std::isfinite(c.noise_sigma))
+      c.frame_count < 1 || !(c.noise_sigma >= 0.0) || !std::isfinite(c.noise_sigma) ||
+      !(std::fabs(c.shake.degrees) <= 180.0) || c.shake.frames < 0)
     return Status::kInvalidArgument;
   const CameraIntrinsics<double> k =
       c.intrinsics.width == 0 ? defaultIntrinsics(c.width, c.height) : c.intrinsics;
@@ -142,7 +143,8 @@ int SyntheticCamera::referencePoints(ReferencePoint<double>* out, int max) const
 Status SyntheticCamera::groundTruth(int index, Pose<double>* T_WC) const {
   if (T_WC == nullptr) return Status::kInvalidArgument;
   if (index < 0 || index >= config_.frame_count) return Status::kNotFound;
-  *T_WC = trajectoryPose(config_.trajectory, double(frameTime(index)) * 1e-9);
+  *T_WC = shakenPose(trajectoryPose(config_.trajectory, double(frameTime(index)) * 1e-9),
+                     config_.shake, index);
   return Status::kOk;
 }
 

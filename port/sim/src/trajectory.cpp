@@ -74,4 +74,11 @@ Pose<double> trajectoryPose(TrajectoryKind kind, double t_s) {
   return kind == TrajectoryKind::kRail ? rail(t_s) : handHeld(t_s);
 }
 
+Pose<double> shakenPose(const Pose<double>& T_WC, const TrajectoryShake& shake, int index) {
+  if (!shake.active(index)) return T_WC;
+  Pose<double> turned = T_WC;
+  turned.q_WC = quatMultiply(T_WC.q_WC, axisAngle(1, shake.degrees * kDeg));
+  return turned;
+}
+
 }  // namespace didslam::sim

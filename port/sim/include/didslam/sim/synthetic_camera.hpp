@@ -25,6 +25,9 @@ struct SyntheticCameraConfig {
   double fps = 15.0;        ///< frames per second, as the paper
   int frame_count = 600;    ///< frames before kEndOfStream
   TrajectoryKind trajectory = TrajectoryKind::kRail;
+  /// A rotation jump on top of the trajectory (trajectory.hpp); off by
+  /// default. The ground truth includes it.
+  TrajectoryShake shake{};
   SceneSwitches switches{};  ///< all off by default
   std::uint64_t seed = 1;    ///< textures, switches' randomness and sensor noise
   double noise_sigma = 0.0;  ///< grey levels; 0 = exact images
@@ -44,7 +47,8 @@ CameraIntrinsics<double> defaultIntrinsics(int width, int height);
 /// - open(): kInvalidArgument for a null buffer or a bad config (size not in
 ///   1..kMaxRender*, fps <= 0, frame_count < 1, invalid intrinsics or of
 ///   another size, noise_sigma < 0 or NaN, intrinsics whose distortion cannot
-///   be inverted at the image corners); kUnsupportedFormat when the buffer is
+///   be inverted at the image corners, a shake of more than 180 degrees, a
+///   non-finite one or one with frames < 0); kUnsupportedFormat when the buffer is
 ///   smaller than width x height. open() rewinds to frame 0.
 /// - configure(): a request of 0 keeps the configured value; another size is
 ///   granted when the buffer holds it and the calibration is the default one

@@ -26,4 +26,24 @@ constexpr double kRailPeriod_s = 10.0;
 /// marker in view.
 Pose<double> trajectoryPose(TrajectoryKind kind, double t_s);
 
+/// A violent shake (a scenario that breaks tracking): from frame `frame` on,
+/// the camera is turned by `degrees` about its own y axis (a pan; y points
+/// down, so a positive angle turns the optical axis to the right), between
+/// two frames, for `frames` frames, then turned back between two frames;
+/// frames == 0 keeps it turned to the end. frame < 0: no shake.
+struct TrajectoryShake {
+  int frame = -1;
+  double degrees = 0.0;
+  int frames = 0;
+
+  bool active(int index) const {
+    return frame >= 0 && index >= frame && (frames == 0 || index < frame + frames);
+  }
+};
+
+/// T_WC turned by the shake when it is active at frame `index`: the turn is
+/// applied in the camera frame (q_WC * q_y), so the camera centre stays put
+/// and the jump is a pure rotation of |degrees|.
+Pose<double> shakenPose(const Pose<double>& T_WC, const TrajectoryShake& shake, int index);
+
 }  // namespace didslam::sim
