@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <string>
 
 namespace didslam::tool {
 
@@ -29,6 +30,22 @@ inline bool parseRealNumber(const char* text, double lo, double hi, double* out)
   if (errno != 0 || *end != '\0' || !std::isfinite(v) || v < lo || v > hi) return false;
   *out = v;
   return true;
+}
+
+/// Splits "a:b:c" at each `sep` into at most `max` parts; the count, or -1
+/// for null text or more than `max` parts. Parts may be empty (the number
+/// parsers above then refuse them).
+inline int splitFields(const char* text, char sep, std::string* parts, int max) {
+  if (text == nullptr) return -1;
+  int n = 0;
+  const char* begin = text;
+  for (const char* c = text;; ++c) {
+    if (*c != sep && *c != '\0') continue;
+    if (n == max) return -1;
+    parts[n++].assign(begin, c);
+    if (*c == '\0') return n;
+    begin = c + 1;
+  }
 }
 
 }  // namespace didslam::tool

@@ -27,6 +27,7 @@
 #include "option_values.hpp"
 #include "run_outputs.hpp"
 #include "run_plot.hpp"
+#include "run_scenarios.hpp"
 #include "run_sources.hpp"
 #include "trajectory_metrics.hpp"
 #include "trajectory_svg.hpp"
@@ -56,7 +57,8 @@ void runHelp(std::FILE* out) {
       "                   [--fps F] [--out DIR] [--dump-problems FILE] [--quiet]\n"
       "       synthetic sequence only: [--trajectory rail|handheld] [--moving-object]\n"
       "                   [--moving-object-start S] [--repeated-pattern] [--flicker]\n"
-      "                   [--noise GREY] [--seed N]\n"
+      "                   [--noise GREY] [--seed N] [--shake FRAME:DEGREES[:FRAMES]]\n"
+      "       any source: [--cover START:FRAMES] [--freeze START:FRAMES] [--blank START:FRAMES]\n"
       "       didslam run --help-config   (every --config key with its default)\n"
       "\n"
       "Without --dataset or --camera: the built-in synthetic sequence (424x240 at 15 fps,\n"
@@ -76,7 +78,8 @@ void runHelp(std::FILE* out) {
       "                  --moving-object)\n"
       "  --noise GREY    sensor noise of the synthetic camera, grey levels (default 0;\n"
       "                  the engine tests use 2)\n"
-      "Ctrl-C stops cleanly: the files hold every frame done.\n");
+      "Ctrl-C stops cleanly: the files hold every frame done.\n\n");
+  scenarioHelp(out);
 }
 
 struct RunOptions {
@@ -88,6 +91,7 @@ struct RunOptions {
   bool help_config = false;
   sim::SyntheticCameraConfig synthetic;
   bool synthetic_switch = false;  // a synthetic-only option was given
+  RunScenarios scenarios;         // --cover, --freeze, --blank, --shake
 };
 
 // The options of the source, the output files and the frame budget.
@@ -158,13 +162,18 @@ OptionParser::Parsed parseRunOptions(int argc, char** argv, RunOptions* o) {
   OptionParser p("didslam run", "try --help", runHelp);
   addSourceOptions(p, o);
   addSyntheticOptions(p, o);
+  bool shake = false;
+  addScenarioOptions(p, &o->scenarios, &shake);
   const OptionParser::Parsed parsed = p.parse(argc, argv);
   if (parsed != OptionParser::Parsed::kOk) return parsed;
+  o->synthetic_switch = o->synthetic_switch || shake;
+  o->synthetic.shake = o->scenarios.shake;
   const bool real = !o->dataset.empty() || !o->camera.empty();
   const char* conflict = nullptr;
-  if (!o->dataset.empty() && !o->camera.empty()) conflict = "--dataset and --camera exclude each other";
+  if (!o->scenarios.error.empty()) conflict = o->scenarios.error.c_str();
+  else if (!o->dataset.empty() && !o->camera.empty()) conflict = "--dataset and --camera exclude each other";
   else if (real && o->synthetic_switch)
-    conflict = "--trajectory, --seed, --noise, --moving-object(-start), --repeated-pattern and --flicker are for the synthetic sequence";
+    conflict = "--trajectory, --seed, --noise, --moving-object(-start), --repeated-pattern, --flicker and --shake are for the synthetic sequence";
   else if (!real && (!o->calib.empty() || !o->refs.empty()))
     conflict = "--calib and --refs need --dataset or --camera";
   if (conflict == nullptr) return parsed;
@@ -253,8 +262,15 @@ void showProgress(long done, long total, double mean_us) {
 struct PolicySource {
   RunSource& src;
   RunTally* tally;
+  FrameDisturbance* disturbance;  // --cover, --freeze, --blank
 
   Status acquire(int timeout_ms, Frame* frame) {
+    const Status st = acquireFromPort(timeout_ms, frame);
+    disturbance->apply(st, frame);
+    return st;
+  }
+
+  Status acquireFromPort(int timeout_ms, Frame* frame) {
     const int kMaxTimeouts = 10;  // a camera silent for 10 s is given up
     int timeouts = 0;
     for (;;) {
@@ -309,6 +325,7 @@ std::string summarise(const RunOptions& o, const RunSource& src, const EnginePar
       t.acquired, t.processed, t.refused, t.skipped, t.interrupted ? " (interrupted)" : "");
   if (t.timeouts || t.reopened) add("camera      %ld timeouts, %ld reopenings\n", t.timeouts, t.reopened);
   if (!t.stop_reason.empty()) add("stopped     %s\n", t.stop_reason.c_str());
+  s += scenarioSummary(o.scenarios);
   if (t.processed > 0) {
     const double mean = t.sum_t / double(t.processed);
     const double sd = std::sqrt(std::fmax(0.0, t.sum_t2 / double(t.processed) - mean * mean));
@@ -515,11 +532,15 @@ bool openRunFiles(const RunOptions& o, const RunSource& src, RunOutputs* out, Pr
 
 // The frames, from the metric start to the end of the source, Ctrl-C or
 // --max-frames. 0, or 1 when the run could not start (reason printed).
-int runFrames(const RunOptions& o, RunSource& src, const EngineParams<S>& params, RunOutputs& out,
+int runFrames(RunOptions& o, RunSource& src, const EngineParams<S>& params, RunOutputs& out,
               ProblemDump& dump, RunTally* tally) {
   static Engine<Cfg> engine;  // about a megabyte: not on the stack
   RunSink sink(o, src, params, engine, out, dump, tally);
-  PolicySource source{src, tally};
+  // The scenarios' frame buffer, once, from the source's size.
+  FrameDisturbance& disturbance = o.scenarios.frames;  // counts what it applied
+  std::vector<std::uint8_t> disturbed(disturbance.bufferBytes(src.calibration.width, src.calibration.height));
+  disturbance.setBuffer(disturbed.data(), disturbed.size());
+  PolicySource source{src, tally, &disturbance};
   g_interrupted = 0;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);

@@ -1,6 +1,7 @@
 # Tool-side code of `didslam` (examples/tool): trajectory evaluation, the
-# --config format, run.png, and `didslam run` end to end (outputs, bad usage, an
-# interrupted run, and the real checkerboard sequence when its data is here).
+# --config format, run.png, the scenario filter (--cover/--freeze/--blank),
+# and `didslam run` end to end (outputs, bad usage, an interrupted run, the
+# scenarios, and the real checkerboard sequence when its data is here).
 didslam_add_test(test_trajectory_metrics test_trajectory_metrics.cpp
   ${PROJECT_SOURCE_DIR}/examples/tool/trajectory_metrics.cpp)
 didslam_add_test(test_engine_config test_engine_config.cpp
@@ -10,7 +11,9 @@ didslam_add_test(test_run_plot test_run_plot.cpp
   ${PROJECT_SOURCE_DIR}/examples/tool/plot_raster.cpp
   ${PROJECT_SOURCE_DIR}/examples/tool/png_writer.cpp
   ${PROJECT_SOURCE_DIR}/examples/tool/trajectory_metrics.cpp)
-foreach(t test_trajectory_metrics test_engine_config test_run_plot)
+didslam_add_test(test_frame_disturbance test_frame_disturbance.cpp
+  ${PROJECT_SOURCE_DIR}/examples/tool/frame_disturbance.cpp)
+foreach(t test_trajectory_metrics test_engine_config test_run_plot test_frame_disturbance)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/examples/tool)
 endforeach()
 
@@ -55,6 +58,20 @@ if(DIDSLAM_BUILD_EXAMPLES AND TARGET didslam_port_file)
       $<TARGET_FILE:didslam> $<TARGET_FILE:make_synthetic_dataset> "${CMAKE_CROSSCOMPILING_EMULATOR}")
   set_tests_properties(test_run_dataset PROPERTIES TIMEOUT 900)
   didslam_mark_long(test_run_dataset)
+endif()
+
+# Scenarios that break tracking (--cover, --freeze, --blank, --shake), on the
+# synthetic rail and, with the file port, --cover on a dataset.
+if(DIDSLAM_BUILD_EXAMPLES)
+  set(scenario_dataset_maker "")
+  if(TARGET make_synthetic_dataset)
+    set(scenario_dataset_maker $<TARGET_FILE:make_synthetic_dataset>)
+  endif()
+  add_test(NAME test_run_scenarios
+    COMMAND ${DIDSLAM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_scenarios_test.sh
+      $<TARGET_FILE:didslam> "${scenario_dataset_maker}" "${CMAKE_CROSSCOMPILING_EMULATOR}")
+  set_tests_properties(test_run_scenarios PROPERTIES TIMEOUT 900)
+  didslam_mark_long(test_run_scenarios)
 endif()
 
 # House rule (issue 11): no function in examples/ over 80 lines. A static
