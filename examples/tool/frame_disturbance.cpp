@@ -1,6 +1,7 @@
 // The scenarios of `didslam run` that break tracking (frame_disturbance.hpp).
 #include "frame_disturbance.hpp"
 
+#include <cmath>
 #include <cstring>
 
 namespace didslam::tool {
@@ -11,12 +12,14 @@ const char* toString(Disturbance d) {
     case Disturbance::kCover: return "cover";
     case Disturbance::kFreeze: return "freeze";
     case Disturbance::kBlank: return "blank";
+    case Disturbance::kTurn: return "shake";
   }
   return "?";
 }
 
-Status FrameDisturbance::add(Disturbance kind, long start, long frames) {
-  if (kind == Disturbance::kNone || start < 1 || frames < 1 || overlapping(start, frames) != nullptr)
+Status FrameDisturbance::add(Disturbance kind, long start, long frames, double degrees) {
+  if (kind == Disturbance::kNone || start < 1 || frames < 1 || overlapping(start, frames) != nullptr ||
+      !(std::fabs(degrees) <= 180.0))
     return Status::kInvalidArgument;
   if (count_ == kMaxRanges) return Status::kCapacityExceeded;
   DisturbanceRange& r = ranges_[count_++];
@@ -24,6 +27,7 @@ Status FrameDisturbance::add(Disturbance kind, long start, long frames) {
   r.start = start;
   r.frames = frames;
   r.applied = 0;
+  r.degrees = degrees;
   return Status::kOk;
 }
 
@@ -44,6 +48,15 @@ bool FrameDisturbance::freezeAhead(long index) const {
 std::size_t FrameDisturbance::bufferBytes(int width, int height) const {
   if (count_ == 0 || width <= 0 || height <= 0) return 0;
   return std::size_t(width) * std::size_t(height) * (hasFreeze() ? 2 : 1);
+}
+
+void FrameDisturbance::setPinhole(double fx, double fy, double cx, double cy) {
+  const bool ok = fx > 0.0 && fy > 0.0 && std::isfinite(fx) && std::isfinite(fy) && std::isfinite(cx) &&
+                  std::isfinite(cy);
+  fx_ = ok ? fx : 0.0;
+  fy_ = fy;
+  cx_ = cx;
+  cy_ = cy;
 }
 
 void FrameDisturbance::setBuffer(std::uint8_t* buffer, std::size_t capacity_bytes) {
@@ -81,6 +94,31 @@ bool FrameDisturbance::hold(const GreyImageView& image) {
   return true;
 }
 
+// The frame a camera turned by `degrees` about its y axis would see, in the
+// first slot: output pixel u' looks along x' = K^-1 u' in the turned camera,
+// x = R_y x' in the source camera, read back at K x (nearest pixel; black
+// where that is behind the camera or outside the source image).
+bool FrameDisturbance::turn(double degrees, Frame* frame) {
+  const GreyImageView src = frame->image;
+  const std::size_t bytes = std::size_t(src.width) * std::size_t(src.height);
+  if (fx_ <= 0.0 || !src.valid() || bytes > slot_) return false;
+  const double a = degrees * 0.017453292519943295, c = std::cos(a), s = std::sin(a);
+  for (int v = 0; v < src.height; ++v) {
+    std::uint8_t* out = buffer_ + std::size_t(v) * std::size_t(src.width);
+    const double y = (v - cy_) / fy_;
+    for (int u = 0; u < src.width; ++u) {
+      const double x = (u - cx_) / fx_;
+      const double X = c * x + s, Z = -s * x + c;  // R_y (x, y, 1)
+      out[u] = 0;
+      if (!(Z > 1e-6)) continue;
+      const long su = std::lround(fx_ * X / Z + cx_), sv = std::lround(fy_ * y / Z + cy_);
+      if (su >= 0 && sv >= 0 && su < src.width && sv < src.height) out[u] = src.at(int(su), int(sv));
+    }
+  }
+  frame->image = GreyImageView{buffer_, src.width, src.height, src.width};
+  return true;
+}
+
 Disturbance FrameDisturbance::apply(Status acquired, Frame* frame) {
   if (acquired != Status::kOk && acquired != Status::kBadData) return Disturbance::kNone;
   const long index = next_index_++;
@@ -94,6 +132,7 @@ Disturbance FrameDisturbance::apply(Status acquired, Frame* frame) {
   bool done = false;
   if (r->kind == Disturbance::kCover) done = fill(0, frame);
   else if (r->kind == Disturbance::kBlank) done = fill(kBlankGrey, frame);
+  else if (r->kind == Disturbance::kTurn) done = turn(r->degrees, frame);
   else if (held_width_ > 0) {
     frame->image = GreyImageView{buffer_ + slot_, held_width_, held_height_, held_width_};
     done = true;

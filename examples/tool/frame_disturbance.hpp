@@ -27,6 +27,7 @@ enum class Disturbance : std::uint8_t {
   kCover,   ///< lens covered: every pixel 0 (black)
   kFreeze,  ///< the last good image (delivered, undisturbed) before the range, repeated
   kBlank,   ///< turned to a textureless wall: every pixel kBlankGrey
+  kTurn,    ///< the image warped as a camera panned by `degrees` (see setPinhole)
 };
 
 const char* toString(Disturbance d);
@@ -37,6 +38,7 @@ struct DisturbanceRange {
   long start = 0;    ///< first frame index, >= 1
   long frames = 0;   ///< >= 1
   long applied = 0;  ///< frames of the range actually disturbed so far
+  double degrees = 0.0;  ///< kTurn: the pan about the camera's y axis, + to the right
   long end() const { return start + frames; }
 };
 
@@ -49,7 +51,7 @@ class FrameDisturbance {
   /// it overlaps a range already added (one disturbance a frame, so what a
   /// frame shows is never ambiguous; overlapping() names it);
   /// kCapacityExceeded: kMaxRanges ranges already. Adjacent ranges are fine.
-  Status add(Disturbance kind, long start, long frames);
+  Status add(Disturbance kind, long start, long frames, double degrees = 0.0);
   int rangeCount() const { return count_; }
   const DisturbanceRange& range(int i) const { return ranges_[i]; }
   /// The first range that overlaps [start, start + frames), or null.
@@ -58,6 +60,12 @@ class FrameDisturbance {
   /// Bytes the buffer needs for frames up to width x height: one image for
   /// the cover and blank frames, one more for the held image of a freeze.
   std::size_t bufferBytes(int width, int height) const;
+  /// The pinhole part of the calibration, for kTurn: a pure rotation R of the
+  /// camera moves the image by the homography K R^-1 K^-1 whatever the depth,
+  /// so a turned frame is exact but for the lens distortion (ignored) and
+  /// the part the source never saw (black). Without it kTurn frames pass
+  /// untouched.
+  void setPinhole(double fx, double fy, double cx, double cy);
   /// The caller's buffer (it outlives this object), after the last add();
   /// frames larger than it allows pass through untouched (untouched()).
   void setBuffer(std::uint8_t* buffer, std::size_t capacity_bytes);
@@ -82,6 +90,7 @@ class FrameDisturbance {
   bool freezeAhead(long index) const;
   bool fill(std::uint8_t value, Frame* frame);
   bool hold(const GreyImageView& image);
+  bool turn(double degrees, Frame* frame);
 
   DisturbanceRange ranges_[kMaxRanges];
   int count_ = 0;
@@ -92,6 +101,7 @@ class FrameDisturbance {
   std::size_t slot_ = 0;  // bytes of each image in the buffer
   // The image held for a freeze, in the buffer's second slot; 0 x 0: none.
   int held_width_ = 0, held_height_ = 0;
+  double fx_ = 0.0, fy_ = 0.0, cx_ = 0.0, cy_ = 0.0;  // setPinhole; fx_ 0: none
 };
 
 }  // namespace didslam::tool

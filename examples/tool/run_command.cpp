@@ -57,8 +57,9 @@ void runHelp(std::FILE* out) {
       "                   [--fps F] [--out DIR] [--dump-problems FILE] [--quiet]\n"
       "       synthetic sequence only: [--trajectory rail|handheld] [--moving-object]\n"
       "                   [--moving-object-start S] [--repeated-pattern] [--flicker]\n"
-      "                   [--noise GREY] [--seed N] [--shake FRAME:DEGREES[:FRAMES]]\n"
+      "                   [--noise GREY] [--seed N]\n"
       "       any source: [--cover START:FRAMES] [--freeze START:FRAMES] [--blank START:FRAMES]\n"
+      "                   [--shake FRAME:DEGREES[:FRAMES]]\n"
       "       didslam run --help-config   (every --config key with its default)\n"
       "\n"
       "Without --dataset or --camera: the built-in synthetic sequence (424x240 at 15 fps,\n"
@@ -166,14 +167,14 @@ OptionParser::Parsed parseRunOptions(int argc, char** argv, RunOptions* o) {
   addScenarioOptions(p, &o->scenarios, &shake);
   const OptionParser::Parsed parsed = p.parse(argc, argv);
   if (parsed != OptionParser::Parsed::kOk) return parsed;
-  o->synthetic_switch = o->synthetic_switch || shake;
-  o->synthetic.shake = o->scenarios.shake;
   const bool real = !o->dataset.empty() || !o->camera.empty();
+  if (real && shake) shakeAsWarp(&o->scenarios);  // the trajectory of a dataset is what it is
+  o->synthetic.shake = o->scenarios.shake;
   const char* conflict = nullptr;
   if (!o->scenarios.error.empty()) conflict = o->scenarios.error.c_str();
   else if (!o->dataset.empty() && !o->camera.empty()) conflict = "--dataset and --camera exclude each other";
   else if (real && o->synthetic_switch)
-    conflict = "--trajectory, --seed, --noise, --moving-object(-start), --repeated-pattern, --flicker and --shake are for the synthetic sequence";
+    conflict = "--trajectory, --seed, --noise, --moving-object(-start), --repeated-pattern and --flicker are for the synthetic sequence";
   else if (!real && (!o->calib.empty() || !o->refs.empty()))
     conflict = "--calib and --refs need --dataset or --camera";
   if (conflict == nullptr) return parsed;
@@ -540,6 +541,8 @@ int runFrames(RunOptions& o, RunSource& src, const EngineParams<S>& params, RunO
   FrameDisturbance& disturbance = o.scenarios.frames;  // counts what it applied
   std::vector<std::uint8_t> disturbed(disturbance.bufferBytes(src.calibration.width, src.calibration.height));
   disturbance.setBuffer(disturbed.data(), disturbed.size());
+  const CameraIntrinsics<double>& k = src.calibration;
+  disturbance.setPinhole(k.fx, k.fy, k.cx, k.cy);
   PolicySource source{src, tally, &disturbance};
   g_interrupted = 0;
   std::signal(SIGINT, onSignal);

@@ -49,7 +49,7 @@ bool parseShake(const char* text, sim::TrajectoryShake* shake) {
 
 }  // namespace
 
-void addScenarioOptions(OptionParser& p, RunScenarios* s, bool* synthetic_only) {
+void addScenarioOptions(OptionParser& p, RunScenarios* s, bool* shake_given) {
   p.value("--cover", "--cover takes START:FRAMES, whole numbers from 1 (frame 0 is the metric start)",
           [s](const char* v) { return addRange("--cover", Disturbance::kCover, v, s); });
   p.value("--freeze", "--freeze takes START:FRAMES, whole numbers from 1 (frame 0 is the metric start)",
@@ -58,7 +58,20 @@ void addScenarioOptions(OptionParser& p, RunScenarios* s, bool* synthetic_only) 
           [s](const char* v) { return addRange("--blank", Disturbance::kBlank, v, s); });
   p.value("--shake",
           "--shake takes FRAME:DEGREES[:FRAMES], FRAME and FRAMES from 1, DEGREES from -180 to 180",
-          [s, synthetic_only](const char* v) { return *synthetic_only = parseShake(v, &s->shake); });
+          [s, shake_given](const char* v) { return *shake_given = parseShake(v, &s->shake); });
+}
+
+void shakeAsWarp(RunScenarios* s) {
+  const sim::TrajectoryShake shake = s->shake;
+  s->shake = sim::TrajectoryShake{};
+  if (shake.frame < 0) return;
+  const long frames = shake.frames > 0 ? shake.frames : kMaxFrameIndex;  // 0: to the end
+  const DisturbanceRange* other = s->frames.overlapping(shake.frame, frames);
+  if (other != nullptr && s->error.empty())
+    s->error = "--shake at frame " + std::to_string(shake.frame) + " overlaps --" + toString(other->kind) +
+               " " + std::to_string(other->start) + ":" + std::to_string(other->frames);
+  else if (s->frames.add(Disturbance::kTurn, shake.frame, frames, shake.degrees) != Status::kOk && s->error.empty())
+    s->error = "at most " + std::to_string(FrameDisturbance::kMaxRanges) + " scenario ranges";
 }
 
 void scenarioHelp(std::FILE* out) {
@@ -72,11 +85,13 @@ void scenarioHelp(std::FILE* out) {
       "                  times, with the new frames' time stamps\n"
       "  --blank START:FRAMES   turned to a textureless wall: FRAMES uniform mid-grey\n"
       "                  (128) frames\n"
-      "  --shake FRAME:DEGREES[:FRAMES]  synthetic sequence only: the camera pans DEGREES\n"
-      "                  (-180..180, positive to the right) about its own y axis between\n"
-      "                  frames FRAME-1 and FRAME, and back after FRAMES frames (none:\n"
-      "                  it stays turned); the ground truth has the jump. On a dataset a\n"
-      "                  shake would need an image warp: not available.\n",
+      "  --shake FRAME:DEGREES[:FRAMES]  the camera pans DEGREES (-180..180, positive to\n"
+      "                  the right) about its own y axis between frames FRAME-1 and FRAME,\n"
+      "                  and back after FRAMES frames (none: it stays turned). Synthetic\n"
+      "                  sequence: the trajectory turns (the ground truth has the jump).\n"
+      "                  Dataset or camera: the frames are warped as the turn would (the\n"
+      "                  pinhole homography, lens distortion ignored, unseen parts black);\n"
+      "                  their ground-truth positions stay right, the orientation does not.\n",
       out);
 }
 
@@ -85,11 +100,19 @@ std::string scenarioSummary(const RunScenarios& s) {
   char line[256];
   for (int i = 0; i < s.frames.rangeCount(); ++i) {
     const DisturbanceRange& r = s.frames.range(i);
-    const char* what = r.kind == Disturbance::kCover ? "black, every pixel 0"
-                       : r.kind == Disturbance::kBlank ? "uniform grey 128"
-                                                       : "the last good image repeated";
-    std::snprintf(line, sizeof line, "scenario    %s frames %ld-%ld (%s): %ld of %ld applied\n",
-                  toString(r.kind), r.start, r.end() - 1, what, r.applied, r.frames);
+    char what[96];
+    std::snprintf(what, sizeof what, "%s",
+                  r.kind == Disturbance::kCover   ? "black, every pixel 0"
+                  : r.kind == Disturbance::kBlank ? "uniform grey 128"
+                                                  : "the last good image repeated");
+    if (r.kind == Disturbance::kTurn)
+      std::snprintf(what, sizeof what, "warped as a pan of %+.1f deg, distortion ignored", r.degrees);
+    if (r.frames >= kMaxFrameIndex)
+      std::snprintf(line, sizeof line, "scenario    %s frames %ld-end (%s): %ld applied\n", toString(r.kind),
+                    r.start, what, r.applied);
+    else
+      std::snprintf(line, sizeof line, "scenario    %s frames %ld-%ld (%s): %ld of %ld applied\n",
+                    toString(r.kind), r.start, r.end() - 1, what, r.applied, r.frames);
     text += line;
   }
   if (s.frames.untouched() > 0) {

@@ -20,9 +20,14 @@ struct RunScenarios {
   std::string error;           ///< a range that overlaps another, found while parsing
 };
 
-/// --cover, --freeze, --blank (repeatable) and --shake. *synthetic_only is
-/// set when --shake is given (it needs the synthetic sequence).
-void addScenarioOptions(OptionParser& p, RunScenarios* s, bool* synthetic_only);
+/// --cover, --freeze, --blank (repeatable) and --shake. *shake_given is set
+/// when --shake is given.
+void addScenarioOptions(OptionParser& p, RunScenarios* s, bool* shake_given);
+
+/// For a dataset or a camera: the shake becomes a range of turned frames
+/// (FrameDisturbance kTurn: the image warped as the pan would, lens
+/// distortion ignored); s->shake is cleared. An overlap goes to s->error.
+void shakeAsWarp(RunScenarios* s);
 
 /// The help lines of the switches.
 void scenarioHelp(std::FILE* out);

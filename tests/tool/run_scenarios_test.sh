@@ -33,7 +33,7 @@ expect_usage_error "--freeze 110:3 overlaps --cover 100:15" --cover 100:15 --fre
 expect_usage_error "--shake takes FRAME:DEGREES" --shake 10:200
 expect_usage_error "--shake takes FRAME:DEGREES" --shake 10
 expect_usage_error "--shake takes FRAME:DEGREES" --shake 0:30
-expect_usage_error "are for the synthetic sequence" --dataset "${work}" --shake 10:30
+expect_usage_error "--shake at frame 10 overlaps --cover 12:3" --dataset "${work}" --cover 12:3 --shake 10:30
 didslam run --help | grep -q -- '--cover START:FRAMES' || fail "run --help does not list --cover"
 didslam run --help | grep -q -- '--shake FRAME:DEGREES' || fail "run --help does not list --shake"
 
@@ -83,7 +83,8 @@ awk '$1 == 100 || $1 == 105 { if ($2 < 29.9 || $2 > 30.1) bad = 1; next } $2 > 1
   "${work}/turns" || fail "shake: ground-truth turns: $(awk '$2 > 1' "${work}/turns" | tr '\n' ' ')"
 echo "shake 100:30:5: states 100-130: $(states "${out}/frames.csv" 100 130 | uniq -c | tr -s ' \n' ' ')"
 
-# 4. Any dataset: --cover on the synthetic sequence written as a TUM folder.
+# 4. Any dataset: --cover, and --shake as a warp, on the synthetic sequence
+# written as a TUM folder.
 if [ -n "${maker}" ]; then
   "${emu[@]}" "${maker}" "${work}/seq" 60 || fail "make_synthetic_dataset"
   didslam run --dataset "${work}/seq" --cover 20:5 --out "${work}/ds" --quiet > "${work}/ds.stdout" 2>&1 ||
@@ -93,6 +94,10 @@ if [ -n "${maker}" ]; then
   states "${work}/ds/frames.csv" 20 24 | grep -qx ok && fail "dataset cover: a covered frame is tracked ok"
   grep -q '^ground truth 60 poses associated' "${work}/ds/summary.txt" ||
     fail "dataset cover: ground truth not associated (time stamps changed?)"
+  didslam run --dataset "${work}/seq" --shake 20:30:3 --out "${work}/dsw" --quiet > "${work}/dsw.stdout" 2>&1 ||
+    fail "dataset shake: $(tail -n 1 "${work}/dsw.stdout")"
+  grep -q '^scenario    shake frames 20-22 (warped as a pan of +30.0 deg, distortion ignored): 3 of 3 applied' \
+    "${work}/dsw/summary.txt" || fail "dataset shake: summary: $(grep '^scenario' "${work}/dsw/summary.txt")"
 fi
 
 if [ "${failures}" -ne 0 ]; then

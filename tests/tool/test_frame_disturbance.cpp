@@ -1,9 +1,11 @@
 // The scenario filter of `didslam run` (examples/tool/frame_disturbance.hpp):
 // black, frozen and blank frames on exactly the frames of their ranges, the
 // frames elsewhere untouched (same pixels, same buffer), time stamps and
-// sequence numbers never changed, and bad ranges refused.
+// sequence numbers never changed, bad ranges refused, and the warp of a
+// turned camera.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -127,4 +129,51 @@ TEST_CASE("frame disturbance: bad and overlapping ranges are refused, frames too
   CHECK(f.image.data == source);
   CHECK(small.untouched() == 1);
   CHECK(small.range(0).applied == 0);
+}
+
+TEST_CASE("frame disturbance: a turn warps the frame as the pinhole homography of a pan") {
+  constexpr int w = 64, h = 32;
+  static std::uint8_t source[w * h];
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) source[y * w + x] = std::uint8_t(1 + x + 64 * (y % 3));  // never 0
+  const double fx = 50.0, cx = 32.0, cy = 16.0;
+  const double deg = std::atan(10.0 / fx) * 180.0 / 3.141592653589793;  // the centre sees 10 px right
+  FrameDisturbance d;
+  REQUIRE(d.add(Disturbance::kTurn, 1, 1, 0.0) == Status::kOk);
+  REQUIRE(d.add(Disturbance::kTurn, 2, 1, deg) == Status::kOk);
+  REQUIRE(d.add(Disturbance::kTurn, 3, 1, -deg) == Status::kOk);
+  CHECK(d.add(Disturbance::kTurn, 9, 1, 181.0) == Status::kInvalidArgument);
+  std::vector<std::uint8_t> buffer(d.bufferBytes(w, h));
+  d.setBuffer(buffer.data(), buffer.size());
+  Frame f;
+  f.image = GreyImageView{source, w, h, w};
+  CHECK(d.apply(Status::kOk, &f) == Disturbance::kNone);  // frame 0
+  // Without the pinhole a turn cannot be drawn: frame 1 passes untouched.
+  f.timestamp_ns = 7;
+  CHECK(d.apply(Status::kOk, &f) == Disturbance::kNone);
+  CHECK(d.untouched() == 1);
+  d.setPinhole(fx, fx, cx, cy);
+  for (int k = 2; k <= 3; ++k) {
+    f.image = GreyImageView{source, w, h, w};
+    f.timestamp_ns = 100 * k;
+    CAPTURE(k);
+    REQUIRE(d.apply(Status::kOk, &f) == Disturbance::kTurn);
+    CHECK(f.timestamp_ns == 100 * k);
+    CHECK(f.image.data != source);
+    const int shift = k == 2 ? 10 : -10;
+    CHECK(f.image.at(32, 16) == source[16 * w + 32 + shift]);  // the principal point's row
+    // The far side shows what the source never saw: black.
+    CHECK(f.image.at(k == 2 ? w - 1 : 0, 16) == 0);
+    CHECK(f.image.at(k == 2 ? 0 : w - 1, 16) != 0);
+  }
+  // A turn of 0 is the identity.
+  FrameDisturbance zero;
+  REQUIRE(zero.add(Disturbance::kTurn, 1, 1, 0.0) == Status::kOk);
+  std::vector<std::uint8_t> b0(zero.bufferBytes(w, h));
+  zero.setBuffer(b0.data(), b0.size());
+  zero.setPinhole(fx, fx, cx, cy);
+  f.image = GreyImageView{source, w, h, w};
+  zero.apply(Status::kOk, &f);
+  REQUIRE(zero.apply(Status::kOk, &f) == Disturbance::kTurn);
+  CHECK(same(f.image, GreyImageView{source, w, h, w}));
 }
