@@ -1,6 +1,8 @@
 // FrameDisturbance: scenarios that break tracking, applied to the frames of
 // any source (the synthetic camera, a dataset, a live camera) between the
-// port and the engine — `didslam run --cover / --freeze / --blank`.
+// port and the engine — `didslam run --cover / --freeze / --blank`, and
+// `--shake` on a dataset or camera (an image warp; the synthetic sequence
+// turns its trajectory instead).
 //
 // It is application code (the tool's), not a port: a per-frame filter the
 // run's frame source calls after each acquire, so the port's life cycle is

@@ -77,9 +77,10 @@ void shakeAsWarp(RunScenarios* s) {
 void scenarioHelp(std::FILE* out) {
   std::fputs(
       "Scenarios that break tracking. Frames are numbered as frames.csv's 'frame' column\n"
-      "(0 = the metric start, so START >= 1); each switch may be repeated; ranges of\n"
-      "--cover, --freeze and --blank may touch but not overlap. Time stamps and the\n"
-      "ground truth of the frames are unchanged.\n"
+      "(0 = the metric start, so START >= 1). --cover, --freeze and --blank may be\n"
+      "repeated (the last --shake counts); their ranges (and a dataset's --shake) may\n"
+      "touch, not overlap.\n"
+      "Time stamps are unchanged; so is the ground truth, but for a synthetic --shake.\n"
       "  --cover START:FRAMES   the lens covered: FRAMES black frames (every pixel 0)\n"
       "  --freeze START:FRAMES  frozen: the last good image before START repeated FRAMES\n"
       "                  times, with the new frames' time stamps\n"

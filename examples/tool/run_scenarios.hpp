@@ -1,7 +1,8 @@
 // The switches of `didslam run` for scenarios that break tracking: --cover,
-// --freeze and --blank on any source (frame_disturbance.hpp) and --shake on
-// the synthetic sequence (sim/trajectory.hpp), their help, and the lines the
-// run's summary gives them.
+// --freeze and --blank on any source (frame_disturbance.hpp) and --shake (a
+// turn of the synthetic trajectory, sim/trajectory.hpp, or a warp of a
+// dataset's or camera's frames), their help, and the lines the run's summary
+// gives them.
 #pragma once
 
 #include <cstdio>
