@@ -60,6 +60,7 @@ endfunction()
 add_executable(didslam_firmware
   main.cpp
   sinks.cpp
+  instruction_counter.cpp
   frame_buffer_camera.cpp
   simulated_camera_dma.cpp
   $<TARGET_OBJECTS:didslam_firmware_board>)

@@ -4,6 +4,10 @@
 // the synthetic camera. It prints every frame's pose and match counts and, at
 // the end, the position error against the exact ground truth and the
 // footprint, then exits 0 only if the run met every bound (README.md).
+// Each processFrame runs between two reads of the board's timer, which under
+// qemu's -icount shift=0 counts instructions (instruction_counter.hpp): the
+// frame lines and a closing line give instructions per frame, beside a loop
+// of a known instruction count measured the same way.
 //
 // The microcontroller configuration: float, N_max 16, 320x240 grey frames.
 // Everything large is a static object, so the linker places it and its size
@@ -19,6 +23,7 @@
 
 #include "console_line.hpp"
 #include "frame_buffer_camera.hpp"
+#include "instruction_counter.hpp"
 #include "semihosting.hpp"
 #include "simulated_camera_dma.hpp"
 #include "stack_watermark.hpp"
@@ -52,6 +57,8 @@ constexpr int kFrames = 151;
 constexpr std::uint32_t kShortTransferFrame = 50;
 constexpr std::uint32_t kBlackFrame = 90;
 constexpr double kNoiseSigma = 2.0;  ///< grey levels, as the engine's own tests
+/// Iterations of the calibration loop: 10 M instructions, a frame's order.
+constexpr std::uint32_t kCalibrationIterations = 2'500'000u;
 
 // ---- The bounds ----
 /// Frames the engine must process besides the init frame.
@@ -109,7 +116,7 @@ int sensorIndex(std::int64_t timestamp_ns) {
   return static_cast<int>(std::llround(double(timestamp_ns) * kFps * 1e-9));
 }
 
-void printFrame(const Frame& frame, const FrameResult<S>& r, double error_m) {
+void printFrame(const Frame& frame, const FrameResult<S>& r, double error_m, std::uint64_t instructions) {
   ConsoleLine line;
   line.text("frame ").integer(static_cast<long>(frame.sequence)).text(" ");
   if (r.status != Status::kOk) {
@@ -119,7 +126,8 @@ void printFrame(const Frame& frame, const FrameResult<S>& r, double error_m) {
         .integer(frame.image.width)
         .text("x")
         .integer(frame.image.height)
-        .text(" frame)")
+        .text(" frame) instructions ")
+        .fixed(double(instructions), 0)
         .print();
     return;
   }
@@ -148,6 +156,8 @@ void printFrame(const Frame& frame, const FrameResult<S>& r, double error_m) {
       .integer(r.candidates)
       .text(" error_mm ")
       .fixed(1e3 * error_m, 1)
+      .text(" instructions ")
+      .fixed(double(instructions), 0)
       .print();
 }
 
@@ -208,6 +218,23 @@ Status startCamera() {
   return st;
 }
 
+// The engine as runFrameLoop sees it: each processFrame between two reads of
+// the tick timer, in instructions (instruction_counter.hpp). The timed span
+// is the call alone: rendering (the DMA) and printing are outside it.
+struct CountedEngine {
+  InstructionStats tracked;  ///< frames the engine processed (status kOk)
+  std::uint64_t last = 0;    ///< the latest frame's instructions
+  FrameResult<S> processFrame(const Frame& frame) {
+    const std::uint32_t t0 = tickTimerNow();
+    FrameResult<S> r = g_engine.processFrame(frame);
+    const std::uint32_t t1 = tickTimerNow();
+    last = std::uint64_t(ticksBetween(t0, t1)) * kInstructionsPerTick;
+    if (r.status == Status::kOk) tracked.add(last, frame.sequence);
+    return r;
+  }
+};
+CountedEngine g_counted;
+
 // The camera port as runFrameLoop's source: before each acquire the
 // simulated sensor transfers the next frame into the buffer, with the run's
 // faults at their frames.
@@ -229,6 +256,7 @@ struct DmaFedCamera {
 // then each frame printed and scored against the ground truth.
 struct Scoring {
   RunStats s;
+  std::uint64_t init_instructions = 0;  ///< Engine::init on the first frame
 
   Status init(const Frame& frame) {
     ReferencePoint<double> refs_d[4];
@@ -238,8 +266,10 @@ struct Scoring {
       refs[j].X_W = refs_d[j].X_W.cast<S>();
       refs[j].uv = refs_d[j].uv.cast<S>();
     }
+    const std::uint32_t t0 = tickTimerNow();
     const Status st =
         g_engine.init(castIntrinsics<S>(g_dma.sensor().intrinsics()), engineParams(), frame, refs, n_refs);
+    init_instructions = std::uint64_t(ticksBetween(t0, tickTimerNow())) * kInstructionsPerTick;
     if (st == Status::kOk)
       ConsoleLine().text("frame 0 init: metric start from ").integer(n_refs).text(" reference points").print();
     return st;
@@ -263,7 +293,7 @@ struct Scoring {
       // The application's own warnings go through the same replaceable sink.
       logSink(LogLevel::kWarning, "engine refused a frame; sequence", double(frame.sequence));
     }
-    printFrame(frame, r, error_m);
+    printFrame(frame, r, error_m, g_counted.last);
     noteFaults(frame, r);
   }
 
@@ -348,6 +378,53 @@ Scores printScores(const RunStats& s) {
   return sc;
 }
 
+// The loop of a known instruction count, timed as the frames are; the ratio
+// is 1 when the timer counts instructions (qemu -icount shift=0).
+struct Calibration {
+  std::uint64_t known = 0, measured = 0;
+};
+
+Calibration calibrate() {
+  Calibration c;
+  c.known = std::uint64_t(kCalibrationIterations) * kCalibrationLoopInstructions;
+  c.measured = std::uint64_t(calibrationLoopTicks(kCalibrationIterations)) * kInstructionsPerTick;
+  return c;
+}
+
+// The fixed-format lines examples/firmware/firmware_instructions.cmake reads
+// (no ';' in them: the script's lines are CMake list items).
+void printInstructions(const InstructionStats& tracked, std::uint64_t init_instructions, const Calibration& c) {
+  ConsoleLine()
+      .text("instructions: processFrame mean ")
+      .fixed(double(tracked.mean()), 0)
+      .text(" worst ")
+      .fixed(double(tracked.worst), 0)
+      .text(" at frame ")
+      .integer(static_cast<long>(tracked.worst_sequence))
+      .text(" best ")
+      .fixed(double(tracked.best), 0)
+      .text(" over ")
+      .integer(static_cast<long>(tracked.count))
+      .text(" frames, init ")
+      .fixed(double(init_instructions), 0)
+      .print();
+  ConsoleLine()
+      .text("instructions: calibration loop known ")
+      .fixed(double(c.known), 0)
+      .text(" measured ")
+      .fixed(double(c.measured), 0)
+      .text(" ratio ")
+      .fixed(c.known > 0 ? double(c.measured) / double(c.known) : 0.0, 6)
+      .print();
+  ConsoleLine()
+      .text("instructions: timer ticks x ")
+      .integer(static_cast<long>(kInstructionsPerTick))
+      .text(" (")
+      .integer(static_cast<long>(kTimerClockHz / 1'000'000u))
+      .text(" MHz timer: 1 ns per instruction under qemu -icount shift=0, otherwise wall time, not instructions)")
+      .print();
+}
+
 struct Footprint {
   std::uint32_t ram_total = 0, flash_bytes = 0, stack_bytes = 0, stack_used = 0;
 };
@@ -416,14 +493,16 @@ bool checkBounds(const RunStats& s, const Scores& sc, const Footprint& fp) {
 }  // namespace
 
 int main() {
+  tickTimerStart();
   printBanner();
+  const Calibration calibration = calibrate();
   if (const Status st = startCamera(); st != Status::kOk) {
     ConsoleLine().text("didslam firmware: FAIL: camera setup: ").text(toString(st)).print();
     return static_cast<int>(ExitStatus::kSetupFailed);
   }
   DmaFedCamera camera;
   Scoring scoring;
-  const FrameLoopOutcome end = runFrameLoop(camera, g_engine, scoring, 0);
+  const FrameLoopOutcome end = runFrameLoop(camera, g_counted, scoring, 0);
   if (end.end == FrameLoopEnd::kNoFirstFrame || end.end == FrameLoopEnd::kInitFailed) {
     ConsoleLine().text("didslam firmware: FAIL: metric start: ").text(toString(end.status)).print();
     return static_cast<int>(ExitStatus::kSetupFailed);
@@ -433,6 +512,7 @@ int main() {
     return static_cast<int>(ExitStatus::kSetupFailed);
   }
   const Scores scores = printScores(scoring.s);
+  printInstructions(g_counted.tracked, scoring.init_instructions, calibration);
   const Footprint footprint = printFootprint();
   if (!checkBounds(scoring.s, scores, footprint)) {
     ConsoleLine().text("didslam firmware: FAIL").print();
