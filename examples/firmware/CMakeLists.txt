@@ -2,6 +2,8 @@
 # (mps2-an500) or Cortex-M4 (mps2-an386) under qemu-system-arm, in the
 # microcontroller configuration of mcu_capacities.cmake. Tests:
 #   firmware_run                     runs the image in qemu: exit status 0 AND the pass line
+#   firmware_instructions            the same run under qemu -icount shift=0: instructions per
+#                                    frame, checked against a known loop (M7; M4 on request)
 #   firmware_footprint               sizes from the ELF against the 256 KiB RAM / flash budget
 #   firmware_heap_stub_negative_control  a program that allocates must fail to link
 #   firmware_no_soft_double          (Cortex-M4 only) engine code calls no __aeabi_d* helper
@@ -93,6 +95,35 @@ else()
   # Measured: 88 s of CPU on the M7 and ~110 s on the M4 (452 s and 380 s
   # of wall time on a loaded 2-core machine); the limits allow more load.
   set_tests_properties(firmware_run PROPERTIES TIMEOUT 1600)
+
+  # Instructions per frame: the same image under -icount shift=0 (one
+  # emulated ns per instruction; the firmware's timer then counts them),
+  # inserted before the emulator's last word, -kernel. A second qemu run of
+  # the whole firmware (measured on the M7: 72 s of wall time on a quiet
+  # machine, 282 s at load 11 on 2 cores — the counts were the same), so by
+  # default on the Cortex-M7 only, the issue's target; ON registers it on
+  # the M4 too. Not a timed test (firmware_instructions.cmake).
+  # CLOCK_MHZ: the clock the frame rate is quoted at — 480 MHz for the M7
+  # (issue 15: an STM32H7-class part), 168 MHz for the M4 (STM32F4-class).
+  set(_fw_instructions_default OFF)
+  set(_fw_clock_mhz 168)
+  if(DIDSLAM_CORE_NAME STREQUAL "cortex_m7")
+    set(_fw_instructions_default ON)
+    set(_fw_clock_mhz 480)
+  endif()
+  option(DIDSLAM_FIRMWARE_INSTRUCTIONS "register firmware_instructions (qemu -icount shift=0)"
+         ${_fw_instructions_default})
+  if(DIDSLAM_FIRMWARE_INSTRUCTIONS)
+    set(_fw_icount_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})
+    list(POP_BACK _fw_icount_emulator _fw_kernel)
+    list(APPEND _fw_icount_emulator -icount shift=0 ${_fw_kernel})
+    add_test(NAME firmware_instructions
+      COMMAND ${CMAKE_COMMAND} "-DEMULATOR=${_fw_icount_emulator}"
+              -DELF=$<TARGET_FILE:didslam_firmware> -DTIMEOUT=1500 -DCLOCK_MHZ=${_fw_clock_mhz}
+              -DCONSOLE=${CMAKE_CURRENT_BINARY_DIR}/firmware_instructions.console
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware_instructions.cmake)
+    set_tests_properties(firmware_instructions PROPERTIES TIMEOUT 1600 LABELS benchmark)
+  endif()
 endif()
 
 add_test(NAME firmware_footprint
