@@ -23,8 +23,9 @@
 # float code with dependent multiply-add chains, loads and branches is taken
 # as about one instruction per cycle (CPI 1, from zero-wait-state TCM), and
 # CPI 2 as a conservative bound for flash wait states, cache misses and the
-# multi-cycle VDIV/VSQRT. Only a cycle counter on real silicon (DWT CYCCNT,
-# which qemu does not model) can replace it.
+# multi-cycle VDIV/VSQRT. On the Cortex-M4 (three-stage, single-issue) CPI 1
+# is the best case. Only a cycle counter on real silicon (DWT CYCCNT) can
+# replace the assumption: qemu models no pipeline, so nothing in it counts cycles.
 cmake_minimum_required(VERSION 3.20)
 
 foreach(var EMULATOR ELF TIMEOUT)
