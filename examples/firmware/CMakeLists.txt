@@ -99,8 +99,9 @@ else()
   # Instructions per frame: the same image under -icount shift=0 (one
   # emulated ns per instruction; the firmware's timer then counts them),
   # inserted before the emulator's last word, -kernel. A second qemu run of
-  # the whole firmware (measured on the M7: 72 s of wall time on a quiet
-  # machine, 282 s at load 11 on 2 cores — the counts were the same), so by
+  # the whole firmware (measured on the M7: 38 s of wall time beside
+  # firmware_run's 30 s on a quiet machine, 282 s at load 11 on 2 cores — the
+  # counts were the same), so by
   # default on the Cortex-M7 only, the issue's target; ON registers it on
   # the M4 too. Not a timed test (firmware_instructions.cmake).
   # CLOCK_MHZ: the clock the frame rate is quoted at — 480 MHz for the M7
