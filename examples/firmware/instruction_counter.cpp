@@ -31,6 +31,15 @@ void tickTimerStart() {
 
 std::uint32_t tickTimerNow() { return timer0()->value; }
 
+std::int64_t emulatedClockNs() {
+  static std::uint32_t last = 0xFFFFFFFFu;  // the count tickTimerStart() set
+  static std::uint64_t ticks = 0;
+  const std::uint32_t now = tickTimerNow();
+  ticks += ticksBetween(last, now);
+  last = now;
+  return static_cast<std::int64_t>(ticks * kInstructionsPerTick);
+}
+
 std::uint32_t calibrationLoopTicks(std::uint32_t iterations) {
   const volatile std::uint32_t* const value = &timer0()->value;
   std::uint32_t t0 = 0, t1 = 0, a = 0, b = 0;

@@ -36,6 +36,13 @@ std::uint32_t tickTimerNow();
 
 inline std::uint32_t ticksBetween(std::uint32_t earlier, std::uint32_t later) { return earlier - later; }
 
+/// Emulated nanoseconds since tickTimerStart() (= instructions under -icount
+/// shift=0), 64-bit and monotonic provided it is called at least once per
+/// timer period (171 s). The engine's optional clock (EngineParams::clock_ns),
+/// so its per-stage times (FrameResult::times, in us) read as thousands of
+/// instructions.
+std::int64_t emulatedClockNs();
+
 /// Instructions executed by one iteration of calibrationLoop().
 constexpr std::uint32_t kCalibrationLoopInstructions = 4;
 

@@ -107,8 +107,14 @@ SimulatedCameraDma g_dma(sensorConfig(), g_frame_buffer, sizeof g_frame_buffer);
 
 std::uintptr_t address(const void* p) { return reinterpret_cast<std::uintptr_t>(p); }
 
-// As the host's synthetic run (sim/engine_params.hpp).
-EngineParams<S> engineParams() { return sim::syntheticEngineParams<S>(); }
+// As the host's synthetic run (sim/engine_params.hpp), with the emulated
+// clock for the per-stage times (instruction_counter.hpp): the clock changes
+// no decision of the engine, only FrameResult::times.
+EngineParams<S> engineParams() {
+  EngineParams<S> p = sim::syntheticEngineParams<S>();
+  p.clock_ns = &emulatedClockNs;
+  return p;
+}
 
 // Ground truth of a frame from its time stamp (the port numbers transfers,
 // the sensor numbers frames: the time stamp is what both agree on).
@@ -252,11 +258,19 @@ struct DmaFedCamera {
   Status release() { return g_camera.release(); }
 };
 
+/// Sums of the engine's stage times (FrameResult::times), microseconds of
+/// the emulated clock (thousands of instructions under -icount shift=0).
+struct StageSums {
+  double prediction = 0, measurement = 0, search = 0, validation = 0, update = 0, detection = 0,
+         promotion = 0, total = 0;
+};
+
 // runFrameLoop's sink: the metric start from the marker's four corners,
 // then each frame printed and scored against the ground truth.
 struct Scoring {
   RunStats s;
   std::uint64_t init_instructions = 0;  ///< Engine::init on the first frame
+  StageSums stage_sum_us;               ///< the engine's stage times over the frames processed
 
   Status init(const Frame& frame) {
     ReferencePoint<double> refs_d[4];
@@ -286,6 +300,7 @@ struct Scoring {
         if (error_m > s.max_err) s.max_err = error_m;
         s.final_err = error_m;
         ++s.processed;
+        addStageTimes(r.times);
       }
       if (r.state == TrackingState::kLost || r.state == TrackingState::kReset) ++s.lost_or_reset;
     } else {
@@ -295,6 +310,17 @@ struct Scoring {
     }
     printFrame(frame, r, error_m, g_counted.last);
     noteFaults(frame, r);
+  }
+
+  void addStageTimes(const StageTimes& t) {
+    stage_sum_us.prediction += double(t.prediction_us);
+    stage_sum_us.measurement += double(t.measurement_us);
+    stage_sum_us.search += double(t.search_us);
+    stage_sum_us.validation += double(t.validation_us);
+    stage_sum_us.update += double(t.update_us);
+    stage_sum_us.detection += double(t.detection_us);
+    stage_sum_us.promotion += double(t.promotion_us);
+    stage_sum_us.total += double(t.total_us);
   }
 
   // The engine's answers to the injected faults, and the recovery after.
@@ -393,7 +419,8 @@ Calibration calibrate() {
 
 // The fixed-format lines examples/firmware/firmware_instructions.cmake reads
 // (no ';' in them: the script's lines are CMake list items).
-void printInstructions(const InstructionStats& tracked, std::uint64_t init_instructions, const Calibration& c) {
+void printInstructions(const InstructionStats& tracked, std::uint64_t init_instructions, const StageSums& stages,
+                       int stage_frames, const Calibration& c) {
   ConsoleLine()
       .text("instructions: processFrame mean ")
       .fixed(double(tracked.mean()), 0)
@@ -407,6 +434,26 @@ void printInstructions(const InstructionStats& tracked, std::uint64_t init_instr
       .integer(static_cast<long>(tracked.count))
       .text(" frames, init ")
       .fixed(double(init_instructions), 0)
+      .print();
+  // The engine's own stage split of the mean frame (us of emulated time x 1000).
+  const double per_frame = stage_frames > 0 ? 1e3 / stage_frames : 0.0;
+  ConsoleLine()
+      .text("instructions: stages, mean per frame: prediction ")
+      .fixed(stages.prediction * per_frame, 0)
+      .text(" measurement ")
+      .fixed(stages.measurement * per_frame, 0)
+      .text(" search ")
+      .fixed(stages.search * per_frame, 0)
+      .text(" validation ")
+      .fixed(stages.validation * per_frame, 0)
+      .text(" update ")
+      .fixed(stages.update * per_frame, 0)
+      .text(" detection ")
+      .fixed(stages.detection * per_frame, 0)
+      .text(" promotion ")
+      .fixed(stages.promotion * per_frame, 0)
+      .text(" total ")
+      .fixed(stages.total * per_frame, 0)
       .print();
   ConsoleLine()
       .text("instructions: calibration loop known ")
@@ -512,7 +559,8 @@ int main() {
     return static_cast<int>(ExitStatus::kSetupFailed);
   }
   const Scores scores = printScores(scoring.s);
-  printInstructions(g_counted.tracked, scoring.init_instructions, calibration);
+  printInstructions(g_counted.tracked, scoring.init_instructions, scoring.stage_sum_us, scoring.s.processed,
+                    calibration);
   const Footprint footprint = printFootprint();
   if (!checkBounds(scoring.s, scores, footprint)) {
     ConsoleLine().text("didslam firmware: FAIL").print();
