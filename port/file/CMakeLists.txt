@@ -11,7 +11,7 @@
 find_package(PNG QUIET)
 find_package(JPEG QUIET)
 
-add_library(didslam_port_file STATIC
+didslam_add_port(file
   src/calibration_file.cpp
   src/dataset.cpp
   src/euroc_ground_truth.cpp
@@ -28,15 +28,6 @@ add_library(didslam_port_file STATIC
   src/text_fields.cpp
   src/tum_trajectory.cpp
 )
-add_library(didslam::port_file ALIAS didslam_port_file)
-set_target_properties(didslam_port_file PROPERTIES OUTPUT_NAME didslam_port_file EXPORT_NAME port_file)
-target_include_directories(didslam_port_file
-  PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-    $<INSTALL_INTERFACE:include>
-  PRIVATE
-    ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(didslam_port_file PUBLIC didslam_core)
 target_compile_options(didslam_port_file PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 # 64-bit inode numbers and sizes on 32-bit targets too: without it readdir()
 # and stat() fail with EOVERFLOW on armhf (seen under qemu on this host's

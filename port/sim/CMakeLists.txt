@@ -13,21 +13,12 @@ set_target_properties(didslam_measurement_sim PROPERTIES EXPORT_NAME measurement
 # known trajectories, behind the CameraPort contract (SPEC §12). Built with
 # the core's discipline (no heap, no exceptions, no RTTI, no files): it runs
 # on a microcontroller too.
-add_library(didslam_port_sim STATIC
+didslam_add_port(sim
   src/scene.cpp
   src/trajectory.cpp
   src/render.cpp
   src/synthetic_camera.cpp
 )
-add_library(didslam::port_sim ALIAS didslam_port_sim)
-set_target_properties(didslam_port_sim PROPERTIES OUTPUT_NAME didslam_port_sim EXPORT_NAME port_sim)
-target_include_directories(didslam_port_sim
-  PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-    $<INSTALL_INTERFACE:include>
-  PRIVATE
-    ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(didslam_port_sim PUBLIC didslam_core)
 target_compile_options(didslam_port_sim PRIVATE
   -Wall -Wextra -Wpedantic -Wshadow -Wdouble-promotion
   -fno-exceptions -fno-rtti

@@ -51,20 +51,12 @@ if(NOT V4L2_FOUND)
 endif()
 message(STATUS "didslam::port_v4l2: libv4l2 ${V4L2_VERSION} ${V4L2_LINK_LIBRARIES}")
 
-add_library(didslam_port_v4l2 STATIC
+didslam_add_port(v4l2
   src/v4l2_camera.cpp
   src/device_error.cpp
   src/grey_conversion.cpp
 )
-add_library(didslam::port_v4l2 ALIAS didslam_port_v4l2)
-set_target_properties(didslam_port_v4l2 PROPERTIES OUTPUT_NAME didslam_port_v4l2 EXPORT_NAME port_v4l2)
-target_include_directories(didslam_port_v4l2
-  PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-    $<INSTALL_INTERFACE:include>
-  PRIVATE
-    ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(didslam_port_v4l2 PUBLIC didslam_core PRIVATE PkgConfig::V4L2)
+target_link_libraries(didslam_port_v4l2 PRIVATE PkgConfig::V4L2)
 target_compile_options(didslam_port_v4l2 PRIVATE
   -Wall -Wextra -Wpedantic -Wshadow -Wdouble-promotion
   -fno-exceptions -fno-rtti)
