@@ -94,6 +94,16 @@ std::uint8_t* scratchOf(const DecodeContext& ctx, std::size_t n) {
   return ctx.scratch->data();
 }
 
+std::string tooLargeError(const DecodeContext& ctx, long width, long height) {
+  return fileError(*ctx.name, "size " + std::to_string(width) + "x" + std::to_string(height) +
+                                  " exceeds the limit of " + std::to_string(ctx.max_pixels) + " pixels");
+}
+
+std::string notBuiltError(const DecodeContext& ctx, const char* format, const char* library) {
+  return fileError(*ctx.name, std::string(format) + " is not supported by this build (" + library +
+                                  " was not found at configure time)");
+}
+
 void storeGrey(const std::uint8_t* samples, int w, int h, int channels, std::size_t row_bytes, GreyImage* out) {
   const std::size_t n = std::size_t(w) * std::size_t(h);
   // resize within the capacity a previous frame left allocates nothing.

@@ -38,6 +38,14 @@ inline std::uint8_t lumaRec601(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
 /// `row_bytes` apart, converted to grey.
 void storeGrey(const std::uint8_t* samples, int w, int h, int channels, std::size_t row_bytes, GreyImage* out);
 
+/// "name: size WxH exceeds the limit of N pixels": a decoder's refusal of an
+/// image larger than ctx.max_pixels.
+std::string tooLargeError(const DecodeContext& ctx, long width, long height);
+
+/// "name: FORMAT is not supported by this build (LIBRARY was not found at
+/// configure time)": a decoder compiled without its library.
+std::string notBuiltError(const DecodeContext& ctx, const char* format, const char* library);
+
 /// Makes scratch hold at least n bytes (grows only) and returns its start.
 std::uint8_t* scratchOf(const DecodeContext& ctx, std::size_t n);
 

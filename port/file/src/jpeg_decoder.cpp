@@ -120,8 +120,7 @@ Status decodeJpeg(const std::uint8_t* data, std::size_t size, const DecodeContex
   switch (outcome) {
     case kJpegOk: return Status::kOk;
     case kJpegTooLarge:
-      *error = fileError(name, "size " + std::to_string(r.width) + "x" + std::to_string(r.height) +
-                                   " exceeds the limit of " + std::to_string(ctx.max_pixels) + " pixels");
+      *error = tooLargeError(ctx, long(r.width), long(r.height));
       return Status::kBadData;
     case kJpegUnsupported:
       *error = fileError(name, "CMYK/YCCK or unknown JPEG colour space is not supported");
@@ -135,7 +134,7 @@ Status decodeJpeg(const std::uint8_t* data, std::size_t size, const DecodeContex
 #else  // no libjpeg in this build
 
 Status decodeJpeg(const std::uint8_t*, std::size_t, const DecodeContext& ctx, GreyImage*, std::string* error) {
-  *error = fileError(*ctx.name, "JPEG is not supported by this build (libjpeg was not found at configure time)");
+  *error = notBuiltError(ctx, "JPEG", "libjpeg");
   return Status::kUnsupportedFormat;
 }
 

@@ -120,8 +120,7 @@ Status decodePng(const std::uint8_t* data, std::size_t size, const DecodeContext
   switch (outcome) {
     case kPngOk: return Status::kOk;
     case kPngTooLarge:
-      *error = fileError(name, "size " + std::to_string(r.width) + "x" + std::to_string(r.height) +
-                                   " exceeds the limit of " + std::to_string(ctx.max_pixels) + " pixels");
+      *error = tooLargeError(ctx, long(r.width), long(r.height));
       return Status::kBadData;
     case kPngOddLayout:
       *error = fileError(name, "PNG layout libpng could not turn into 8-bit grey or RGB");
@@ -135,7 +134,7 @@ Status decodePng(const std::uint8_t* data, std::size_t size, const DecodeContext
 #else  // no libpng in this build
 
 Status decodePng(const std::uint8_t*, std::size_t, const DecodeContext& ctx, GreyImage*, std::string* error) {
-  *error = fileError(*ctx.name, "PNG is not supported by this build (libpng was not found at configure time)");
+  *error = notBuiltError(ctx, "PNG", "libpng");
   return Status::kUnsupportedFormat;
 }
 
