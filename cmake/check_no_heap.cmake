@@ -13,11 +13,8 @@
 # passes only if every listed symbol was reported as an offender.
 cmake_minimum_required(VERSION 3.20)
 
-foreach(var NM LIBRARY)
-  if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
-    message(FATAL_ERROR "check_no_heap: ${var} is not set")
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/script_args.cmake)
+didslam_require_vars(check_no_heap NM LIBRARY)
 if(NOT EXISTS "${LIBRARY}")
   message(FATAL_ERROR "check_no_heap: ${LIBRARY} does not exist")
 endif()

@@ -10,15 +10,10 @@
 # pulled that object in, back to the core object responsible.
 cmake_minimum_required(VERSION 3.20)
 
-foreach(var BUILD_DIR TARGET MAP)
-  if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
-    message(FATAL_ERROR "check_poison_link: ${var} is not set")
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/script_args.cmake)
+didslam_require_vars(check_poison_link BUILD_DIR TARGET MAP)
 
-execute_process(COMMAND ${CMAKE_COMMAND} --build ${BUILD_DIR} --target ${TARGET}
-  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-set(out "${out}${err}")
+didslam_build_target(${BUILD_DIR} ${TARGET} rc out)
 
 if(rc EQUAL 0)
   set(size_text "")

@@ -5,11 +5,8 @@
 #         -DBUILD_TYPE=… -DEXPECTED_MAX_FEATURES=… [-DLINK_FLAGS=…] -P run_consumer_test.cmake
 cmake_minimum_required(VERSION 3.20)
 
-foreach(var BUILD_DIR SOURCE_DIR WORK_DIR GENERATOR CXX_COMPILER EXPECTED_MAX_FEATURES)
-  if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
-    message(FATAL_ERROR "run_consumer_test: ${var} is not set")
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/script_args.cmake)
+didslam_require_vars(run_consumer_test BUILD_DIR SOURCE_DIR WORK_DIR GENERATOR CXX_COMPILER EXPECTED_MAX_FEATURES)
 
 set(prefix ${WORK_DIR}/prefix)
 set(consumer_build ${WORK_DIR}/build)

@@ -9,11 +9,8 @@
 #         -DRAM_BUDGET=<B> -DFLASH_BUDGET=<B> -P check_footprint.cmake
 cmake_minimum_required(VERSION 3.20)
 
-foreach(var SIZE NM ELF RAM_BUDGET FLASH_BUDGET)
-  if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
-    message(FATAL_ERROR "check_footprint: ${var} is not set")
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/script_args.cmake)
+didslam_require_vars(check_footprint SIZE NM ELF RAM_BUDGET FLASH_BUDGET)
 if(NOT EXISTS "${ELF}")
   message(FATAL_ERROR "check_footprint: FAIL — no image ${ELF}")
 endif()

@@ -4,15 +4,10 @@
 #   cmake -DBUILD_DIR=<dir> -DTARGET=<target> "-DEXPECT=<sym;sym;...>" -P check_link_fails.cmake
 cmake_minimum_required(VERSION 3.20)
 
-foreach(var BUILD_DIR TARGET EXPECT)
-  if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
-    message(FATAL_ERROR "check_link_fails: ${var} is not set")
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/script_args.cmake)
+didslam_require_vars(check_link_fails BUILD_DIR TARGET EXPECT)
 
-execute_process(COMMAND ${CMAKE_COMMAND} --build ${BUILD_DIR} --target ${TARGET}
-  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-set(out "${out}${err}")
+didslam_build_target(${BUILD_DIR} ${TARGET} rc out)
 if(rc EQUAL 0)
   message(FATAL_ERROR "check_link_fails: FAIL — ${TARGET} linked; the heap stub let an allocation through")
 endif()

@@ -16,11 +16,8 @@
 #         "-DKNOWN=<regex;...>" -P check_soft_double.cmake
 cmake_minimum_required(VERSION 3.20)
 
-foreach(var OBJDUMP ELF ROOT)
-  if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
-    message(FATAL_ERROR "check_soft_double: ${var} is not set")
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/script_args.cmake)
+didslam_require_vars(check_soft_double OBJDUMP ELF ROOT)
 execute_process(COMMAND ${OBJDUMP} -d -C --no-show-raw-insn ${ELF}
   RESULT_VARIABLE rc OUTPUT_VARIABLE dis)
 if(NOT rc EQUAL 0)

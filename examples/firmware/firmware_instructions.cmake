@@ -28,11 +28,8 @@
 # replace the assumption: qemu models no pipeline, so nothing in it counts cycles.
 cmake_minimum_required(VERSION 3.20)
 
-foreach(var EMULATOR ELF TIMEOUT)
-  if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
-    message(FATAL_ERROR "firmware_instructions: ${var} is not set")
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/script_args.cmake)
+didslam_require_vars(firmware_instructions EMULATOR ELF TIMEOUT)
 if(NOT EXISTS "${ELF}")
   message(FATAL_ERROR "firmware_instructions: FAIL — no image ${ELF} (build the firmware first)")
 endif()

@@ -6,11 +6,8 @@
 #         "-DPASS_LINE=<text>" -P run_firmware.cmake
 cmake_minimum_required(VERSION 3.20)
 
-foreach(var EMULATOR ELF TIMEOUT PASS_LINE)
-  if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
-    message(FATAL_ERROR "run_firmware: ${var} is not set")
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/script_args.cmake)
+didslam_require_vars(run_firmware EMULATOR ELF TIMEOUT PASS_LINE)
 if(NOT EXISTS "${ELF}")
   message(FATAL_ERROR "run_firmware: FAIL — no image ${ELF} (build the firmware first)")
 endif()
