@@ -98,7 +98,8 @@ void printEngineParts(const char* name) {
   };
   const Part parts[] = {
       {"Filter (x, P, P H^T, S and its factor)", sizeof(Filter<Cfg>)},
-      {"BatchValidator (workspace of every method)", sizeof(BatchValidator<Cfg>)},
+      {"BatchValidator (workspace of every method, N_max pairs)",
+       sizeof(typename Engine<Cfg>::Validator)},
       {"CandidateStore (candidates, corners, detection grid)", sizeof(CandidateStore<Cfg>)},
       {"FeatureMap (per-feature records and patches)", sizeof(FeatureMap<Cfg>)},
       {"CameraModel", sizeof(CameraModel<S>)},

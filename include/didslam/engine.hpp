@@ -50,6 +50,11 @@ class Engine {
   static constexpr int kMaxCandidates = Config::kMaxCandidates;
   static constexpr int kMaxReferencePoints = kPnPMaxPoints;
   using ProblemSink = void (*)(void* context, const AssociationProblemView<S>& problem);
+  /// The validator, sized for the pairs a frame can hand it: one per feature
+  /// (Config::kMaxMeasurements = N_max), not the standalone M_max.
+  using Validator = BatchValidator<Config, Config::kMaxMeasurements>;
+  static_assert(Validator::kRows == Filter<Config>::kMaxRows,
+                "the validator takes every row of the filter's joint innovation");
 
   Engine() = default;
   Engine(const Engine&) = delete;
@@ -96,7 +101,7 @@ class Engine {
   void fillResult(FrameResult<S>& out) const;
 
   Filter<Config> filter_;
-  BatchValidator<Config> validator_;
+  Validator validator_;
   CameraModel<S> camera_;
   EngineParams<S> params_{};
   FeatureMap<Config> map_;               // SPEC §8

@@ -179,18 +179,22 @@ template <typename S>
 
 }  // namespace validation
 
-/// The validators with their scratch, sized by ConfigT::kMaxPairs (M_max).
-/// Invariant: thresholds_ always hold chi2(d, options().confidence) for
-/// d = 0 .. 2 M_max. The object is large (4 M_max² scalars of scratch plus
-/// small arrays: 144 KiB in double, 73 KiB in float at M_max = 64, as
-/// didslam_bench_validation prints): own it statically or as a member of the
-/// engine, never on the stack. It allocates nothing.
-template <typename ConfigT>
+/// The validators with their scratch, sized for MaxPairs pairs: by default
+/// ConfigT::kMaxPairs (M_max, the capacity of a standalone validator such as
+/// `didslam validate`'s); the engine's is sized by the pairs it can hand over,
+/// ConfigT::kMaxMeasurements (one per feature, N_max). Invariant: thresholds_
+/// always hold chi2(d, options().confidence) for d = 0 .. 2 MaxPairs. The
+/// object is large (4 MaxPairs² scalars of scratch plus small arrays: 144 KiB
+/// in double, 73 KiB in float at 64 pairs, as didslam_bench_validation
+/// prints): own it statically or as a member of the engine, never on the
+/// stack. It allocates nothing.
+template <typename ConfigT, int MaxPairs = ConfigT::kMaxPairs>
 class BatchValidator {
  public:
   using Scalar = typename ConfigT::Scalar;
-  static constexpr int kMaxPairs = ConfigT::kMaxPairs;
+  static constexpr int kMaxPairs = MaxPairs;
   static constexpr int kRows = 2 * kMaxPairs;
+  static_assert(kMaxPairs >= 1 && kMaxPairs <= 128, "pair capacity in 1..128");
 
   /// Default options (tau = 0.95, r_max = 3).
   BatchValidator();
@@ -233,5 +237,11 @@ class BatchValidator {
 
 extern template class BatchValidator<ConfigF>;
 extern template class BatchValidator<ConfigD>;
+// The engine's validators (one pair per feature), when their capacity is not
+// already M_max's.
+#if DIDSLAM_MAX_PAIRS != DIDSLAM_MAX_FEATURES
+extern template class BatchValidator<ConfigF, ConfigF::kMaxMeasurements>;
+extern template class BatchValidator<ConfigD, ConfigD::kMaxMeasurements>;
+#endif
 
 }  // namespace didslam

@@ -41,14 +41,14 @@ template Status fillThresholds<double>(double, int, double*);
 
 }  // namespace validation
 
-template <typename ConfigT>
-BatchValidator<ConfigT>::BatchValidator() {
+template <typename ConfigT, int MaxPairs>
+BatchValidator<ConfigT, MaxPairs>::BatchValidator() {
   const Status s = configure(ValidationOptions{});
   DIDSLAM_ASSERT(ok(s));  // the defaults are valid
 }
 
-template <typename ConfigT>
-Status BatchValidator<ConfigT>::configure(const ValidationOptions& options) {
+template <typename ConfigT, int MaxPairs>
+Status BatchValidator<ConfigT, MaxPairs>::configure(const ValidationOptions& options) {
   if (!(options.confidence > 0.0) || !(options.confidence < 1.0) || options.maxRejected < 0 ||
       options.maxRejected > kMaxRejectDepth || options.hypothesisBudget < 1 ||
       options.nodeBudget < 1 || !(options.onePointThreshold_px > 0.0f) ||
@@ -66,9 +66,9 @@ Status BatchValidator<ConfigT>::configure(const ValidationOptions& options) {
   return Status::kOk;
 }
 
-template <typename ConfigT>
-validation::Workspace<typename BatchValidator<ConfigT>::Scalar>
-BatchValidator<ConfigT>::workspace() {
+template <typename ConfigT, int MaxPairs>
+validation::Workspace<typename BatchValidator<ConfigT, MaxPairs>::Scalar>
+BatchValidator<ConfigT, MaxPairs>::workspace() {
   validation::Workspace<Scalar> ws;
   ws.capacity = kMaxPairs;
   ws.matrix = matrix_;
@@ -88,8 +88,8 @@ BatchValidator<ConfigT>::workspace() {
   return ws;
 }
 
-template <typename ConfigT>
-Status BatchValidator<ConfigT>::validate(ValidationMethod method, ConstMatrixView<Scalar> S_joint,
+template <typename ConfigT, int MaxPairs>
+Status BatchValidator<ConfigT, MaxPairs>::validate(ValidationMethod method, ConstMatrixView<Scalar> S_joint,
                                          const Scalar* g, std::uint8_t* accepted,
                                          ValidationResult<Scalar>* result) {
   if (accepted == nullptr || result == nullptr) return Status::kInvalidArgument;
@@ -117,5 +117,9 @@ Status BatchValidator<ConfigT>::validate(ValidationMethod method, ConstMatrixVie
 
 template class BatchValidator<ConfigF>;
 template class BatchValidator<ConfigD>;
+#if DIDSLAM_MAX_PAIRS != DIDSLAM_MAX_FEATURES
+template class BatchValidator<ConfigF, ConfigF::kMaxMeasurements>;
+template class BatchValidator<ConfigD, ConfigD::kMaxMeasurements>;
+#endif
 
 }  // namespace didslam
