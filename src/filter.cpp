@@ -251,11 +251,26 @@ Status Filter<C>::update(const std::uint8_t* accepted) {
     }
   if (ka == 0) return Status::kInvalidArgument;
 
-  // Factor S_AA = L L^T in scratch (S stays intact for a failed update).
-  MatrixView<S> Lv{L_, ka, ka, kMaxRows};
+  // Factor S_AA = L L^T in place, in the lower triangle of S. A's rows and
+  // columns are first compacted to the top left: idx only grows (idx[c] >= c),
+  // so in column-major order no entry is overwritten before it is read. Only
+  // the lower triangle and the diagonal are written; the strict upper
+  // triangle still holds S (computeInnovation mirrored it), and dx_ (free
+  // until the state correction below) keeps the diagonal, so a failed
+  // factorisation restores S and leaves the filter as it was.
+  static_assert(kMaxDim >= kMaxRows, "dx_ holds S's diagonal");
+  S* const diag = dx_;
+  for (int r = 0; r < 2 * m; ++r) diag[r] = S_[r + r * kMaxRows];
+  MatrixView<S> Lv{S_, ka, ka, kMaxRows};
   for (int c = 0; c < ka; ++c)
     for (int r = c; r < ka; ++r) Lv(r, c) = S_[idx[r] + idx[c] * kMaxRows];
-  if (dense::choleskyInPlace(Lv) != Status::kOk) return Status::kNotPositiveDefinite;
+  if (dense::choleskyInPlace(Lv) != Status::kOk) {
+    for (int c = 0; c < 2 * m; ++c) {
+      S_[c + c * kMaxRows] = diag[c];
+      for (int r = c + 1; r < 2 * m; ++r) S_[r + c * kMaxRows] = S_[c + r * kMaxRows];
+    }
+    return Status::kNotPositiveDefinite;
+  }
   for (int r = 0; r < ka; ++r) w_[r] = g_[idx[r]];
   dense::solveLowerInPlace<S>(Lv, w_);  // w = L^-1 g_A
 

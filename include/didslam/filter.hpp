@@ -140,11 +140,12 @@ class Filter {
 
   alignas(16) S x_[kMaxDim] = {};
   alignas(16) S P_[kMaxDim * kMaxDim] = {};
-  // Joint innovation of the last computeInnovation(): g, S and P H^T, plus
-  // the Cholesky factor of S_AA and the slots, all sized for kMaxMeasurements.
+  // Joint innovation of the last computeInnovation(): g, S and P H^T, sized
+  // for kMaxMeasurements. update() factors S_AA in place in S's lower
+  // triangle (the strict upper one keeps the mirror of S, from which a failed
+  // factorisation restores it), so no second 2m x 2m matrix is held.
   alignas(16) S PHt_[kMaxDim * kMaxRows] = {};
   alignas(16) S S_[kMaxRows * kMaxRows] = {};
-  alignas(16) S L_[kMaxRows * kMaxRows] = {};
   S g_[kMaxRows] = {};
   S w_[kMaxRows] = {};
   S dx_[kMaxDim] = {};

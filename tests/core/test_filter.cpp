@@ -319,6 +319,25 @@ TEST_CASE("bad input: a status, the filter unchanged and usable") {
     REQUIRE(f.computeInnovation(bad.data(), m) == Status::kOk);
     CHECK(f.update(nullptr) == Status::kNotPositiveDefinite);
     CHECK(Snapshot<F>(f) == before);
+    // S_AA is factored in place in S: after a failed factorisation of a
+    // subset (pairs 1, 2, 4, ...: compacted, so entries move) S is restored
+    // bit for bit and the same update can be retried.
+    REQUIRE(f.computeInnovation(bad.data(), m) == Status::kOk);
+    const int k = f.innovationRows();
+    std::vector<double> S_before;
+    for (int c = 0; c < k; ++c)
+      for (int r = 0; r < k; ++r) S_before.push_back(f.innovationCovariance()(r, c));
+    std::vector<std::uint8_t> subset(size_t(m), 1);
+    subset[0] = 0;
+    subset[3] = 0;
+    CHECK(f.update(subset.data()) == Status::kNotPositiveDefinite);
+    CHECK(f.innovationRows() == k);
+    std::vector<double> S_after;
+    for (int c = 0; c < k; ++c)
+      for (int r = 0; r < k; ++r) S_after.push_back(f.innovationCovariance()(r, c));
+    CHECK(std::memcmp(S_before.data(), S_after.data(), sizeof(double) * S_before.size()) == 0);
+    CHECK(f.update(subset.data()) == Status::kNotPositiveDefinite);
+    CHECK(Snapshot<F>(f) == before);
     // The kernel itself refuses an indefinite matrix.
     double A[4] = {1, 2, 2, 1};
     CHECK(dense::choleskyInPlace(MatrixView<double>{A, 2, 2, 2}) == Status::kNotPositiveDefinite);
