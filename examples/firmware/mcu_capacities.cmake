@@ -6,8 +6,8 @@
 # the whole build is configured for it. Chosen for 256 KiB of RAM:
 # - N_max 16: P is (13 + 6*16)^2 floats = 46.5 KiB; at the default 32 the
 #   engine alone is ~370 KB.
-# - M_max 16: a frame yields at most one pair per feature, so more pairs
-#   than N_max only size scratch that is never used.
+# - M_max 16: it sizes only standalone validators; the engine's own is sized
+#   for N_max pairs (a frame yields at most one pair per feature).
 # - 32 DI-D candidates, as the default: N_max 16 < min_features_on_screen
 #   (20), so candidates keep the detector's quota filled.
 # - 320x240 frames (QVGA, what a DCMI sensor on an M7 board typically streams).
