@@ -55,26 +55,35 @@ void solveLowerTransposeInPlace(ConstMatrixView<S> L, S* b) {
 // block the products are summed first, so the result differs from the
 // one-term-at-a-time order in rounding only. y must not overlap the kn
 // columns of X.
+// A column of X in a block of eight: restrict, so that the vectoriser knows
+// the columns and the output do not overlap.
+template <typename S>
+using Column = const S* __restrict;
+
+// Calls body(x_k, ..., x_{k+7}) with columns k..k+7 of X (column j at
+// x + j * ldx): the block both kernels below are made of.
+template <typename S, typename Body>
+inline void withEightColumns(const S* x, int ldx, int k, Body&& body) {
+  const S* x0 = x + k * ldx;
+  body(x0, x0 + ldx, x0 + 2 * ldx, x0 + 3 * ldx, x0 + 4 * ldx, x0 + 5 * ldx, x0 + 6 * ldx,
+       x0 + 7 * ldx);
+}
+
 template <typename S>
 void subtractCombination(S* __restrict y, const S* x, int ldx, const S* b, int ldb, int kn,
                          int begin, int end) {
   DIDSLAM_ASSERT(kn >= 0 && begin <= end);
   int k = 0;
   for (; k + 8 <= kn; k += 8) {
-    const S* __restrict x0 = x + k * ldx;
-    const S* __restrict x1 = x0 + ldx;
-    const S* __restrict x2 = x1 + ldx;
-    const S* __restrict x3 = x2 + ldx;
-    const S* __restrict x4 = x3 + ldx;
-    const S* __restrict x5 = x4 + ldx;
-    const S* __restrict x6 = x5 + ldx;
-    const S* __restrict x7 = x6 + ldx;
     const S* bk = b + k * ldb;
     const S b0 = bk[0], b1 = bk[ldb], b2 = bk[2 * ldb], b3 = bk[3 * ldb];
     const S b4 = bk[4 * ldb], b5 = bk[5 * ldb], b6 = bk[6 * ldb], b7 = bk[7 * ldb];
-    for (int r = begin; r < end; ++r)
-      y[r] -= ((x0[r] * b0 + x1[r] * b1) + (x2[r] * b2 + x3[r] * b3)) +
-              ((x4[r] * b4 + x5[r] * b5) + (x6[r] * b6 + x7[r] * b7));
+    withEightColumns(x, ldx, k, [&](Column<S> x0, Column<S> x1, Column<S> x2, Column<S> x3,
+                                    Column<S> x4, Column<S> x5, Column<S> x6, Column<S> x7) {
+      for (int r = begin; r < end; ++r)
+        y[r] -= ((x0[r] * b0 + x1[r] * b1) + (x2[r] * b2 + x3[r] * b3)) +
+                ((x4[r] * b4 + x5[r] * b5) + (x6[r] * b6 + x7[r] * b7));
+    });
   }
   for (; k + 2 <= kn; k += 2) {
     const S* __restrict x0 = x + k * ldx;
@@ -102,28 +111,23 @@ void subtractCombination2(S* __restrict y0, S* __restrict y1, const S* x, int ld
                           const S* b1, int ldb, int kn, int begin, int end) {
   int k = 0;
   for (; k + 8 <= kn; k += 8) {
-    const S* __restrict x0 = x + k * ldx;
-    const S* __restrict x1 = x0 + ldx;
-    const S* __restrict x2 = x1 + ldx;
-    const S* __restrict x3 = x2 + ldx;
-    const S* __restrict x4 = x3 + ldx;
-    const S* __restrict x5 = x4 + ldx;
-    const S* __restrict x6 = x5 + ldx;
-    const S* __restrict x7 = x6 + ldx;
     const S* p = b0 + k * ldb;
     const S* q = b1 + k * ldb;
     const S p0 = p[0], p1 = p[ldb], p2 = p[2 * ldb], p3 = p[3 * ldb];
     const S p4 = p[4 * ldb], p5 = p[5 * ldb], p6 = p[6 * ldb], p7 = p[7 * ldb];
     const S q0 = q[0], q1 = q[ldb], q2 = q[2 * ldb], q3 = q[3 * ldb];
     const S q4 = q[4 * ldb], q5 = q[5 * ldb], q6 = q[6 * ldb], q7 = q[7 * ldb];
-    for (int r = begin; r < end; ++r) {
-      const S v0 = x0[r], v1 = x1[r], v2 = x2[r], v3 = x3[r];
-      const S v4 = x4[r], v5 = x5[r], v6 = x6[r], v7 = x7[r];
-      y0[r] -= ((v0 * p0 + v1 * p1) + (v2 * p2 + v3 * p3)) +
-               ((v4 * p4 + v5 * p5) + (v6 * p6 + v7 * p7));
-      y1[r] -= ((v0 * q0 + v1 * q1) + (v2 * q2 + v3 * q3)) +
-               ((v4 * q4 + v5 * q5) + (v6 * q6 + v7 * q7));
-    }
+    withEightColumns(x, ldx, k, [&](Column<S> x0, Column<S> x1, Column<S> x2, Column<S> x3,
+                                    Column<S> x4, Column<S> x5, Column<S> x6, Column<S> x7) {
+      for (int r = begin; r < end; ++r) {
+        const S v0 = x0[r], v1 = x1[r], v2 = x2[r], v3 = x3[r];
+        const S v4 = x4[r], v5 = x5[r], v6 = x6[r], v7 = x7[r];
+        y0[r] -= ((v0 * p0 + v1 * p1) + (v2 * p2 + v3 * p3)) +
+                 ((v4 * p4 + v5 * p5) + (v6 * p6 + v7 * p7));
+        y1[r] -= ((v0 * q0 + v1 * q1) + (v2 * q2 + v3 * q3)) +
+                 ((v4 * q4 + v5 * q5) + (v6 * q6 + v7 * q7));
+      }
+    });
   }
   for (; k + 2 <= kn; k += 2) {
     const S* __restrict x0 = x + k * ldx;
