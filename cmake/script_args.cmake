@@ -20,3 +20,18 @@ function(didslam_build_target dir target rc_var out_var)
   set(${rc_var} ${rc} PARENT_SCOPE)
   set(${out_var} "${out}${err}" PARENT_SCOPE)
 endfunction()
+
+# didslam_run_timed(<command> <timeout s> <rc var> <out var> <err var>
+#                   <seconds var>): runs <command> (a list) once with the
+# timeout; sets its exit status, stdout, stderr and the wall seconds it took.
+function(didslam_run_timed command timeout rc_var out_var err_var seconds_var)
+  string(TIMESTAMP t0 "%s")
+  execute_process(COMMAND ${command} TIMEOUT ${timeout}
+    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  string(TIMESTAMP t1 "%s")
+  math(EXPR seconds "${t1} - ${t0}")
+  set(${rc_var} "${rc}" PARENT_SCOPE)
+  set(${out_var} "${out}" PARENT_SCOPE)
+  set(${err_var} "${err}" PARENT_SCOPE)
+  set(${seconds_var} ${seconds} PARENT_SCOPE)
+endfunction()

@@ -50,12 +50,7 @@ if(NOT DEFINED CALIBRATION_TOLERANCE_PPM)
 endif()
 set(PASS_LINE "didslam firmware: PASS")
 
-string(TIMESTAMP t0 "%s")
-execute_process(COMMAND ${EMULATOR} ${ELF}
-  TIMEOUT ${TIMEOUT}
-  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-string(TIMESTAMP t1 "%s")
-math(EXPR seconds "${t1} - ${t0}")
+didslam_run_timed("${EMULATOR};${ELF}" ${TIMEOUT} rc out err seconds)
 
 string(FIND "${out}" "${PASS_LINE}" at)
 if(NOT rc STREQUAL "0" OR at EQUAL -1)

@@ -12,12 +12,7 @@ if(NOT EXISTS "${ELF}")
   message(FATAL_ERROR "run_firmware: FAIL — no image ${ELF} (build the firmware first)")
 endif()
 
-string(TIMESTAMP t0 "%s")
-execute_process(COMMAND ${EMULATOR} ${ELF}
-  TIMEOUT ${TIMEOUT}
-  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-string(TIMESTAMP t1 "%s")
-math(EXPR seconds "${t1} - ${t0}")
+didslam_run_timed("${EMULATOR};${ELF}" ${TIMEOUT} rc out err seconds)
 # The console first, so a failure is explained by the firmware's own lines.
 message("${out}")
 if(NOT err STREQUAL "")
