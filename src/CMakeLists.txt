@@ -12,6 +12,7 @@ add_library(didslam_core STATIC
   inverse_depth.cpp
   motion_model.cpp
   measurement_model.cpp
+  rolling_shutter.cpp
   dense.cpp
   filter.cpp
   delayed_init.cpp

@@ -7,11 +7,13 @@ namespace didslam {
 
 template <typename S>
 Status CameraModel<S>::init(const CameraIntrinsics<S>& k) {
-  const S params[] = {k.fx, k.fy, k.cx, k.cy, k.k1, k.k2, k.p1, k.p2, k.k3};
+  const S params[] = {k.fx, k.fy, k.cx, k.cy, k.k1, k.k2, k.p1, k.p2, k.k3, k.readout_s};
   for (S p : params)
     if (!std::isfinite(p)) return Status::kNonFinite;
   if (k.width <= 0 || k.height <= 0 || !(k.fx > S(0)) || !(k.fy > S(0)))
     return Status::kInvalidArgument;
+  // A readout longer than a second is no video camera's.
+  if (!(k.readout_s >= S(0)) || k.readout_s > S(1)) return Status::kInvalidArgument;
   k_ = k;
   valid_ = true;
   return Status::kOk;

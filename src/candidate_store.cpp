@@ -2,6 +2,7 @@
 #include <didslam/candidate_store.hpp>
 #include <didslam/candidate_tracker.hpp>
 #include <didslam/delayed_init.hpp>
+#include <didslam/rolling_shutter.hpp>
 #include <didslam/state_layout.hpp>
 
 #include <cmath>
@@ -45,6 +46,11 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
   const EngineParams<S>& params = *ctx.params;
   TrackParams tp = params.track;  // its half_window_px is set per candidate below
   const Pose<S> now_pose = filter.pose();
+  // Under a rolling shutter a candidate is seen from the pose at its own row
+  // (rolling_shutter.hpp); the velocities after this frame's update stand in
+  // for the previous frame's too. With a global shutter these are the poses.
+  const CameraIntrinsics<S>& intrinsics = ctx.camera->intrinsics();
+  const CameraMotion<S> motion = filter.motion();
   // The rotation between the previous and this frame is uncertain by about
   // sigma_w dt; three sigma of it in pixels widen every candidate's window.
   const ConstMatrixView<S> P = filter.P();
@@ -64,8 +70,10 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
     Candidate& c = candidates_[i];
     PatchMatch<S> match;
     CandidateWindow<S> window;
-    Status st = predictCandidateWindow<S>(*ctx.camera, ctx.prev_pose, c.uv_last, now_pose,
-                                          S(params.track.min_depth_m), margin, window);
+    const S row = c.uv_last(1);
+    Status st = predictCandidateWindow<S>(
+        *ctx.camera, poseAtRow<S>(intrinsics, ctx.prev_pose, motion, row, nullptr), c.uv_last,
+        poseAtRow<S>(intrinsics, now_pose, motion, row, nullptr), S(params.track.min_depth_m), margin, window);
     if (st == Status::kOk) {
       tp.half_window_px = window.half_window_px;
       st = trackPatch<S>(c.patch, image, window.centre, tp, match);
@@ -77,6 +85,8 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
       continue;
     }
     c.uv_last = match.z;
+    Mat4<S> J_seen_q;
+    const Pose<S> seen_pose = poseAtRow<S>(intrinsics, now_pose, motion, c.uv_last(1), &J_seen_q);
     // Promote once the parallax suffices, or once the candidate has waited
     // while the map is short of features, and a slot is free; capped per
     // frame (max_promotions_per_frame): a candidate over the cap stays a
@@ -88,12 +98,12 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
                         visible + out.initialised < params.min_features_on_screen;
     bool promoted = false;
     if (filter.featureCount() < kMaxFeatures && under_cap &&
-        mayPromote(c, ctx, now_pose, waited)) {
+        mayPromote(c, ctx, seen_pose, waited)) {
       if (!prior_known) {
         rho_prior = map.medianVisibleInverseDepth(filter, S(1) / params.depth_prior_m);
         prior_known = true;
       }
-      if (promote(c, ctx, now_pose, waited, rho_prior, filter, map)) {
+      if (promote(c, ctx, seen_pose, J_seen_q, waited, rho_prior, filter, map)) {
         ++out.initialised;
         promoted = true;
         prior_known = false;
@@ -127,15 +137,21 @@ bool CandidateStore<C>::mayPromote(const Candidate& c, const FrameContext& ctx,
 
 template <typename C>
 bool CandidateStore<C>::promote(const Candidate& c, const FrameContext& ctx,
-                                const Pose<S>& now_pose, bool waited, S rho_prior,
-                                Filter<C>& filter, FeatureMap<C>& map) const {
+                                const Pose<S>& now_pose, const Mat4<S>& J_now_q, bool waited,
+                                S rho_prior, Filter<C>& filter, FeatureMap<C>& map) const {
   // The depth from the parallax (Algorithm 7) when it is measured, fused
   // with the map's inverse-depth prior; the prior alone, on the candidate's
   // ray, when a candidate that waited has no usable triangle.
   const EngineParams<S>& params = *ctx.params;
   Promotion<S> pr;
   Mat6<S> P_extra;
-  const Status st = promoteCandidate<S>(*ctx.camera, c.pose1, c.uv1, now_pose, c.uv_last, pr);
+  Status st = promoteCandidate<S>(*ctx.camera, c.pose1, c.uv1, now_pose, c.uv_last, pr);
+  // now_pose is the pose at the candidate's row: chain its d q / d q_WC into
+  // the q columns (the identity under a global shutter, so skipped there).
+  if (st == Status::kOk && ctx.camera->intrinsics().readout_s != S(0)) {
+    const Mat<S, 6, 4> J_y_qrow = pr.J_y_xv.template block<6, 4>(0, L::kQ);
+    pr.J_y_xv.template block<6, 4>(0, L::kQ) = J_y_qrow.lazyProduct(J_now_q);
+  }
   const bool measured = st == Status::kOk && pr.y(L::kRho) > S(0);
   const bool parallax = measured && pr.parallax.alpha >= params.alpha_min &&
                         pr.parallax.baseline_m >= params.b_min;
@@ -182,13 +198,14 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
   if (detector_.detect(image, occupied_, cells, avoid_, n_avoid, detect_start_cell_, corners_,
                        room, found) == Status::kOk) {
     const Pose<S> pose = filter.pose();
+    const CameraMotion<S> motion = filter.motion();
     const Mat<S, 7, 7> P_pose = filter.poseCovariance();
     for (int k = 0; k < found && count_ < kMaxCandidates; ++k) {
       Candidate& c = candidates_[count_];
       if (c.patch.extract(image, corners_[k].x_px, corners_[k].y_px) != Status::kOk) continue;
       c.uv1 = Vec2<S>(S(corners_[k].x_px), S(corners_[k].y_px));
       c.uv_last = c.uv1;
-      c.pose1 = pose;
+      c.pose1 = poseAtRow<S>(ctx.camera->intrinsics(), pose, motion, c.uv1(1), nullptr);
       c.P_pose1 = P_pose;
       c.first_frame = ctx.frame;
       c.first_timestamp_ns = ctx.timestamp_ns;

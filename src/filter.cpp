@@ -53,6 +53,14 @@ CameraState<typename C::Scalar> Filter<C>::cameraState() const {
 }
 
 template <typename C>
+CameraMotion<typename C::Scalar> Filter<C>::motion() const {
+  CameraMotion<S> m;
+  m.v_W = Eigen::Map<const Vec3<S>>(x_ + L::kV);
+  m.w_C = Eigen::Map<const Vec3<S>>(x_ + L::kW);
+  return m;
+}
+
+template <typename C>
 Pose<typename C::Scalar> Filter<C>::pose() const {
   Pose<S> p;
   p.r_WC = Eigen::Map<const Vec3<S>>(x_ + L::kR);
@@ -137,7 +145,7 @@ Status Filter<C>::predictMeasurement(int i, const CameraModel<S>& camera,
   Vec2<S> h;
   FeatureJacobian<S> J;
   const Mat<S, 7, 1> pose_vector = Eigen::Map<const Mat<S, 7, 1>>(x_ + L::kR);
-  const Status st = predictFeaturePixel(camera, pose_vector, feature(i), h, &J);
+  const Status st = predictFeaturePixel(camera, pose_vector, motion(), feature(i), h, &J);
   if (st != Status::kOk) return st;
   if (!finite(J.J_h_pose) || !finite(J.J_h_yi)) return Status::kNonFinite;
   out.feature = i;

@@ -4,6 +4,8 @@
 #include <didslam/rotation.hpp>
 #include <didslam/state_layout.hpp>
 
+#include <cmath>
+
 namespace didslam {
 
 template <typename S>
@@ -49,11 +51,57 @@ Status predictFeaturePixel(const CameraModel<S>& camera, const Mat<S, 7, 1>& pos
   return Status::kOk;
 }
 
+template <typename S>
+Status predictFeaturePixel(const CameraModel<S>& camera, const Mat<S, 7, 1>& pose,
+                           const CameraMotion<S>& motion, const Vec6<S>& y, Vec2<S>& h,
+                           FeatureJacobian<S>* J) {
+  Status st = predictFeaturePixel(camera, pose, y, h, J);
+  if (st != Status::kOk || camera.intrinsics().readout_s == S(0)) return st;
+  Pose<S> at_stamp;
+  at_stamp.r_WC = pose.template segment<3>(StateLayout::kR);
+  at_stamp.q_WC = pose.template segment<4>(StateLayout::kQ);
+  // Solve g(v) = v_seen(pose at row v) - v = 0 for the row v: the first
+  // step from the global-shutter row is a fixed-point step, the later ones
+  // secant steps (g is nearly linear in v over a readout).
+  Mat4<S> J_qtau_q;
+  auto seenFrom = [&](S row, FeatureJacobian<S>* Jr, Vec2<S>& out) {
+    const Pose<S> at_row = poseAtRow(camera.intrinsics(), at_stamp, motion, row, &J_qtau_q);
+    Mat<S, 7, 1> row_pose;
+    row_pose << at_row.r_WC, at_row.q_WC;
+    return predictFeaturePixel(camera, row_pose, y, out, Jr);
+  };
+  S v_prev = h(1);
+  st = seenFrom(v_prev, nullptr, h);
+  if (st != Status::kOk) return st;
+  S g_prev = h(1) - v_prev;
+  S v = h(1);
+  for (int it = 1; it < kRowTimeIterations; ++it) {
+    const bool last = it + 1 == kRowTimeIterations;
+    st = seenFrom(v, last ? J : nullptr, h);
+    if (st != Status::kOk) return st;
+    if (last) break;
+    const S g = h(1) - v;
+    const S slope = g - g_prev;
+    const S v_next = slope != S(0) ? v - g * (v - v_prev) / slope : h(1);
+    v_prev = v;
+    g_prev = g;
+    v = std::isfinite(v_next) ? v_next : h(1);
+  }
+  if (J) {
+    const Mat<S, 2, 4> J_h_qtau = J->J_h_pose.template rightCols<4>();
+    J->J_h_pose.template rightCols<4>() = J_h_qtau.lazyProduct(J_qtau_q);
+  }
+  return Status::kOk;
+}
+
 #define DIDSLAM_INSTANTIATE(S)                                                              \
   template Vec3<S> directionInCamera<S>(const Mat<S, 7, 1>&, const Vec6<S>&, Mat<S, 3, 7>*, \
                                         Mat<S, 3, 6>*);                                     \
   template Status predictFeaturePixel<S>(const CameraModel<S>&, const Mat<S, 7, 1>&,        \
-                                         const Vec6<S>&, Vec2<S>&, FeatureJacobian<S>*);
+                                         const Vec6<S>&, Vec2<S>&, FeatureJacobian<S>*); \
+  template Status predictFeaturePixel<S>(const CameraModel<S>&, const Mat<S, 7, 1>&,        \
+                                         const CameraMotion<S>&, const Vec6<S>&, Vec2<S>&,  \
+                                         FeatureJacobian<S>*);
 DIDSLAM_INSTANTIATE(float)
 DIDSLAM_INSTANTIATE(double)
 #undef DIDSLAM_INSTANTIATE

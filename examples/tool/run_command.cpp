@@ -53,6 +53,7 @@ void runHelp(std::FILE* out) {
   std::fprintf(
       out,
       "usage: didslam run [--dataset DIR | --camera /dev/videoN] [--calib FILE] [--refs FILE]\n"
+      "                   [--readout-s S]\n"
       "                   [--validator hohct|jcbb|onepoint|ic|none] [--config FILE] [--max-frames N]\n"
       "                   [--fps F] [--out DIR] [--dump-problems FILE] [--quiet]\n"
       "       synthetic sequence only: [--trajectory rail|handheld] [--moving-object]\n"
@@ -66,7 +67,10 @@ void runHelp(std::FILE* out) {
       "a textured room along a rail, started from a marker's four corners).\n"
       "  --dataset DIR   TUM (rgb.txt), EuRoC (mav0/cam0) or a folder of numbered frames\n"
       "  --camera DEV    a live V4L2 camera (needs --calib and --refs)\n"
-      "  --calib FILE    'width height fx fy cx cy k1 k2 p1 p2 k3' (else the dataset's)\n"
+      "  --calib FILE    'width height fx fy cx cy k1 k2 p1 p2 k3 [readout_s]' (else the\n"
+      "                  dataset's)\n"
+      "  --readout-s S   the camera's rolling-shutter readout, seconds from the first row\n"
+      "                  to the last (0: global shutter; else the calibration's)\n"
       "  --refs FILE     reference points 'X Y Z u v' in the first frame (SPEC §9; else\n"
       "                  DIR/reference_points.txt)\n"
       "  --config FILE   engine parameters as 'key = value' lines\n"
@@ -88,6 +92,7 @@ struct RunOptions {
   const char* validator = nullptr;
   long max_frames = -1;
   double fps = 0;
+  double readout_s = -1;  // < 0: the calibration's
   bool quiet = false;
   bool help_config = false;
   sim::SyntheticCameraConfig synthetic;
@@ -119,6 +124,8 @@ void addSourceOptions(OptionParser& p, RunOptions* o) {
     o->synthetic.frame_count = int(std::min(o->max_frames, 1000000L));
     return true;
   });
+  p.value("--readout-s", "--readout-s takes seconds from 0 to 1",
+          [o](const char* v) { return parseRealNumber(v, 0.0, 1.0, &o->readout_s); });
   p.value("--fps", "--fps takes a number from 0.1 to 1000",
           [o](const char* v) { return parseRealNumber(v, 0.1, 1000.0, &o->fps); });
   p.flag("--quiet", [o] { o->quiet = true; });
@@ -175,8 +182,8 @@ OptionParser::Parsed parseRunOptions(int argc, char** argv, RunOptions* o) {
   else if (!o->dataset.empty() && !o->camera.empty()) conflict = "--dataset and --camera exclude each other";
   else if (real && o->synthetic_switch)
     conflict = "--trajectory, --seed, --noise, --moving-object(-start), --repeated-pattern and --flicker are for the synthetic sequence";
-  else if (!real && (!o->calib.empty() || !o->refs.empty()))
-    conflict = "--calib and --refs need --dataset or --camera";
+  else if (!real && (!o->calib.empty() || !o->refs.empty() || o->readout_s >= 0))
+    conflict = "--calib, --refs and --readout-s need --dataset or --camera";
   if (conflict == nullptr) return parsed;
   p.usageError(conflict);
   return OptionParser::Parsed::kBad;
@@ -506,12 +513,17 @@ std::string syntheticDescription(const sim::SyntheticCameraConfig& c) {
 
 // The source the options name, started.
 bool openRunSource(const RunOptions& o, RunSource* src, std::string* error) {
-  if (!o.dataset.empty())
-    return openDatasetSource(o.dataset, o.calib, o.refs, o.fps > 0 ? o.fps : 30.0, src, error);
-  if (!o.camera.empty()) {
-    CameraRequest req;
-    req.fps = o.fps;
-    return openCameraSource(o.camera, o.calib, o.refs, req, src, error);
+  if (!o.dataset.empty() || !o.camera.empty()) {
+    bool opened;
+    if (!o.dataset.empty()) {
+      opened = openDatasetSource(o.dataset, o.calib, o.refs, o.fps > 0 ? o.fps : 30.0, src, error);
+    } else {
+      CameraRequest req;
+      req.fps = o.fps;
+      opened = openCameraSource(o.camera, o.calib, o.refs, req, src, error);
+    }
+    if (opened && o.readout_s >= 0) src->calibration.readout_s = o.readout_s;
+    return opened;
   }
   if (!openSyntheticSource(o.synthetic, src, error)) return false;
   src->description = syntheticDescription(o.synthetic);

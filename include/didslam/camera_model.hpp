@@ -15,6 +15,9 @@ struct CameraIntrinsics {
   int height = 0;  ///< pixels
   S fx = S(0), fy = S(0), cx = S(0), cy = S(0);
   S k1 = S(0), k2 = S(0), p1 = S(0), p2 = S(0), k3 = S(0);
+  /// Rolling shutter: seconds from the first row's exposure to the last's,
+  /// rows read top to bottom; 0 for a global shutter (rolling_shutter.hpp).
+  S readout_s = S(0);
 };
 
 /// The same intrinsics in another scalar type (e.g. a double calibration
@@ -33,6 +36,7 @@ CameraIntrinsics<To> castIntrinsics(const CameraIntrinsics<From>& k) {
   out.p1 = To(k.p1);
   out.p2 = To(k.p2);
   out.k3 = To(k.k3);
+  out.readout_s = To(k.readout_s);
   return out;
 }
 
@@ -47,8 +51,9 @@ class CameraModel {
 
   CameraModel() = default;
 
-  /// kInvalidArgument for a non-positive size or focal length, kNonFinite for
-  /// a NaN/Inf parameter; the model is then left as it was.
+  /// kInvalidArgument for a non-positive size or focal length or a readout_s
+  /// outside [0, 1] s, kNonFinite for a NaN/Inf parameter; the model is then
+  /// left as it was.
   Status init(const CameraIntrinsics<S>& intrinsics);
 
   bool valid() const { return valid_; }

@@ -35,7 +35,7 @@ class CandidateStore {
     Patch patch;
     Vec2<S> uv1 = Vec2<S>::Zero();      ///< pixel when detected
     Vec2<S> uv_last = Vec2<S>::Zero();  ///< pixel in the last tracked frame
-    Pose<S> pose1;                      ///< T_WC when detected
+    Pose<S> pose1;                      ///< T_WC when detected (at uv1's row)
     Mat<S, 7, 7> P_pose1 = Mat<S, 7, 7>::Zero();
     std::uint32_t first_frame = 0;
     std::int64_t first_timestamp_ns = 0;
@@ -80,8 +80,9 @@ class CandidateStore {
  private:
   bool mayPromote(const Candidate& c, const FrameContext& ctx, const Pose<S>& now_pose,
                   bool waited) const;
-  bool promote(const Candidate& c, const FrameContext& ctx, const Pose<S>& now_pose, bool waited,
-               S rho_prior, Filter<Config>& filter, FeatureMap<Config>& map) const;
+  bool promote(const Candidate& c, const FrameContext& ctx, const Pose<S>& now_pose,
+               const Mat4<S>& J_now_q, bool waited, S rho_prior, Filter<Config>& filter,
+               FeatureMap<Config>& map) const;
 
   CornerDetector detector_;
   Candidate candidates_[kCapacity];

@@ -68,6 +68,7 @@ class Filter {
   ConstMatrixView<S> P() const { return ConstMatrixView<S>(P_, dim(), dim(), kMaxDim); }
   CameraState<S> cameraState() const;
   Pose<S> pose() const;  ///< T_WC: [r_WC, q_WC] of x_v
+  CameraMotion<S> motion() const;  ///< [v_W, omega_C] of x_v
   Vec6<S> feature(int i) const;
 
   /// Eq. 5–7 over dt seconds: x_v' = f_v(x_v), P_vv' = F P_vv F^T + G Q G^T,
@@ -76,7 +77,8 @@ class Filter {
   /// prediction overflows.
   Status predict(S dt, const MotionNoise<S>& noise);
 
-  /// h_i and H_i of feature i (Eq. 8) into out (its z and sigma untouched).
+  /// h_i and H_i of feature i (Eq. 8; under a rolling shutter from the pose
+  /// at its row, measurement_model.hpp) into out (its z and sigma untouched).
   /// kNotFound for a bad slot; kBehindCamera, kNonFinite from the model.
   Status predictMeasurement(int i, const CameraModel<S>& camera, Measurement<S>& out) const;
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <didslam/camera_model.hpp>
+#include <didslam/rolling_shutter.hpp>
 #include <didslam/status.hpp>
 #include <didslam/types.hpp>
 
@@ -26,5 +27,23 @@ Vec3<S> directionInCamera(const Mat<S, 7, 1>& pose, const Vec6<S>& y, Mat<S, 3, 
 template <typename S>
 Status predictFeaturePixel(const CameraModel<S>& camera, const Mat<S, 7, 1>& pose,
                            const Vec6<S>& y, Vec2<S>& h, FeatureJacobian<S>* J);
+
+/// Projections of the rolling-shutter prediction below.
+constexpr int kRowTimeIterations = 4;
+
+/// h_i under a rolling shutter (SPEC §3): y_i projected from the pose at the
+/// time its own row is exposed, poseAtRow(pose, motion, v). The row depends
+/// on the projection: v solves v_seen(v) = v, started from the
+/// global-shutter row by one fixed-point step, then secant steps, with
+/// kRowTimeIterations projections in all (bounded work); under 1e-4 px of
+/// a search over rows at 140 deg/s and a 30 ms readout (test_rolling_shutter).
+/// J is at that row time held fixed: the columns of v_W and omega_C, which
+/// move h_i by v tau and omega tau, are left out of H_i (the velocities are
+/// taken as known over one readout), and d q_tau / d q chains into the q
+/// columns. A global shutter (readout_s = 0) is exactly predictFeaturePixel.
+template <typename S>
+Status predictFeaturePixel(const CameraModel<S>& camera, const Mat<S, 7, 1>& pose,
+                           const CameraMotion<S>& motion, const Vec6<S>& y, Vec2<S>& h,
+                           FeatureJacobian<S>* J);
 
 }  // namespace didslam

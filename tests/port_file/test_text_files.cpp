@@ -38,6 +38,13 @@ TEST_CASE("calibration: the vamr format reads back; bad files name path:line") {
   CHECK(k.k1 == -0.296609);
   CHECK(k.k2 == 0.080818);
   CHECK(k.k3 == 0.0);
+  CHECK(k.readout_s == 0.0);  // eleven fields: a global shutter
+
+  // A twelfth field is the rolling shutter's readout time.
+  REQUIRE(parseCalibration("640 480 517.3 516.5 318.6 255.3 0.26 -0.95 -0.005 0.003 1.16 0.03\n", "rs",
+                           &k, &error) == Status::kOk);
+  CHECK(k.k3 == 1.16);
+  CHECK(k.readout_s == 0.03);
 
   CameraIntrinsics<double> keep;
   keep.fx = 7;
@@ -47,8 +54,11 @@ TEST_CASE("calibration: the vamr format reads back; bad files name path:line") {
   };
   const Bad bad[] = {
       {"# only a comment\n", "calib: no calibration line"},
-      {"752 480 420 420 355 250 0 0 0 0\n", "calib:1: 10 fields, expected 11"},
-      {"\n752 480 420 420 355 250 0 0 0 0 0 9\n", "calib:2: 12 fields"},
+      {"752 480 420 420 355 250 0 0 0 0\n", "calib:1: 10 fields, expected 11 or 12"},
+      {"\n752 480 420 420 355 250 0 0 0 0 0 0 9\n", "calib:2: 13 fields"},
+      {"752 480 420 420 355 250 0 0 0 0 0 -0.01\n", "calib:1: readout_s '-0.01' is not a time from 0 to 1 s"},
+      {"752 480 420 420 355 250 0 0 0 0 0 1.5\n", "calib:1: readout_s '1.5' is not a time"},
+      {"752 480 420 420 355 250 0 0 0 0 0 inf\n", "calib:1: readout_s 'inf' is not a finite number"},
       {"752 480 420 abc 355 250 0 0 0 0 0\n", "calib:1: fy 'abc' is not a finite number"},
       {"752 480 420 420 355 nan 0 0 0 0 0\n", "calib:1: cy 'nan' is not a finite number"},
       {"752.5 480 420 420 355 250 0 0 0 0 0\n", "calib:1: width '752.5' is not an integer"},

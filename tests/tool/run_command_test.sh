@@ -54,7 +54,9 @@ expect_usage_error() {  # <what the message must contain> <args…>
 expect_usage_error "--validator" --validator ransac
 expect_usage_error "--bogus" --bogus
 expect_usage_error "--max-frames" --max-frames -3
-expect_usage_error "--calib and --refs need" --calib x.txt
+expect_usage_error "--calib, --refs and --readout-s need" --calib x.txt
+expect_usage_error "--calib, --refs and --readout-s need" --readout-s 0.03
+expect_usage_error "--readout-s takes seconds from 0 to 1" --dataset "${work}" --readout-s 2
 expect_usage_error "--moving-object-start" --moving-object-start -1
 expect_usage_error "--moving-object-start" --moving-object-start nan
 expect_usage_error "--noise" --noise 1e9

@@ -9,8 +9,10 @@
 namespace didslam::file {
 
 namespace {
-constexpr int kFields = 11;
-const char* const kFieldName[kFields] = {"width", "height", "fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
+constexpr int kFields = 12;  // the twelfth, readout_s, may be left out (a global shutter)
+constexpr int kRequired = 11;
+const char* const kFieldName[kFields] = {"width", "height", "fx", "fy", "cx", "cy",
+                                         "k1", "k2", "p1", "p2", "k3", "readout_s"};
 }  // namespace
 
 Status parseCalibration(std::string_view text, const std::string& name, CameraIntrinsics<double>* out,
@@ -33,14 +35,14 @@ Status parseCalibration(std::string_view text, const std::string& name, CameraIn
                                                  std::to_string(data_line) + "); one camera a file");
       return Status::kBadData;
     }
-    std::string_view f[kFields];
-    const int n = detail::splitFields(line, false, f, kFields);
-    if (n != kFields) {
-      *err = detail::lineError(name, number, std::to_string(n) + " fields, expected 11: "
-                                             "width height fx fy cx cy k1 k2 p1 p2 k3");
+    std::string_view f[kFields + 1];
+    const int n = detail::splitFields(line, false, f, kFields + 1);
+    if (n != kRequired && n != kFields) {
+      *err = detail::lineError(name, number, std::to_string(n) + " fields, expected 11 or 12: "
+                                             "width height fx fy cx cy k1 k2 p1 p2 k3 [readout_s]");
       return Status::kBadData;
     }
-    for (int i = 0; i < kFields; ++i) {
+    for (int i = 0; i < n; ++i) {
       if (!detail::parseDouble(f[i], &v[i]) || !std::isfinite(v[i])) {
         *err = detail::lineError(name, number, std::string(kFieldName[i]) + " " + detail::quoted(f[i]) +
                                                    " is not a finite number");
@@ -61,6 +63,11 @@ Status parseCalibration(std::string_view text, const std::string& name, CameraIn
         return Status::kBadData;
       }
     }
+    if (n == kFields && !(v[11] >= 0 && v[11] <= 1)) {
+      *err = detail::lineError(name, number, "readout_s " + detail::quoted(f[11]) +
+                                                 " is not a time from 0 to 1 s");
+      return Status::kBadData;
+    }
     data_line = number;
   }
   if (data_line == 0) {
@@ -79,6 +86,7 @@ Status parseCalibration(std::string_view text, const std::string& name, CameraIn
   k.p1 = v[8];
   k.p2 = v[9];
   k.k3 = v[10];
+  k.readout_s = v[11];  // 0 when left out
   *out = k;
   return Status::kOk;
 }

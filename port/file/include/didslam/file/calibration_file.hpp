@@ -2,7 +2,9 @@
 // shared/data/vamr_checkerboard/calibration.txt.
 //
 // Format: one line of 11 numbers, `width height fx fy cx cy k1 k2 p1 p2 k3`
-// (pixels; pinhole + radial-tangential distortion, OpenCV convention), blanks
+// (pixels; pinhole + radial-tangential distortion, OpenCV convention), and
+// optionally a twelfth, `readout_s` (a rolling shutter's seconds from the
+// first row to the last, 0..1; left out: a global shutter), blanks
 // between them; '#' starts a comment that runs to the end of the line; blank
 // and comment lines are ignored. Exactly one such line: a second one is an
 // error (a file meant for two cameras must not silently give the first).
