@@ -103,7 +103,7 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
         rho_prior = map.medianVisibleInverseDepth(filter, S(1) / params.depth_prior_m);
         prior_known = true;
       }
-      if (promote(c, ctx, seen_pose, J_seen_q, waited, rho_prior, filter, map)) {
+      if (promote(c, image, ctx, seen_pose, J_seen_q, waited, rho_prior, filter, map)) {
         ++out.initialised;
         promoted = true;
         prior_known = false;
@@ -136,8 +136,9 @@ bool CandidateStore<C>::mayPromote(const Candidate& c, const FrameContext& ctx,
 }
 
 template <typename C>
-bool CandidateStore<C>::promote(const Candidate& c, const FrameContext& ctx,
-                                const Pose<S>& now_pose, const Mat4<S>& J_now_q, bool waited,
+bool CandidateStore<C>::promote(const Candidate& c, const GreyImageView& image,
+                                const FrameContext& ctx, const Pose<S>& now_pose,
+                                const Mat4<S>& J_now_q, bool waited,
                                 S rho_prior, Filter<C>& filter, FeatureMap<C>& map) const {
   // The depth from the parallax (Algorithm 7) when it is measured, fused
   // with the map's inverse-depth prior; the prior alone, on the candidate's
@@ -166,7 +167,8 @@ bool CandidateStore<C>::promote(const Candidate& c, const FrameContext& ctx,
     P_extra = promotionInputCovariance<S>(pr.J_y_lambda, c.P_pose1, params.sigma_px);
     P_extra(L::kRho, L::kRho) += sigma_prior * sigma_prior;
   }
-  return map.add(filter, pr.y, pr.J_y_xv, P_extra, c.patch, c.uv_last, ctx.frame) == Status::kOk;
+  return map.add(filter, pr.y, pr.J_y_xv, P_extra, c.patch, image, now_pose.q_WC, c.uv_last,
+                 ctx.frame) == Status::kOk;
 }
 
 template <typename C>

@@ -80,9 +80,9 @@ class CandidateStore {
  private:
   bool mayPromote(const Candidate& c, const FrameContext& ctx, const Pose<S>& now_pose,
                   bool waited) const;
-  bool promote(const Candidate& c, const FrameContext& ctx, const Pose<S>& now_pose,
-               const Mat4<S>& J_now_q, bool waited, S rho_prior, Filter<Config>& filter,
-               FeatureMap<Config>& map) const;
+  bool promote(const Candidate& c, const GreyImageView& image, const FrameContext& ctx,
+               const Pose<S>& now_pose, const Mat4<S>& J_now_q, bool waited, S rho_prior,
+               Filter<Config>& filter, FeatureMap<Config>& map) const;
 
   CornerDetector detector_;
   Candidate candidates_[kCapacity];

@@ -95,6 +95,7 @@ class Engine {
   std::int64_t now() const { return params_.clock_ns ? params_.clock_ns() : 0; }
   typename CandidateStore<Config>::FrameContext frameContext(S dt) const;
   void searchFeatures(const GreyImageView& image, FrameResult<S>& out);
+  const Patch& currentTemplate(int i, const Pose<S>& pose, Patch& rolled) const;
   void validateAndUpdate(FrameResult<S>& out);
   void updateTrackingState(FrameResult<S>& out);
   void resetTracking();

@@ -9,6 +9,7 @@
 #include <didslam/config.hpp>
 #include <didslam/filter.hpp>
 #include <didslam/patch.hpp>
+#include <didslam/patch_source.hpp>
 #include <didslam/status.hpp>
 #include <didslam/types.hpp>
 
@@ -26,6 +27,10 @@ class FeatureMap {
   struct Entry {
     std::uint32_t id = 0;            ///< stable over the run, counting up from 0
     Patch patch;                     ///< ZNCC template, from the first detection
+    /// Its neighbourhood when it entered the map, and the camera's
+    /// orientation then: the template once the camera has rolled (SPEC §4).
+    PatchSource source;
+    Quat<S> q_source = Quat<S>(S(1), S(0), S(0), S(0));
     std::uint32_t last_matched = 0;  ///< frame of the last validated match
     int rejections = 0;              ///< consecutive validator rejections
     bool visible = false;            ///< predicted inside the image this frame
@@ -36,12 +41,14 @@ class FeatureMap {
   void clear() { next_id_ = 0; }
 
   /// Appends y with its covariance to the filter (Filter::addFeature) and
-  /// its entry, seen at uv and counted as matched in frame. The filter's
-  /// statuses: kCapacityExceeded (N_max held), kNonFinite,
-  /// kNotPositiveDefinite; on failure neither changes.
+  /// its entry, seen at uv in image from orientation q_WC and counted as
+  /// matched in frame; its source is taken there (left invalid near the
+  /// border: its patch is then never rotated). The filter's statuses:
+  /// kCapacityExceeded (N_max held), kNonFinite, kNotPositiveDefinite; on
+  /// failure neither changes.
   Status add(Filter<Config>& filter, const Vec6<S>& y, const Mat<S, 6, 13>& J_y_xv,
-             const Mat6<S>& P_extra, const Patch& patch, const Vec2<S>& uv,
-             std::uint32_t frame);
+             const Mat6<S>& P_extra, const Patch& patch, const GreyImageView& image,
+             const Quat<S>& q_WC, const Vec2<S>& uv, std::uint32_t frame);
 
   /// Removes feature slot from the filter and its entry; later slots move
   /// down one, in order. kNotFound for a slot not in the filter.

@@ -3,14 +3,20 @@
 // candidates (§7) and the initial state (§9) have files of their own.
 #include <didslam/engine.hpp>
 #include <didslam/metric_start.hpp>
+#include <didslam/inverse_depth.hpp>
+#include <didslam/state_layout.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 namespace didslam {
 
 namespace {
 
 constexpr std::int64_t kMaxShare = 1 << 30;  // a feature's share of the budget fits an int
+/// Radians (5 degrees): below it a feature's stored patch is matched as it
+/// is; ZNCC of an 11-pixel corner patch barely drops at that roll.
+constexpr float kRollToResample = 0.0873f;
 
 }  // namespace
 
@@ -86,6 +92,7 @@ void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) 
   // the frame's search.budget_windows is shared: each feature may use what is
   // left per feature still to search (not searched past its largest stride).
   ActiveSearchParams<S> asp = params_.search;
+  const Pose<S> pose_now = filter_.pose();
   std::int64_t used = 0, t_search = 0;
   int m = 0;
   for (int k = 0; k < n_visible; ++k) {
@@ -95,9 +102,11 @@ void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) 
     const Measurement<S> mk = meas_[k];  // m <= k: the matched are compacted in place
     typename FeatureMap<C>::Entry& f = map_[mk.feature];
     const std::int64_t a = now();
+    Patch rolled;
+    const Patch& tmpl = currentTemplate(mk.feature, pose_now, rolled);
     PatchMatch<S> match;
     const Status st = asp.max_search_area_px >= S(1)
-                          ? activeSearch<S>(f.patch, image, mk.h, S_pred_[k], asp, match)
+                          ? activeSearch<S>(tmpl, image, mk.h, S_pred_[k], asp, match)
                           : Status::kCapacityExceeded;
     t_search += now() - a;
     used += match.evaluated;
@@ -113,6 +122,24 @@ void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) 
   out.search_windows = used;
   out.times.search_us = stageMicroseconds(0, t_search);
   out.times.measurement_us = stageMicroseconds(t0, now()) - out.times.search_us;
+}
+
+template <typename C>
+const Patch& Engine<C>::currentTemplate(int i, const Pose<S>& pose, Patch& rolled) const {
+  // The patch as the camera sees it now: once the image around the feature
+  // has turned by kRollToResample or more since the feature entered the map,
+  // its source resampled by that turn (an 11-pixel patch no longer
+  // correlates with its own view rolled by a few tens of degrees).
+  const typename FeatureMap<C>::Entry& f = map_[i];
+  if (!f.source.valid()) return f.patch;
+  using L = StateLayout;
+  const Vec6<S> y = filter_.feature(i);
+  const Vec3<S> d_W = y(L::kRho) * (y.template segment<3>(L::kAnchor) - pose.r_WC) +
+                      rayDirection<S>(y(L::kTheta), y(L::kPhi), nullptr, nullptr);  // k of Eq. 8
+  S roll = S(0);
+  if (imageRoll(camera_, f.q_source, pose.q_WC, d_W, roll) != Status::kOk) return f.patch;
+  if (!(std::fabs(roll) >= S(kRollToResample))) return f.patch;
+  return f.source.rotated(float(roll), rolled) == Status::kOk ? rolled : f.patch;
 }
 
 template <typename C>

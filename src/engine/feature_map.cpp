@@ -8,7 +8,8 @@ namespace didslam {
 
 template <typename C>
 Status FeatureMap<C>::add(Filter<C>& filter, const Vec6<S>& y, const Mat<S, 6, 13>& J_y_xv,
-                          const Mat6<S>& P_extra, const Patch& patch, const Vec2<S>& uv,
+                          const Mat6<S>& P_extra, const Patch& patch,
+                          const GreyImageView& image, const Quat<S>& q_WC, const Vec2<S>& uv,
                           std::uint32_t frame) {
   int slot = -1;
   const Status st = filter.addFeature(y, J_y_xv, P_extra, &slot);
@@ -17,6 +18,8 @@ Status FeatureMap<C>::add(Filter<C>& filter, const Vec6<S>& y, const Mat<S, 6, 1
   e = Entry{};
   e.id = next_id_++;
   e.patch = patch;
+  static_cast<void>(e.source.sample(image, float(uv(0)), float(uv(1))));
+  e.q_source = q_WC;
   e.last_matched = frame;
   e.visible = true;
   e.uv = uv;

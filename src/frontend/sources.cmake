@@ -2,6 +2,7 @@
 # tracking, Shi–Tomasi corners over a grid. Included by src/CMakeLists.txt.
 target_sources(didslam_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/patch.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/patch_source.cpp
   ${CMAKE_CURRENT_LIST_DIR}/zncc.cpp
   ${CMAKE_CURRENT_LIST_DIR}/peak_refinement.cpp
   ${CMAKE_CURRENT_LIST_DIR}/active_search.cpp

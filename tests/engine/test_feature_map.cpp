@@ -24,7 +24,8 @@ Status addFeature(Filter<ConfigD>& filter, Map& map, double rho, std::uint32_t f
   y(L::kRho) = rho;
   const Mat<double, 6, 13> J = Mat<double, 6, 13>::Zero();
   const Mat6<double> P_extra = Mat6<double>::Identity() * 1e-3;
-  return map.add(filter, y, J, P_extra, Patch{}, Vec2<double>(rho, 0.0), frame);
+  return map.add(filter, y, J, P_extra, Patch{}, GreyImageView{}, Quat<double>(1, 0, 0, 0),
+                 Vec2<double>(rho, 0.0), frame);
 }
 
 }  // namespace

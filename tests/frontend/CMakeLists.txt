@@ -1,6 +1,7 @@
 # Image front-end tests (SPEC §4, §7): patches, ZNCC, active search,
 # candidate tracking, corners; images are made procedurally in each test.
 didslam_add_test(test_patch_zncc test_patch_zncc.cpp)
+didslam_add_test(test_patch_source test_patch_source.cpp)
 didslam_add_test(test_active_search test_active_search.cpp)
 didslam_add_test(test_candidate_tracker test_candidate_tracker.cpp)
 didslam_add_test(test_corner_detector test_corner_detector.cpp)
