@@ -47,7 +47,7 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
   const Pose<S> now_pose = filter.pose();
   // The rotation between the previous and this frame is uncertain by about
   // sigma_w dt; three sigma of it in pixels widen every candidate's window.
-  const ConstMatrixView<S> P = filter.P();
+  const ConstSymmetricView<S> P = filter.P();
   S var_w = S(0);
   for (int k = 0; k < 3; ++k) var_w = std::fmax(var_w, P(L::kW + k, L::kW + k));
   const S margin = S(params.track.half_window_px) +

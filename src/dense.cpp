@@ -98,14 +98,9 @@ void subtractCombination(S* __restrict y, const S* x, int ldx, const S* b, int l
   }
 }
 
-namespace {
-
-// subtractCombination for two outputs at once with the same columns of X and
-// two weight rows: y0 -= X b0, y1 -= X b1 on [begin, end). Each column of X
-// is loaded once for both (measured under callgrind: 5 % fewer instructions
-// in the rank-k update at N_max 32 — the loads were not its bottleneck); the
-// sums are formed exactly as subtractCombination forms them, so each output
-// is bit-identical to a single call.
+// Each column of X is loaded once for both outputs (measured under
+// callgrind: 5 % fewer instructions in the rank-k update at N_max 32 — the
+// loads were not its bottleneck).
 template <typename S>
 void subtractCombination2(S* __restrict y0, S* __restrict y1, const S* x, int ldx, const S* b0,
                           const S* b1, int ldb, int kn, int begin, int end) {
@@ -151,8 +146,6 @@ void subtractCombination2(S* __restrict y0, S* __restrict y1, const S* x, int ld
   }
 }
 
-}  // namespace
-
 template <typename S>
 void solveRightLowerTransposeInPlace(ConstMatrixView<S> L, MatrixView<S> X) {
   // Y L^T = X  <=>  column j of Y: (X_j - sum_{k<j} Y_k L(j,k)) / L(j,j).
@@ -168,20 +161,55 @@ void solveRightLowerTransposeInPlace(ConstMatrixView<S> L, MatrixView<S> X) {
 }
 
 template <typename S>
-void subtractLowerOuterProduct(MatrixView<S> A, ConstMatrixView<S> X) {
+void subtractLowerOuterProductPacked(S* A, int capacity, ConstMatrixView<S> X) {
   // Column c of the lower triangle: A(c.., c) -= sum_k X(c.., k) X(c, k);
-  // the weights X(c, k) are row c of X.
-  const int n = A.rows;
-  DIDSLAM_ASSERT(X.rows == n);
+  // the weights X(c, k) are row c of X. a(c)[r] is A(r, c) for r >= c.
+  const int n = X.rows;
+  DIDSLAM_ASSERT(n <= capacity);
+  auto a = [&](int c) { return A + packedColumnBase(c, capacity); };
   // Columns in pairs: A(c, c) alone, then rows c+1.. of columns c and c+1.
   int c = 0;
   for (; c + 1 < n; c += 2) {
-    subtractCombination<S>(&A(0, c), X.data, X.stride, &X(c, 0), X.stride, X.cols, c, c + 1);
-    subtractCombination2<S>(&A(0, c), &A(0, c + 1), X.data, X.stride, &X(c, 0), &X(c + 1, 0),
-                            X.stride, X.cols, c + 1, n);
+    subtractCombination<S>(a(c), X.data, X.stride, &X(c, 0), X.stride, X.cols, c, c + 1);
+    subtractCombination2<S>(a(c), a(c + 1), X.data, X.stride, &X(c, 0), &X(c + 1, 0), X.stride,
+                            X.cols, c + 1, n);
   }
-  if (c < n)
-    subtractCombination<S>(&A(0, c), X.data, X.stride, &X(c, 0), X.stride, X.cols, c, n);
+  if (c < n) subtractCombination<S>(a(c), X.data, X.stride, &X(c, 0), X.stride, X.cols, c, n);
+}
+
+template <typename S>
+void subtractCombinationColumns(S* __restrict y, const S* const* x, const S* b, int ldb, int kn,
+                                int begin, int end) {
+  // subtractCombination's blocks and sums, column by pointer.
+  DIDSLAM_ASSERT(kn >= 0 && begin <= end);
+  int k = 0;
+  for (; k + 8 <= kn; k += 8) {
+    const S* __restrict x0 = x[k];
+    const S* __restrict x1 = x[k + 1];
+    const S* __restrict x2 = x[k + 2];
+    const S* __restrict x3 = x[k + 3];
+    const S* __restrict x4 = x[k + 4];
+    const S* __restrict x5 = x[k + 5];
+    const S* __restrict x6 = x[k + 6];
+    const S* __restrict x7 = x[k + 7];
+    const S* bk = b + k * ldb;
+    const S b0 = bk[0], b1 = bk[ldb], b2 = bk[2 * ldb], b3 = bk[3 * ldb];
+    const S b4 = bk[4 * ldb], b5 = bk[5 * ldb], b6 = bk[6 * ldb], b7 = bk[7 * ldb];
+    for (int r = begin; r < end; ++r)
+      y[r] -= ((x0[r] * b0 + x1[r] * b1) + (x2[r] * b2 + x3[r] * b3)) +
+              ((x4[r] * b4 + x5[r] * b5) + (x6[r] * b6 + x7[r] * b7));
+  }
+  for (; k + 2 <= kn; k += 2) {
+    const S* __restrict x0 = x[k];
+    const S* __restrict x1 = x[k + 1];
+    const S b0 = b[k * ldb], b1 = b[(k + 1) * ldb];
+    for (int r = begin; r < end; ++r) y[r] -= x0[r] * b0 + x1[r] * b1;
+  }
+  for (; k < kn; ++k) {
+    const S* __restrict x0 = x[k];
+    const S b0 = b[k * ldb];
+    for (int r = begin; r < end; ++r) y[r] -= x0[r] * b0;
+  }
 }
 
 template <typename S>
@@ -202,8 +230,10 @@ bool allFinite(const S* v, int n) {
   template void solveLowerInPlace<S>(ConstMatrixView<S>, S*);                \
   template void solveLowerTransposeInPlace<S>(ConstMatrixView<S>, S*);       \
   template void solveRightLowerTransposeInPlace<S>(ConstMatrixView<S>, MatrixView<S>); \
-  template void subtractLowerOuterProduct<S>(MatrixView<S>, ConstMatrixView<S>);     \
+  template void subtractLowerOuterProductPacked<S>(S*, int, ConstMatrixView<S>);    \
   template void subtractCombination<S>(S*, const S*, int, const S*, int, int, int, int); \
+  template void subtractCombinationColumns<S>(S*, const S* const*, const S*, int, int, int, int); \
+  template void subtractCombination2<S>(S*, S*, const S*, int, const S*, const S*, int, int, int, int); \
   template void mirrorLowerToUpper<S>(MatrixView<S>);                        \
   template bool allFinite<S>(const S*, int);
 DIDSLAM_INSTANTIATE(float)

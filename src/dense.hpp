@@ -38,10 +38,27 @@ template <typename S>
 void subtractCombination(S* y, const S* x, int ldx, const S* b, int ldb, int kn, int begin,
                          int end);
 
-/// A <- A - X X^T on the lower triangle of A (n x n; X is n x k); the strict upper triangle is not touched. A and X must
-/// not overlap.
+/// A <- A - X X^T for the symmetric A (n x n, n = X.rows; X is n x k)
+/// stored as its packed lower triangle within `capacity` (packedColumnBase).
+/// A and X must not overlap.
 template <typename S>
-void subtractLowerOuterProduct(MatrixView<S> A, ConstMatrixView<S> X);
+void subtractLowerOuterProductPacked(S* A, int capacity, ConstMatrixView<S> X);
+
+/// subtractCombination for two outputs at once with the same columns of X and
+/// two weight rows: y0 -= X b0, y1 -= X b1 on [begin, end). The sums are
+/// formed exactly as subtractCombination forms them, so each output is
+/// bit-identical to a single call. y0, y1 and X must not overlap.
+template <typename S>
+void subtractCombination2(S* y0, S* y1, const S* x, int ldx, const S* b0, const S* b1, int ldb,
+                          int kn, int begin, int end);
+
+/// subtractCombination with the columns given by pointers: column k of X is
+/// x[k], read at x[k][r] for r in [begin, end). The same sums in the same
+/// order, so the result is bit-identical to subtractCombination over the same
+/// values.
+template <typename S>
+void subtractCombinationColumns(S* y, const S* const* x, const S* b, int ldb, int kn, int begin,
+                                int end);
 
 /// Copy the lower triangle onto the upper one, making A exactly symmetric.
 template <typename S>

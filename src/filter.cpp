@@ -41,7 +41,7 @@ Status Filter<C>::reset(const CameraState<S>& xv, const CameraCovariance<S>& P_v
   rows_ = 0;
   for (int i = 0; i < L::kCameraDim; ++i) x_[i] = xv(i);
   for (int c = 0; c < L::kCameraDim; ++c)
-    for (int r = 0; r < L::kCameraDim; ++r) Pat(r, c) = P_vv(r, c);
+    for (int r = c; r < L::kCameraDim; ++r) Pcol(c)[r] = P_vv(r, c);
   initialised_ = true;
   normaliseQuaternion();
   return Status::kOk;
@@ -73,24 +73,41 @@ void Filter<C>::normaliseQuaternion() {
   Eigen::Map<Quat<S>> q(x_ + L::kQ);
   Mat4<S> J;
   q = normalisedQuat<S>(q, &J);
-  for (int c = 0; c < d; ++c) {
-    Vec4<S> col(Pat(L::kQ, c), Pat(L::kQ + 1, c), Pat(L::kQ + 2, c), Pat(L::kQ + 3, c));
+  // Outside the q block, the q rows become J P_q,c (one stored element per
+  // pair of mirrored ones: P stays symmetric by construction).
+  // Columns before the q block hold their q rows themselves; past it, P(q, c)
+  // is row c of the stored q columns.
+  for (int c = 0; c < L::kQ; ++c) {
+    S* pq = Pcol(c) + L::kQ;
+    Vec4<S> col(pq[0], pq[1], pq[2], pq[3]);
     const Vec4<S> out = J.lazyProduct(col);
-    for (int k = 0; k < 4; ++k) Pat(L::kQ + k, c) = out(k);
+    for (int k = 0; k < 4; ++k) pq[k] = out(k);
   }
-  // Rows are J P; the q columns outside the q block mirror them, and the q
-  // block becomes (J P_qq) J^T.
-  for (int r = 0; r < d; ++r) {
-    if (r >= L::kQ && r < L::kQ + 4) continue;
-    for (int k = 0; k < 4; ++k) Pat(r, L::kQ + k) = Pat(L::kQ + k, r);
+  S* const q0 = Pcol(L::kQ);
+  S* const q1 = Pcol(L::kQ + 1);
+  S* const q2 = Pcol(L::kQ + 2);
+  S* const q3 = Pcol(L::kQ + 3);
+  for (int c = L::kQ + 4; c < d; ++c) {
+    Vec4<S> col(q0[c], q1[c], q2[c], q3[c]);
+    const Vec4<S> out = J.lazyProduct(col);
+    q0[c] = out(0);
+    q1[c] = out(1);
+    q2[c] = out(2);
+    q3[c] = out(3);
   }
-  Mat4<S> Pqq;
-  for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r) Pqq(r, c) = Pat(L::kQ + r, L::kQ + c);
-  Mat4<S> out = Pqq.lazyProduct(J.transpose());
+  // The q block becomes (J P_qq) J^T, J P_qq formed column by column as
+  // above, then symmetrised.
+  Mat4<S> JPqq;
+  for (int c = 0; c < 4; ++c) {
+    Vec4<S> col(Pat(L::kQ, L::kQ + c), Pat(L::kQ + 1, L::kQ + c), Pat(L::kQ + 2, L::kQ + c),
+                Pat(L::kQ + 3, L::kQ + c));
+    const Vec4<S> JPc = J.lazyProduct(col);
+    for (int k = 0; k < 4; ++k) JPqq(k, c) = JPc(k);
+  }
+  Mat4<S> out = JPqq.lazyProduct(J.transpose());
   out = (out + out.transpose()).eval() * S(0.5);
   for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r) Pat(L::kQ + r, L::kQ + c) = out(r, c);
+    for (int r = c; r < 4; ++r) Pcol(L::kQ + c)[L::kQ + r] = out(r, c);
 }
 
 template <typename C>
@@ -115,15 +132,19 @@ Status Filter<C>::predict(S dt, const MotionNoise<S>& noise) {
 
   // Only the camera block of the full F differs from identity (Eq. 6), so
   // P_vy' = F_v P_vy column by column and P_yy is untouched: O(13² n).
+  // P_vy is stored as row c of the camera columns (P_yv, lower triangle).
   const int d = dim();
+  S* pv[L::kCameraDim];
+  for (int r = 0; r < L::kCameraDim; ++r) pv[r] = Pcol(r);
   for (int c = L::kCameraDim; c < d; ++c) {
-    Eigen::Map<Mat<S, 13, 1>> col(&Pat(0, c));
+    S Pvc[L::kCameraDim];
+    for (int r = 0; r < L::kCameraDim; ++r) Pvc[r] = pv[r][c];
+    Eigen::Map<Mat<S, 13, 1>> col(Pvc);
     const Mat<S, 13, 1> out = F.lazyProduct(col);
-    col = out;
-    for (int r = 0; r < L::kCameraDim; ++r) Pat(c, r) = out(r);
+    for (int r = 0; r < L::kCameraDim; ++r) pv[r][c] = out(r);
   }
   for (int c = 0; c < L::kCameraDim; ++c)
-    for (int r = 0; r < L::kCameraDim; ++r) Pat(r, c) = Pvv_new(r, c);
+    for (int r = c; r < L::kCameraDim; ++r) Pcol(c)[r] = Pvv_new(r, c);
   for (int i = 0; i < L::kCameraDim; ++i) x_[i] = xv_new(i);
   rows_ = 0;  // any cached innovation is stale now
   normaliseQuaternion();
@@ -156,9 +177,13 @@ Mat2<typename C::Scalar> Filter<C>::measurementCovariance(const Measurement<S>& 
   Mat<S, 2, 13> H;
   H.template leftCols<7>() = meas.J.J_h_pose;
   H.template rightCols<6>() = meas.J.J_h_yi;
+  // cols ascends, so (cols[r], cols[c]) is in the stored lower triangle for
+  // r >= c.
   Mat<S, 13, 13> Pb;
-  for (int c = 0; c < 13; ++c)
-    for (int r = 0; r < 13; ++r) Pb(r, c) = Pat(cols[r], cols[c]);
+  for (int c = 0; c < 13; ++c) {
+    const S* pc = Pcol(cols[c]);
+    for (int r = c; r < 13; ++r) Pb(r, c) = Pb(c, r) = pc[cols[r]];
+  }
   Mat2<S> Si = H.lazyProduct(Pb).lazyProduct(H.transpose());
   Si(0, 1) = Si(1, 0) = S(0.5) * (Si(0, 1) + Si(1, 0));
   Si(0, 0) += meas.sigma_px(0) * meas.sigma_px(0);
@@ -193,23 +218,59 @@ Status Filter<C>::computeInnovation(const Measurement<S>* meas, int m) {
 
   // P H^T, dim x 2m: H_j is non-zero only in the pose columns and in y_j's,
   // so column 2j+a is P_:,pose J_pose^T + P_:,y_j J_y^T — O(dim · 13) each.
+  // Each element gets exactly the sums subtractCombination over the 7 full
+  // pose columns, then over y_j's 6, would give it; only the reading of the
+  // columns from the stored lower triangle is split: the rows below a block
+  // straight down its stored columns, the small diagonal block copied out,
+  // and, for y_j, the rows above its block across the stored triangle,
+  // where the 6 values of each row are adjacent.
+  constexpr int kP = L::kPoseDim;
+  constexpr int kF = L::kFeatureDim;
+  static_assert(L::kR == 0, "the pose block is the first");
+  S Ppp[kP * kP];  // P_pose,pose, column-major
+  for (int c = 0; c < kP; ++c)
+    for (int r = c; r < kP; ++r) Ppp[r + kP * c] = Ppp[c + kP * r] = Pcol(c)[r];
+  const S* pose_cols[kP];
+  for (int p = 0; p < kP; ++p) pose_cols[p] = Pcol(L::kR + p);
   for (int j = 0; j < m; ++j) {
     const Measurement<S>& mj = meas[j];
     const int off = L::feature(mj.feature);
     // The weights negated (exactly) so the shared subtracting kernel adds.
-    S neg_pose[2 * L::kPoseDim];
-    S neg_y[2 * L::kFeatureDim];
-    for (int p = 0; p < L::kPoseDim; ++p)
+    S neg_pose[2 * kP];
+    S neg_y[2 * kF];
+    for (int p = 0; p < kP; ++p)
       for (int a = 0; a < 2; ++a) neg_pose[a + 2 * p] = -mj.J.J_h_pose(a, p);
-    for (int f = 0; f < L::kFeatureDim; ++f)
+    for (int f = 0; f < kF; ++f)
       for (int a = 0; a < 2; ++a) neg_y[a + 2 * f] = -mj.J.J_h_yi(a, f);
+    S Pyy[kF * kF];  // P_yj,yj, column-major
+    for (int c = 0; c < kF; ++c)
+      for (int r = c; r < kF; ++r) Pyy[r + kF * c] = Pyy[c + kF * r] = Pcol(off + c)[off + r];
+    const S* y_cols[kF];
+    for (int f = 0; f < kF; ++f) y_cols[f] = Pcol(off + f);
+    S* col0 = &PHt_[(2 * j) * kMaxDim];
+    S* col1 = &PHt_[(2 * j + 1) * kMaxDim];
     for (int a = 0; a < 2; ++a) {
-      S* col = &PHt_[(2 * j + a) * kMaxDim];
+      S* col = a == 0 ? col0 : col1;
       for (int r = 0; r < d; ++r) col[r] = S(0);
-      dense::subtractCombination<S>(col, &Pat(0, L::kR), kMaxDim, neg_pose + a, 2, L::kPoseDim,
-                                    0, d);
-      dense::subtractCombination<S>(col, &Pat(0, off), kMaxDim, neg_y + a, 2, L::kFeatureDim, 0,
-                                    d);
+      dense::subtractCombination<S>(col, Ppp, kP, neg_pose + a, 2, kP, 0, kP);
+      dense::subtractCombinationColumns<S>(col, pose_cols, neg_pose + a, 2, kP, kP, d);
+      dense::subtractCombination<S>(col + off, Pyy, kF, neg_y + a, 2, kF, 0, kF);
+      dense::subtractCombinationColumns<S>(col, y_cols, neg_y + a, 2, kF, off + kF, d);
+    }
+    // Rows above y_j's block: P(r, off + f) = P(off + f, r), adjacent in f
+    // in stored column r. Copied, a block of rows at a time, into contiguous
+    // columns, so the shared kernel sums them as it sums a stored column.
+    constexpr int kBlock = 32;
+    S rows_above[kF * kBlock];
+    const S* v = P_ + off;  // Pcol(r) + off, stepping by the column length
+    for (int r0 = 0; r0 < off; r0 += kBlock) {
+      const int nb = off - r0 < kBlock ? off - r0 : kBlock;
+      for (int i = 0; i < nb; ++i) {
+        for (int f = 0; f < kF; ++f) rows_above[f * kBlock + i] = v[f];
+        v += kMaxDim - 1 - (r0 + i);
+      }
+      dense::subtractCombination2<S>(col0 + r0, col1 + r0, rows_above, kBlock, neg_y, neg_y + 1,
+                                     2, kF, 0, nb);
     }
   }
   // S = H (P H^T) + R (Eq. 10): row block i of H picks the pose rows and
@@ -295,10 +356,9 @@ Status Filter<C>::update(const std::uint8_t* accepted) {
   }
   for (int r = 0; r < d; ++r) x_[r] += dx_[r];
 
-  // Eq. 14: P -= X X^T on the lower triangle (the O(dim² · 2|A|) cost), then
-  // mirrored so P is exactly symmetric.
-  dense::subtractLowerOuterProduct<S>(Pview(), X);
-  dense::mirrorLowerToUpper(Pview());
+  // Eq. 14: P -= X X^T on the stored lower triangle (the O(dim² · 2|A|)
+  // cost).
+  dense::subtractLowerOuterProductPacked<S>(P_, kMaxDim, X);
   normaliseQuaternion();
   return Status::kOk;
 }
@@ -323,13 +383,14 @@ Status Filter<C>::addFeature(const Vec6<S>& y, const Mat<S, 6, 13>& J, const Mat
   const int d = dim();
   const int off = L::feature(n_);
   // Cross-covariance J P_v,: — one 6x13 by 13-vector product per column.
+  const S* pv[L::kCameraDim];
+  for (int r = 0; r < L::kCameraDim; ++r) pv[r] = Pcol(r);
   for (int c = 0; c < d; ++c) {
-    Eigen::Map<const Mat<S, 13, 1>> Pvc(&Pat(0, c));
+    S Pvc_values[L::kCameraDim];
+    for (int r = 0; r < L::kCameraDim; ++r) Pvc_values[r] = r >= c ? pv[c][r] : pv[r][c];
+    Eigen::Map<const Mat<S, 13, 1>> Pvc(Pvc_values);
     const Vec6<S> cross = J.lazyProduct(Pvc);
-    for (int r = 0; r < 6; ++r) {
-      Pat(off + r, c) = cross(r);
-      Pat(c, off + r) = cross(r);
-    }
+    for (int r = 0; r < 6; ++r) Pcol(c)[off + r] = cross(r);
   }
   CameraCovariance<S> Pvv;
   for (int c = 0; c < L::kCameraDim; ++c)
@@ -337,7 +398,7 @@ Status Filter<C>::addFeature(const Vec6<S>& y, const Mat<S, 6, 13>& J, const Mat
   Mat6<S> B = J.lazyProduct(Pvv).lazyProduct(J.transpose()) + P_extra;
   B = (B + B.transpose()).eval() * S(0.5);
   for (int c = 0; c < 6; ++c)
-    for (int r = 0; r < 6; ++r) Pat(off + r, off + c) = B(r, c);
+    for (int r = c; r < 6; ++r) Pcol(off + c)[off + r] = B(r, c);
   for (int r = 0; r < 6; ++r) x_[off + r] = y(r);
   if (slot) *slot = n_;
   ++n_;
@@ -372,16 +433,19 @@ Status Filter<C>::removeFeature(int i) {
   const int d = dim();
   const int off = L::feature(i);
   constexpr int kF = L::kFeatureDim;
-  // Compaction (SPEC §8): drop rows/columns [off, off+6). Columns are moved
-  // in increasing order, so a destination column never holds data still
-  // needed; within a column rows only move up.
-  for (int c = 0; c < d; ++c) {
-    if (c >= off && c < off + kF) continue;
-    const int dst = c < off ? c : c - kF;
-    S* to = &Pat(0, dst);
-    const S* from = &Pat(0, c);
-    if (dst != c) std::memcpy(to, from, sizeof(S) * off);
-    std::memmove(to + off, from + off + kF, sizeof(S) * (d - off - kF));
+  // Compaction (SPEC §8): drop rows/columns [off, off+6) of the stored lower
+  // triangle. A column before the block keeps its place; its rows past the
+  // block move up. A column past the block moves to the column 6 before it
+  // (stored column c' takes rows c'.. of old column c' + 6's rows c' + 6..).
+  // Columns move in increasing order, each within its own column's storage,
+  // and the columns still to be read lie further on.
+  for (int c = 0; c < off; ++c) {
+    S* col = Pcol(c);
+    std::memmove(col + off, col + off + kF, sizeof(S) * (d - off - kF));
+  }
+  for (int c = off + kF; c < d; ++c) {
+    const int dst = c - kF;
+    std::memmove(Pcol(dst) + dst, Pcol(c) + c, sizeof(S) * (d - c));
   }
   std::memmove(x_ + off, x_ + off + kF, sizeof(S) * (d - off - kF));
   --n_;

@@ -97,7 +97,7 @@ void printEngineParts(const char* name) {
     std::size_t bytes;
   };
   const Part parts[] = {
-      {"Filter (x, P, P H^T, S factored in place)", sizeof(Filter<Cfg>)},
+      {"Filter (x, packed lower P, P H^T, S factored in place)", sizeof(Filter<Cfg>)},
       {"BatchValidator (workspace of every method, N_max pairs)",
        sizeof(typename Engine<Cfg>::Validator)},
       {"CandidateStore (candidates, corners, detection grid)", sizeof(CandidateStore<Cfg>)},

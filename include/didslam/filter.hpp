@@ -29,7 +29,8 @@ struct Measurement {
 /// The EKF of SPEC §1–§6 over a fixed-capacity state.
 ///
 /// Invariants: x holds the camera state and featureCount() features in slots
-/// 0..n-1, contiguous (SPEC §8); P is dim() x dim(), exactly symmetric; q_WC
+/// 0..n-1, contiguous (SPEC §8); P is dim() x dim() and symmetric by
+/// construction: only its lower triangle is stored (packed by columns); q_WC
 /// has unit norm after every predict() and update(), and P carries no
 /// variance along q_WC itself (the renormalisation Jacobian removes it: a unit
 /// quaternion has no norm error), so P is positive definite on the tangent
@@ -64,8 +65,9 @@ class Filter {
 
   /// x, dim() values.
   const S* x() const { return x_; }
-  /// P, dim() x dim(), column-major with stride kMaxDim.
-  ConstMatrixView<S> P() const { return ConstMatrixView<S>(P_, dim(), dim(), kMaxDim); }
+  /// P, dim() x dim(): its lower triangle packed by columns within kMaxDim
+  /// (packedColumnBase); P()(r, c) and P()(c, r) are one element.
+  ConstSymmetricView<S> P() const { return ConstSymmetricView<S>(P_, dim(), kMaxDim); }
   CameraState<S> cameraState() const;
   Pose<S> pose() const;  ///< T_WC: [r_WC, q_WC] of x_v
   Vec6<S> feature(int i) const;
@@ -133,13 +135,18 @@ class Filter {
   Status removeFeature(int i);
 
  private:
-  S& Pat(int r, int c) { return P_[r + c * kMaxDim]; }
-  S Pat(int r, int c) const { return P_[r + c * kMaxDim]; }
-  MatrixView<S> Pview() { return MatrixView<S>{P_, dim(), dim(), kMaxDim}; }
+  /// P's lower triangle: Pcol(c)[r] is P(r, c) for r >= c.
+  S* Pcol(int c) { return P_ + packedColumnBase(c, kMaxDim); }
+  const S* Pcol(int c) const { return P_ + packedColumnBase(c, kMaxDim); }
+  /// P(r, c) for any r, c: the stored element of the lower triangle.
+  S& Pat(int r, int c) { return r >= c ? Pcol(c)[r] : Pcol(r)[c]; }
+  S Pat(int r, int c) const { return r >= c ? Pcol(c)[r] : Pcol(r)[c]; }
   void normaliseQuaternion();
 
+  static constexpr int kPackedSize = kMaxDim * (kMaxDim + 1) / 2;
+
   alignas(16) S x_[kMaxDim] = {};
-  alignas(16) S P_[kMaxDim * kMaxDim] = {};
+  alignas(16) S P_[kPackedSize] = {};  // lower triangle of P, packed by columns
   // Joint innovation of the last computeInnovation(): g, S and P H^T, sized
   // for kMaxMeasurements. update() factors S_AA in place in S's lower
   // triangle (the strict upper one keeps the mirror of S, from which a failed

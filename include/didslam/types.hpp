@@ -43,4 +43,27 @@ struct ConstMatrixView {
   const S& operator()(int r, int c) const { return data[r + c * stride]; }
 };
 
+/// Offset of column c in a symmetric matrix stored as its lower triangle,
+/// packed by columns within a fixed capacity: column c holds rows c ..
+/// capacity - 1 contiguously, and element (r, c), r >= c, is at
+/// data[packedColumnBase(c, capacity) + r]. The whole triangle takes
+/// capacity (capacity + 1) / 2 scalars, and a matrix growing or shrinking
+/// inside the capacity keeps every column where it is.
+constexpr int packedColumnBase(int c, int capacity) { return c * capacity - c * (c + 1) / 2; }
+
+/// A read-only view of such a packed symmetric matrix, rows x rows: (r, c)
+/// and (c, r) are the same stored element.
+template <typename S>
+struct ConstSymmetricView {
+  const S* data = nullptr;
+  int rows = 0;
+  int cols = 0;
+  int capacity = 0;
+  ConstSymmetricView() = default;
+  ConstSymmetricView(const S* d, int n, int cap) : data(d), rows(n), cols(n), capacity(cap) {}
+  const S& operator()(int r, int c) const {
+    return r >= c ? data[packedColumnBase(c, capacity) + r] : data[packedColumnBase(r, capacity) + c];
+  }
+};
+
 }  // namespace didslam

@@ -427,7 +427,7 @@ TEST_CASE("the same input gives bit-identical output") {
   CHECK(std::memcmp(a.filter->x(), b.filter->x(), sizeof(float) * size_t(a.filter->dim())) == 0);
   bool sameP = true;
   for (int c = 0; c < a.filter->dim(); ++c)
-    sameP = sameP && std::memcmp(&a.filter->P()(0, c), &b.filter->P()(0, c),
-                                 sizeof(float) * size_t(a.filter->dim())) == 0;
+    for (int r = c; r < a.filter->dim(); ++r)
+      sameP = sameP && std::memcmp(&a.filter->P()(r, c), &b.filter->P()(r, c), sizeof(float)) == 0;
   CHECK(sameP);
 }
