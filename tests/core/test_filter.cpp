@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -430,4 +431,25 @@ TEST_CASE("the same input gives bit-identical output") {
     for (int r = c; r < a.filter->dim(); ++r)
       sameP = sameP && std::memcmp(&a.filter->P()(r, c), &b.filter->P()(r, c), sizeof(float)) == 0;
   CHECK(sameP);
+}
+
+TEST_CASE_TEMPLATE("dense::allFinite is false exactly when one value is infinite or NaN", S, float,
+                   double) {
+  const S specials[] = {std::numeric_limits<S>::infinity(), -std::numeric_limits<S>::infinity(),
+                        std::numeric_limits<S>::quiet_NaN(), -std::numeric_limits<S>::quiet_NaN()};
+  const S finite[] = {S(0), -S(0), S(1), std::numeric_limits<S>::max(),
+                      -std::numeric_limits<S>::max(), std::numeric_limits<S>::denorm_min(),
+                      std::numeric_limits<S>::min()};
+  S v[37];
+  for (int i = 0; i < 37; ++i) v[i] = finite[i % 7];
+  CHECK(dense::allFinite(v, 37));
+  CHECK(dense::allFinite(v, 0));
+  for (int at = 0; at < 37; ++at)
+    for (const S bad : specials) {
+      const S keep = v[at];
+      v[at] = bad;
+      CHECK_FALSE(dense::allFinite(v, 37));
+      CHECK(dense::allFinite(v, at));  // the bad value just past the range
+      v[at] = keep;
+    }
 }
