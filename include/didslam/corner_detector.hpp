@@ -116,10 +116,15 @@ class CornerDetector {
                 int capacity, int& count, DetectionStats* stats = nullptr);
 
  private:
+  /// A cell's best corner in 8 bytes instead of a Corner and its cell index
+  /// (16): the pixel fits 16 bits and determines the cell.
   struct CellCorner {
-    Corner corner;
-    int cell;
+    float score;
+    std::uint16_t x_px;
+    std::uint16_t y_px;
   };
+  static_assert(ConfigF::kMaxImageWidth <= 65535 && ConfigF::kMaxImageHeight <= 65535,
+                "CellCorner keeps a pixel in 16 bits");
 
   CornerDetectorParams params_{};
   bool initialised_ = false;

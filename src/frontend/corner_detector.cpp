@@ -181,20 +181,25 @@ Status CornerDetector::detect(const GreyImageView& image, const std::uint8_t* oc
       ++st.cells_scanned;
       Corner c;
       if (bestInCell(image, px0, px1, py0, py1, params_.min_score, c, st.pixels_scored)) {
-        found_[nFound++] = CellCorner{c, idx};
+        found_[nFound++] =
+            CellCorner{c.score, std::uint16_t(c.x_px), std::uint16_t(c.y_px)};
       }
     }
   }
   st.corners_found = nFound;
 
-  // Strongest first; the cell index makes the order total, so the result
-  // does not depend on the sort's algorithm.
-  std::sort(found_, found_ + nFound, [](const CellCorner& a, const CellCorner& b) {
-    if (a.corner.score != b.corner.score) return a.corner.score > b.corner.score;
-    return a.cell < b.cell;
+  // Strongest first; the cell index (each cell holds at most one corner, and
+  // its pixel gives its cell) makes the order total, so the result does not
+  // depend on the sort's algorithm.
+  auto cellOf = [cell, cols](const CellCorner& a) {
+    return (int(a.y_px) / cell) * cols + int(a.x_px) / cell;
+  };
+  std::sort(found_, found_ + nFound, [&cellOf](const CellCorner& a, const CellCorner& b) {
+    if (a.score != b.score) return a.score > b.score;
+    return cellOf(a) < cellOf(b);
   });
   for (int i = 0; i < nFound && count < capacity; ++i) {
-    const Corner& c = found_[i].corner;
+    const Corner c{int(found_[i].x_px), int(found_[i].y_px), found_[i].score};
     bool spaced = true;
     for (int j = 0; j < count && spaced; ++j)
       spaced = chebyshev(c.x_px, c.y_px, out[j].x_px, out[j].y_px) >= Patch::kSize;
