@@ -141,13 +141,17 @@ bool CandidateStore<C>::promote(const Candidate& c, const FrameContext& ctx,
                         pr.parallax.baseline_m >= params.b_min;
   if (!parallax && !waited) return false;
   const S sigma_prior = params.rho_prior_ratio * rho_prior;
+  Mat<S, 7, 7> P_pose1;
+  for (int col = 0; col < 7; ++col)
+    for (int r = col; r < 7; ++r)
+      P_pose1(r, col) = P_pose1(col, r) = c.P_pose1[packedColumnBase(col, 7) + r];
   if (measured) {
-    P_extra = promotionInputCovariance<S>(pr.J_y_lambda, c.P_pose1, params.sigma_px);
+    P_extra = promotionInputCovariance<S>(pr.J_y_lambda, P_pose1, params.sigma_px);
     static_cast<void>(
         fuseInverseDepthPrior<S>(filter.poseCovariance(), rho_prior, sigma_prior, pr, P_extra));
   } else {
     if (promoteOnRay<S>(*ctx.camera, c.pose1, c.uv1, rho_prior, pr) != Status::kOk) return false;
-    P_extra = promotionInputCovariance<S>(pr.J_y_lambda, c.P_pose1, params.sigma_px);
+    P_extra = promotionInputCovariance<S>(pr.J_y_lambda, P_pose1, params.sigma_px);
     P_extra(L::kRho, L::kRho) += sigma_prior * sigma_prior;
   }
   return map.add(filter, pr.y, pr.J_y_xv, P_extra, c.patch, c.uv_last, ctx.frame) == Status::kOk;
@@ -189,7 +193,8 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
       c.uv1 = Vec2<S>(S(corners_[k].x_px), S(corners_[k].y_px));
       c.uv_last = c.uv1;
       c.pose1 = pose;
-      c.P_pose1 = P_pose;
+      for (int col = 0; col < 7; ++col)
+        for (int r = col; r < 7; ++r) c.P_pose1[packedColumnBase(col, 7) + r] = P_pose(r, col);
       c.first_frame = ctx.frame;
       c.first_timestamp_ns = ctx.timestamp_ns;
       ++count_;

@@ -15,6 +15,7 @@
 #include <didslam/frame_result.hpp>
 #include <didslam/image.hpp>
 #include <didslam/patch.hpp>
+#include <didslam/types.hpp>
 #include <didslam/pose.hpp>
 #include <didslam/status.hpp>
 
@@ -30,13 +31,16 @@ class CandidateStore {
   static constexpr int kMaxFeatures = Config::kMaxFeatures;
   static constexpr int kMaxCandidates = Config::kMaxCandidates;
   static constexpr int kCapacity = kMaxCandidates > 0 ? kMaxCandidates : 1;
+  static constexpr int kPosePacked = 7 * 8 / 2;  ///< scalars of a 7x7 lower triangle
 
   struct Candidate {
     Patch patch;
     Vec2<S> uv1 = Vec2<S>::Zero();      ///< pixel when detected
     Vec2<S> uv_last = Vec2<S>::Zero();  ///< pixel in the last tracked frame
     Pose<S> pose1;                      ///< T_WC when detected
-    Mat<S, 7, 7> P_pose1 = Mat<S, 7, 7>::Zero();
+    /// P of T_WC when detected (7x7, symmetric): its lower triangle packed
+    /// by columns (packedColumnBase with capacity 7).
+    S P_pose1[kPosePacked] = {};
     std::uint32_t first_frame = 0;
     std::int64_t first_timestamp_ns = 0;
   };
