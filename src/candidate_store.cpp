@@ -159,7 +159,7 @@ bool CandidateStore<C>::promote(const Candidate& c, const FrameContext& ctx,
 
 template <typename C>
 void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& ctx,
-                               const Filter<C>& filter, const FeatureMap<C>& map,
+                               Filter<C>& filter, const FeatureMap<C>& map,
                                FrameResult<S>& out) {
   // Detect only when visible features + candidates run short, in grid cells
   // holding neither, strongest first, a patch apart.
@@ -183,8 +183,12 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
     if (map[i].visible) mark(map[i].uv);
   for (int i = 0; i < count_; ++i) mark(candidates_[i].uv_last);
   int found = 0;
+  // The filter keeps nothing in its P H^T scratch between its update and the
+  // next frame's innovation, so detection, which runs there, can use it.
+  void* const workspace = kDetectsInFilterScratch ? filter.borrowScratch()
+                                                  : static_cast<void*>(own_workspace_);
   if (detector_.detect(image, occupied_, cells, avoid_, n_avoid, detect_start_cell_, corners_,
-                       room, found) == Status::kOk) {
+                       room, found, workspace) == Status::kOk) {
     const Pose<S> pose = filter.pose();
     const Mat<S, 7, 7> P_pose = filter.poseCovariance();
     for (int k = 0; k < found && count_ < kMaxCandidates; ++k) {

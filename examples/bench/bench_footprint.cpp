@@ -113,6 +113,27 @@ void printEngineParts(const char* name) {
   }
   std::printf("| the rest (measurements, S_i, flags, counters) | %zu |\n",
               sizeof(Engine<Cfg>) - sum);
+
+  // The big members inside those parts, from their types and capacities (not
+  // summed: each is part of a row above).
+  using F = Filter<Cfg>;
+  using Store = CandidateStore<Cfg>;
+  const std::size_t dim = std::size_t(F::kMaxDim), rows = std::size_t(F::kMaxRows);
+  const std::size_t validator_rows = std::size_t(Engine<Cfg>::Validator::kRows);
+  const Part inside[] = {
+      {"Filter: P, lower triangle packed (dim (dim + 1) / 2)", sizeof(S) * dim * (dim + 1) / 2},
+      {"Filter: P H^T (dim x 2 N_max), also the corner detector's workspace", F::kScratchBytes},
+      {"Filter: S (2 N_max square), factored in place", sizeof(S) * rows * rows},
+      {"BatchValidator: its matrix (2 N_max square)", sizeof(S) * validator_rows * validator_rows},
+      {"CandidateStore: candidates (patch, pixels, pose, packed pose covariance)",
+       sizeof(typename Store::Candidate) * std::size_t(Store::kCapacity)},
+      {"CornerDetector workspace (in P H^T when it fits)", CornerDetector::kWorkspaceBytes},
+      {"Engine: measurements (N_max)", sizeof(Measurement<S>) * std::size_t(Cfg::kMaxFeatures)},
+  };
+  std::printf("\n| inside those parts | bytes |\n|---|---|\n");
+  for (const Part& p : inside) std::printf("| %s | %zu |\n", p.what, p.bytes);
+  std::printf("| corner detector in the filter's scratch | %s |\n",
+              Store::kDetectsInFilterScratch ? "yes" : "no (its own workspace)");
 }
 
 }  // namespace

@@ -77,9 +77,16 @@ class CandidateStore {
   /// When the visible features and candidates fall below
   /// min_features_on_screen, detects corners in grid cells holding neither,
   /// each a new candidate seen from the filter's current pose. Counts into
-  /// out.detected.
-  void detect(const GreyImageView& image, const FrameContext& ctx, const Filter<Config>& filter,
+  /// out.detected. The detector works in the filter's borrowed P H^T scratch
+  /// (Filter::borrowScratch(), so a pending innovation is dropped) when that
+  /// is large enough, in the store's own workspace otherwise.
+  void detect(const GreyImageView& image, const FrameContext& ctx, Filter<Config>& filter,
               const FeatureMap<Config>& map, FrameResult<S>& out);
+
+  /// Whether detection borrows the filter's scratch (true at the default and
+  /// the firmware capacities) or needs a workspace of its own.
+  static constexpr bool kDetectsInFilterScratch =
+      CornerDetector::kWorkspaceBytes <= Filter<Config>::kScratchBytes;
 
  private:
   bool mayPromote(const Candidate& c, const FrameContext& ctx, const Pose<S>& now_pose,
@@ -94,6 +101,9 @@ class CandidateStore {
   Corner corners_[kCapacity];
   PixelCoord avoid_[kMaxFeatures + kCapacity];
   std::uint8_t occupied_[CornerDetector::kMaxCells] = {};
+  /// The detector's workspace when the filter's scratch is too small (one
+  /// unused entry otherwise).
+  CornerDetector::CellCorner own_workspace_[kDetectsInFilterScratch ? 1 : CornerDetector::kMaxCells];
   int detect_start_cell_ = 0;
 };
 

@@ -18,6 +18,7 @@
 #include <didslam/patch.hpp>
 #include <didslam/status.hpp>
 
+#include <cstddef>
 #include <cstdint>
 
 namespace didslam {
@@ -71,10 +72,21 @@ struct DetectionStats {
 /// least kBorder_px (half a patch + 1) inside the image, so its patch and
 /// the 3x3 neighbourhood of a sub-pixel refinement both fit.
 ///
-/// The object holds the parameters and a fixed workspace (one entry per
-/// possible cell); it never allocates. Constructing cannot fail; init() can.
+/// The object holds the parameters only; detect() works in the caller's
+/// workspace (one entry per possible cell), which an engine can share with
+/// a stage that is idle while it detects. It never allocates. Constructing
+/// cannot fail; init() can.
 class CornerDetector {
  public:
+  /// A cell's best corner before ranking, in 8 bytes: the pixel fits 16
+  /// bits and determines the cell.
+  struct CellCorner {
+    float score;
+    std::uint16_t x_px;
+    std::uint16_t y_px;
+  };
+  static_assert(ConfigF::kMaxImageWidth <= 65535 && ConfigF::kMaxImageHeight <= 65535,
+                "CellCorner keeps a pixel in 16 bits");
   /// The 3x3 structure-tensor window. (5x5 was tried: its score peaks 1.5 px
   /// inside a sharp corner; 3x3 keeps the detected pixel within 1 px.)
   static constexpr int kWindowRadius_px = 1;
@@ -88,6 +100,8 @@ class CornerDetector {
       (ConfigF::kMaxImageHeight + kMinCellSize_px - 1) / kMinCellSize_px;
   /// The size of an occupancy array that fits every image and cell size.
   static constexpr int kMaxCells = kMaxGridCols * kMaxGridRows;
+  /// detect()'s workspace: kMaxCells CellCorners.
+  static constexpr std::size_t kWorkspaceBytes = sizeof(CellCorner) * std::size_t(kMaxCells);
 
   CornerDetector() = default;
 
@@ -108,28 +122,19 @@ class CornerDetector {
   /// must equal that size. `avoid` (may be null when avoid_count is 0) are
   /// pixels new corners keep a patch away from. Scanning starts at cell
   /// index `start_cell` (taken modulo the cell count) and wraps.
-  /// kInvalidArgument for an invalid view, an image larger than the build's
-  /// maximum, a wrong occupancy size, null pointers with nonzero counts,
-  /// capacity < 0, or before init(). On an error count is 0.
+  /// `workspace` is kWorkspaceBytes bytes aligned for a CellCorner that
+  /// nothing else uses during the call; what it holds before and after means
+  /// nothing. kInvalidArgument for an invalid view, an image larger than the
+  /// build's maximum, a wrong occupancy size, null pointers with nonzero
+  /// counts, a null workspace, capacity < 0, or before init(). On an error
+  /// count is 0.
   Status detect(const GreyImageView& image, const std::uint8_t* occupied, int occupied_count,
                 const PixelCoord* avoid, int avoid_count, int start_cell, Corner* out,
-                int capacity, int& count, DetectionStats* stats = nullptr);
+                int capacity, int& count, void* workspace, DetectionStats* stats = nullptr);
 
  private:
-  /// A cell's best corner in 8 bytes instead of a Corner and its cell index
-  /// (16): the pixel fits 16 bits and determines the cell.
-  struct CellCorner {
-    float score;
-    std::uint16_t x_px;
-    std::uint16_t y_px;
-  };
-  static_assert(ConfigF::kMaxImageWidth <= 65535 && ConfigF::kMaxImageHeight <= 65535,
-                "CellCorner keeps a pixel in 16 bits");
-
   CornerDetectorParams params_{};
   bool initialised_ = false;
-  /// The best corner of each scanned cell, before ranking (workspace).
-  CellCorner found_[kMaxCells] = {};
 };
 
 }  // namespace didslam

@@ -1,6 +1,7 @@
 // Filter: the EKF over the camera and inverse-depth features (SPEC §1–3, §6, §8).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include <didslam/camera_model.hpp>
@@ -113,6 +114,20 @@ class Filter {
   /// skipped, the filter unchanged); kNonFinite when the gain is not finite
   /// (skipped, unchanged).
   Status update(const std::uint8_t* accepted);
+
+  /// Bytes of the P H^T scratch that borrowScratch() lends.
+  static constexpr std::size_t kScratchBytes = sizeof(S) * std::size_t(kMaxDim) * kMaxRows;
+
+  /// Lends the P H^T scratch (kScratchBytes, aligned to 16) as the workspace
+  /// of a stage that runs between an update() and the next
+  /// computeInnovation(), such as corner detection: the filter keeps nothing
+  /// in it then. Borrowing drops any pending innovation (innovationRows()
+  /// becomes 0, so update() refuses until computeInnovation() runs again);
+  /// the next computeInnovation() overwrites whatever the borrower left.
+  void* borrowScratch() {
+    rows_ = 0;
+    return PHt_;
+  }
 
   /// Append y_new with its full covariance: P_new,x = J P_v,: and
   /// P_new,new = J P_vv J^T + P_extra, where J = dy_new/dx_v (6x13; the new

@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 
 namespace didslam {
 
@@ -147,12 +148,13 @@ int CornerDetector::gridRows(int height_px) const {
 Status CornerDetector::detect(const GreyImageView& image, const std::uint8_t* occupied,
                               int occupied_count, const PixelCoord* avoid, int avoid_count,
                               int start_cell, Corner* out, int capacity, int& count,
-                              DetectionStats* stats) {
+                              void* workspace, DetectionStats* stats) {
   count = 0;
   if (stats != nullptr) *stats = DetectionStats{};
   if (!initialised_ || !image.valid() || image.width > ConfigF::kMaxImageWidth ||
       image.height > ConfigF::kMaxImageHeight || occupied == nullptr || capacity < 0 ||
-      (capacity > 0 && out == nullptr) || avoid_count < 0 || (avoid_count > 0 && avoid == nullptr))
+      (capacity > 0 && out == nullptr) || avoid_count < 0 || (avoid_count > 0 && avoid == nullptr) ||
+      workspace == nullptr)
     return Status::kInvalidArgument;
   const int cols = gridCols(image.width);
   const int rows = gridRows(image.height);
@@ -165,6 +167,9 @@ Status CornerDetector::detect(const GreyImageView& image, const std::uint8_t* oc
   const int by0 = kBorder_px;
   const int by1 = image.height - 1 - kBorder_px;
   DetectionStats st;
+  // The best corner of each scanned cell, before ranking, at most one per
+  // cell: objects created in the caller's storage.
+  CellCorner* const found = static_cast<CellCorner*>(workspace);
   int nFound = 0;
   if (bx0 <= bx1 && by0 <= by1 && capacity > 0) {
     const int start = ((start_cell % cells) + cells) % cells;
@@ -181,8 +186,9 @@ Status CornerDetector::detect(const GreyImageView& image, const std::uint8_t* oc
       ++st.cells_scanned;
       Corner c;
       if (bestInCell(image, px0, px1, py0, py1, params_.min_score, c, st.pixels_scored)) {
-        found_[nFound++] =
+        ::new (static_cast<void*>(found + nFound))
             CellCorner{c.score, std::uint16_t(c.x_px), std::uint16_t(c.y_px)};
+        ++nFound;
       }
     }
   }
@@ -194,12 +200,12 @@ Status CornerDetector::detect(const GreyImageView& image, const std::uint8_t* oc
   auto cellOf = [cell, cols](const CellCorner& a) {
     return (int(a.y_px) / cell) * cols + int(a.x_px) / cell;
   };
-  std::sort(found_, found_ + nFound, [&cellOf](const CellCorner& a, const CellCorner& b) {
+  std::sort(found, found + nFound, [&cellOf](const CellCorner& a, const CellCorner& b) {
     if (a.score != b.score) return a.score > b.score;
     return cellOf(a) < cellOf(b);
   });
   for (int i = 0; i < nFound && count < capacity; ++i) {
-    const Corner c{int(found_[i].x_px), int(found_[i].y_px), found_[i].score};
+    const Corner c{int(found[i].x_px), int(found[i].y_px), found[i].score};
     bool spaced = true;
     for (int j = 0; j < count && spaced; ++j)
       spaced = chebyshev(c.x_px, c.y_px, out[j].x_px, out[j].y_px) >= Patch::kSize;

@@ -62,8 +62,9 @@ double distanceToTrueCorner(int x, int y) {
 
 int cellOf(const Corner& c) { return (c.y_px / kCell) * kCols + c.x_px / kCell; }
 
-CornerDetector gDetector;  // holds a workspace of kMaxCells entries: static, like the engine's
+CornerDetector gDetector;
 std::uint8_t gOccupied[CornerDetector::kMaxCells];
+CornerDetector::CellCorner gWorkspace[CornerDetector::kMaxCells];  // detect()'s workspace
 
 }  // namespace
 
@@ -81,7 +82,7 @@ TEST_CASE("corners of rendered squares: within 1 px, empty cells only, strongest
   Corner out[64];
   int count = -1;
   DetectionStats stats;
-  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, out, 64, count,
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, out, 64, count, gWorkspace,
                            &stats) == Status::kOk);
   CHECK(stats.cells_scanned == kCols * kRows - 1);
   CHECK(stats.corners_rejected >= 1);  // the straddling pair is closer than a patch
@@ -127,14 +128,14 @@ TEST_CASE("the caller's capacity, avoid list, cell budget and start cell are hon
   std::memset(gOccupied, 0, sizeof gOccupied);
   Corner all[64];
   int nAll = 0;
-  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, all, 64, nAll) ==
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, all, 64, nAll, gWorkspace) ==
           Status::kOk);
   REQUIRE(nAll >= 4);
 
   // K = 3: the three strongest.
   Corner out[3];
   int count = 0;
-  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, out, 3, count) ==
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, out, 3, count, gWorkspace) ==
           Status::kOk);
   REQUIRE(count == 3);
   for (int i = 0; i < 3; ++i) {
@@ -143,13 +144,13 @@ TEST_CASE("the caller's capacity, avoid list, cell budget and start cell are hon
   }
   // Capacity 0: nothing, no error.
   REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, nullptr, 0,
-                           count) == Status::kOk);
+                           count, gWorkspace) == Status::kOk);
   CHECK(count == 0);
 
   // An existing feature two pixels from the strongest corner suppresses it.
   const PixelCoord avoid[] = {{all[0].x_px + 2, all[0].y_px - 1}};
   Corner out2[64];
-  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, avoid, 1, 0, out2, 64, count) ==
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, avoid, 1, 0, out2, 64, count, gWorkspace) ==
           Status::kOk);
   CHECK(count == nAll - 1);
   for (int i = 0; i < count; ++i)
@@ -160,7 +161,7 @@ TEST_CASE("the caller's capacity, avoid list, cell budget and start cell are hon
   params.max_cells_per_call = 5;
   REQUIRE(gDetector.init(params) == Status::kOk);
   DetectionStats stats;
-  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 9, out2, 64, count,
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 9, out2, 64, count, gWorkspace,
                            &stats) == Status::kOk);
   CHECK(stats.cells_scanned == 5);
   // Cells 9 = (1, 1) and 11 = (3, 1) hold squares (255 and 200).
@@ -169,10 +170,10 @@ TEST_CASE("the caller's capacity, avoid list, cell budget and start cell are hon
   CHECK(cellOf(out2[1]) == 11);
   // Start past the end wraps (modulo the cell count), negative too.
   REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 9 + 2 * kCols * kRows,
-                           out2, 64, count, &stats) == Status::kOk);
+                           out2, 64, count, gWorkspace, &stats) == Status::kOk);
   CHECK(count == 2);
   REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 9 - kCols * kRows,
-                           out2, 64, count, &stats) == Status::kOk);
+                           out2, 64, count, gWorkspace, &stats) == Status::kOk);
   CHECK(count == 2);
 }
 
@@ -190,14 +191,14 @@ TEST_CASE("flat and textured images; partial cells at the image edge") {
   gImg.fill(128);
   Corner out[200];
   int count = -1;
-  REQUIRE(gDetector.detect(gImg.view(), gOccupied, cols * rows, nullptr, 0, 0, out, 200, count) ==
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, cols * rows, nullptr, 0, 0, out, 200, count, gWorkspace) ==
           Status::kOk);
   CHECK(count == 0);
 
   renderTexture(gImg, W, H, 12u);
   DetectionStats stats;
   const auto t0 = std::chrono::steady_clock::now();
-  REQUIRE(gDetector.detect(gImg.view(), gOccupied, cols * rows, nullptr, 0, 0, out, 200, count,
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, cols * rows, nullptr, 0, 0, out, 200, count, gWorkspace,
                            &stats) == Status::kOk);
   const auto t1 = std::chrono::steady_clock::now();
   CHECK(count > cols * rows / 2);
@@ -222,7 +223,7 @@ TEST_CASE("corner detector bad input gives a status") {
   std::memset(gOccupied, 0, sizeof gOccupied);
   Corner out[8];
   int count = 7;
-  CHECK(fresh.detect(gImg.view(), gOccupied, 48, nullptr, 0, 0, out, 8, count) ==
+  CHECK(fresh.detect(gImg.view(), gOccupied, 48, nullptr, 0, 0, out, 8, count, gWorkspace) ==
         Status::kInvalidArgument);  // before init()
   CHECK(count == 0);
 
@@ -247,32 +248,34 @@ TEST_CASE("corner detector bad input gives a status") {
   const int n = kCols * kRows;
   GreyImageView bad = gImg.view();
   bad.data = nullptr;
-  CHECK(fresh.detect(bad, gOccupied, n, nullptr, 0, 0, out, 8, count) == Status::kInvalidArgument);
+  CHECK(fresh.detect(bad, gOccupied, n, nullptr, 0, 0, out, 8, count, gWorkspace) == Status::kInvalidArgument);
   bad = gImg.view();
   bad.width = 0;
-  CHECK(fresh.detect(bad, gOccupied, 0, nullptr, 0, 0, out, 8, count) == Status::kInvalidArgument);
+  CHECK(fresh.detect(bad, gOccupied, 0, nullptr, 0, 0, out, 8, count, gWorkspace) == Status::kInvalidArgument);
   bad = gImg.view();
   bad.stride = bad.width - 1;
-  CHECK(fresh.detect(bad, gOccupied, n, nullptr, 0, 0, out, 8, count) == Status::kInvalidArgument);
+  CHECK(fresh.detect(bad, gOccupied, n, nullptr, 0, 0, out, 8, count, gWorkspace) == Status::kInvalidArgument);
   bad = gImg.view();
   bad.width = ConfigF::kMaxImageWidth + 1;  // larger than the build allows (not read)
   bad.stride = bad.width;
   CHECK(fresh.detect(bad, gOccupied, fresh.gridCols(bad.width) * kRows, nullptr, 0, 0, out, 8,
-                     count) == Status::kInvalidArgument);
-  CHECK(fresh.detect(gImg.view(), nullptr, n, nullptr, 0, 0, out, 8, count) ==
+                     count, gWorkspace) == Status::kInvalidArgument);
+  CHECK(fresh.detect(gImg.view(), nullptr, n, nullptr, 0, 0, out, 8, count, gWorkspace) ==
         Status::kInvalidArgument);
-  CHECK(fresh.detect(gImg.view(), gOccupied, n - 1, nullptr, 0, 0, out, 8, count) ==
+  CHECK(fresh.detect(gImg.view(), gOccupied, n - 1, nullptr, 0, 0, out, 8, count, gWorkspace) ==
         Status::kInvalidArgument);
-  CHECK(fresh.detect(gImg.view(), gOccupied, n, nullptr, 2, 0, out, 8, count) ==
+  CHECK(fresh.detect(gImg.view(), gOccupied, n, nullptr, 2, 0, out, 8, count, gWorkspace) ==
         Status::kInvalidArgument);
-  CHECK(fresh.detect(gImg.view(), gOccupied, n, nullptr, 0, 0, nullptr, 8, count) ==
+  CHECK(fresh.detect(gImg.view(), gOccupied, n, nullptr, 0, 0, nullptr, 8, count, gWorkspace) ==
         Status::kInvalidArgument);
-  CHECK(fresh.detect(gImg.view(), gOccupied, n, nullptr, 0, 0, out, -1, count) ==
+  CHECK(fresh.detect(gImg.view(), gOccupied, n, nullptr, 0, 0, out, -1, count, gWorkspace) ==
+        Status::kInvalidArgument);
+  CHECK(fresh.detect(gImg.view(), gOccupied, n, nullptr, 0, 0, out, 8, count, nullptr) ==
         Status::kInvalidArgument);
   // An image smaller than the border: a valid call that finds nothing.
   GreyImageView small = gImg.view();
   small.width = 2 * CornerDetector::kBorder_px;
   small.height = 2 * CornerDetector::kBorder_px;
-  CHECK(fresh.detect(small, gOccupied, 1, nullptr, 0, 0, out, 8, count) == Status::kOk);
+  CHECK(fresh.detect(small, gOccupied, 1, nullptr, 0, 0, out, 8, count, gWorkspace) == Status::kOk);
   CHECK(count == 0);
 }

@@ -20,6 +20,7 @@ TestImage gA;
 TestImage gB;
 CornerDetector gDetector;
 std::uint8_t gOccupied[CornerDetector::kMaxCells];
+CornerDetector::CellCorner gWorkspace[CornerDetector::kMaxCells];
 }  // namespace
 
 TEST_CASE("front end: zero heap allocations over patches, ZNCC, search, tracking, detection") {
@@ -63,7 +64,7 @@ TEST_CASE("front end: zero heap allocations over patches, ZNCC, search, tracking
     if (gDetector.init(dp) == Status::kOk) ++work;
     int count = 0;
     if (gDetector.detect(gA.view(), gOccupied, gDetector.gridCols(200) * gDetector.gridRows(150),
-                         nullptr, 0, frame, corners, 32, count) == Status::kOk &&
+                         nullptr, 0, frame, corners, 32, count, gWorkspace) == Status::kOk &&
         count > 0)
       ++work;
   }
