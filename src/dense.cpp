@@ -180,9 +180,9 @@ void subtractLowerOuterProductPacked(S* A, int capacity, ConstMatrixView<S> X) {
 }
 
 template <typename S>
-void subtractCombinationColumns(S* __restrict y, const S* const* x, const S* b, int ldb, int kn,
-                                int begin, int end) {
-  // subtractCombination's blocks and sums, column by pointer.
+void subtractCombinationColumns2(S* __restrict y0, S* __restrict y1, const S* const* x,
+                                 const S* b0, const S* b1, int ldb, int kn, int begin, int end) {
+  // subtractCombination2's blocks and sums, column k of X at x[k].
   DIDSLAM_ASSERT(kn >= 0 && begin <= end);
   int k = 0;
   for (; k + 8 <= kn; k += 8) {
@@ -194,23 +194,40 @@ void subtractCombinationColumns(S* __restrict y, const S* const* x, const S* b, 
     const S* __restrict x5 = x[k + 5];
     const S* __restrict x6 = x[k + 6];
     const S* __restrict x7 = x[k + 7];
-    const S* bk = b + k * ldb;
-    const S b0 = bk[0], b1 = bk[ldb], b2 = bk[2 * ldb], b3 = bk[3 * ldb];
-    const S b4 = bk[4 * ldb], b5 = bk[5 * ldb], b6 = bk[6 * ldb], b7 = bk[7 * ldb];
-    for (int r = begin; r < end; ++r)
-      y[r] -= ((x0[r] * b0 + x1[r] * b1) + (x2[r] * b2 + x3[r] * b3)) +
-              ((x4[r] * b4 + x5[r] * b5) + (x6[r] * b6 + x7[r] * b7));
+    const S* p = b0 + k * ldb;
+    const S* q = b1 + k * ldb;
+    const S p0 = p[0], p1 = p[ldb], p2 = p[2 * ldb], p3 = p[3 * ldb];
+    const S p4 = p[4 * ldb], p5 = p[5 * ldb], p6 = p[6 * ldb], p7 = p[7 * ldb];
+    const S q0 = q[0], q1 = q[ldb], q2 = q[2 * ldb], q3 = q[3 * ldb];
+    const S q4 = q[4 * ldb], q5 = q[5 * ldb], q6 = q[6 * ldb], q7 = q[7 * ldb];
+    for (int r = begin; r < end; ++r) {
+      const S v0 = x0[r], v1 = x1[r], v2 = x2[r], v3 = x3[r];
+      const S v4 = x4[r], v5 = x5[r], v6 = x6[r], v7 = x7[r];
+      y0[r] -= ((v0 * p0 + v1 * p1) + (v2 * p2 + v3 * p3)) +
+               ((v4 * p4 + v5 * p5) + (v6 * p6 + v7 * p7));
+      y1[r] -= ((v0 * q0 + v1 * q1) + (v2 * q2 + v3 * q3)) +
+               ((v4 * q4 + v5 * q5) + (v6 * q6 + v7 * q7));
+    }
   }
   for (; k + 2 <= kn; k += 2) {
     const S* __restrict x0 = x[k];
     const S* __restrict x1 = x[k + 1];
-    const S b0 = b[k * ldb], b1 = b[(k + 1) * ldb];
-    for (int r = begin; r < end; ++r) y[r] -= x0[r] * b0 + x1[r] * b1;
+    const S p0 = b0[k * ldb], p1 = b0[(k + 1) * ldb];
+    const S q0 = b1[k * ldb], q1 = b1[(k + 1) * ldb];
+    for (int r = begin; r < end; ++r) {
+      const S v0 = x0[r], v1 = x1[r];
+      y0[r] -= v0 * p0 + v1 * p1;
+      y1[r] -= v0 * q0 + v1 * q1;
+    }
   }
   for (; k < kn; ++k) {
     const S* __restrict x0 = x[k];
-    const S b0 = b[k * ldb];
-    for (int r = begin; r < end; ++r) y[r] -= x0[r] * b0;
+    const S p0 = b0[k * ldb], q0 = b1[k * ldb];
+    for (int r = begin; r < end; ++r) {
+      const S v0 = x0[r];
+      y0[r] -= v0 * p0;
+      y1[r] -= v0 * q0;
+    }
   }
 }
 
@@ -265,7 +282,7 @@ bool allFinite(const S* v, int n) {
   template void solveRightLowerTransposeInPlace<S>(ConstMatrixView<S>, MatrixView<S>); \
   template void subtractLowerOuterProductPacked<S>(S*, int, ConstMatrixView<S>);    \
   template void subtractCombination<S>(S*, const S*, int, const S*, int, int, int, int); \
-  template void subtractCombinationColumns<S>(S*, const S* const*, const S*, int, int, int, int); \
+  template void subtractCombinationColumns2<S>(S*, S*, const S* const*, const S*, const S*, int, int, int, int); \
   template void subtractCombination2<S>(S*, S*, const S*, int, const S*, const S*, int, int, int, int); \
   template void mirrorLowerToUpper<S>(MatrixView<S>);                        \
   template bool allFinite<S>(const S*, int);

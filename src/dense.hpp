@@ -52,13 +52,13 @@ template <typename S>
 void subtractCombination2(S* y0, S* y1, const S* x, int ldx, const S* b0, const S* b1, int ldb,
                           int kn, int begin, int end);
 
-/// subtractCombination with the columns given by pointers: column k of X is
-/// x[k], read at x[k][r] for r in [begin, end). The same sums in the same
-/// order, so the result is bit-identical to subtractCombination over the same
-/// values.
+/// subtractCombination2 with the columns given by pointers: column k of X
+/// is x[k], read at x[k][r] for r in [begin, end). The same sums in the same
+/// order, so each output is bit-identical to subtractCombination over the
+/// same values. y0, y1 and the columns must not overlap.
 template <typename S>
-void subtractCombinationColumns(S* y, const S* const* x, const S* b, int ldb, int kn, int begin,
-                                int end);
+void subtractCombinationColumns2(S* y0, S* y1, const S* const* x, const S* b0, const S* b1,
+                                 int ldb, int kn, int begin, int end);
 
 /// Copy the lower triangle onto the upper one, making A exactly symmetric.
 template <typename S>

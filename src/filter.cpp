@@ -170,19 +170,25 @@ Status Filter<C>::predictMeasurement(int i, const CameraModel<S>& camera,
 template <typename C>
 Mat2<typename C::Scalar> Filter<C>::measurementCovariance(const Measurement<S>& meas) const {
   DIDSLAM_ASSERT(meas.feature >= 0 && meas.feature < n_);
-  // H_i's 13 non-zero columns: the pose's and y_i's.
-  int cols[L::kPoseDim + L::kFeatureDim];
-  for (int p = 0; p < L::kPoseDim; ++p) cols[p] = L::kR + p;
-  for (int f = 0; f < L::kFeatureDim; ++f) cols[L::kPoseDim + f] = L::feature(meas.feature) + f;
+  // H_i's 13 non-zero columns: the pose's and y_i's, so P's block over them
+  // is read from the stored pose columns (the pose block and the rows of
+  // y_i) and from y_i's own columns.
+  constexpr int kP = L::kPoseDim;
+  constexpr int kF = L::kFeatureDim;
+  static_assert(L::kR == 0, "the pose block is the first");
+  const int off = L::feature(meas.feature);
   Mat<S, 2, 13> H;
   H.template leftCols<7>() = meas.J.J_h_pose;
   H.template rightCols<6>() = meas.J.J_h_yi;
-  // cols ascends, so (cols[r], cols[c]) is in the stored lower triangle for
-  // r >= c.
   Mat<S, 13, 13> Pb;
-  for (int c = 0; c < 13; ++c) {
-    const S* pc = Pcol(cols[c]);
-    for (int r = c; r < 13; ++r) Pb(r, c) = Pb(c, r) = pc[cols[r]];
+  for (int c = 0; c < kP; ++c) {
+    const S* pc = Pcol(c);
+    for (int r = c; r < kP; ++r) Pb(r, c) = Pb(c, r) = pc[r];
+    for (int f = 0; f < kF; ++f) Pb(kP + f, c) = Pb(c, kP + f) = pc[off + f];
+  }
+  for (int g = 0; g < kF; ++g) {
+    const S* pc = Pcol(off + g);
+    for (int f = g; f < kF; ++f) Pb(kP + f, kP + g) = Pb(kP + g, kP + f) = pc[off + f];
   }
   Mat2<S> Si = H.lazyProduct(Pb).lazyProduct(H.transpose());
   Si(0, 1) = Si(1, 0) = S(0.5) * (Si(0, 1) + Si(1, 0));
@@ -249,14 +255,15 @@ Status Filter<C>::computeInnovation(const Measurement<S>* meas, int m) {
     for (int f = 0; f < kF; ++f) y_cols[f] = Pcol(off + f);
     S* col0 = &PHt_[(2 * j) * kMaxDim];
     S* col1 = &PHt_[(2 * j + 1) * kMaxDim];
-    for (int a = 0; a < 2; ++a) {
-      S* col = a == 0 ? col0 : col1;
-      for (int r = 0; r < d; ++r) col[r] = S(0);
-      dense::subtractCombination<S>(col, Ppp, kP, neg_pose + a, 2, kP, 0, kP);
-      dense::subtractCombinationColumns<S>(col, pose_cols, neg_pose + a, 2, kP, kP, d);
-      dense::subtractCombination<S>(col + off, Pyy, kF, neg_y + a, 2, kF, 0, kF);
-      dense::subtractCombinationColumns<S>(col, y_cols, neg_y + a, 2, kF, off + kF, d);
-    }
+    // Both columns at once, each P value loaded once for the two (the same
+    // sums, in the same order, as one column at a time).
+    for (int r = 0; r < d; ++r) col0[r] = col1[r] = S(0);
+    dense::subtractCombination2<S>(col0, col1, Ppp, kP, neg_pose, neg_pose + 1, 2, kP, 0, kP);
+    dense::subtractCombinationColumns2<S>(col0, col1, pose_cols, neg_pose, neg_pose + 1, 2, kP, kP,
+                                          d);
+    dense::subtractCombination2<S>(col0 + off, col1 + off, Pyy, kF, neg_y, neg_y + 1, 2, kF, 0,
+                                   kF);
+    dense::subtractCombinationColumns2<S>(col0, col1, y_cols, neg_y, neg_y + 1, 2, kF, off + kF, d);
     // Rows above y_j's block: P(r, off + f) = P(off + f, r), adjacent in f
     // in stored column r. Copied, a block of rows at a time, into contiguous
     // columns, so the shared kernel sums them as it sums a stored column.
@@ -383,18 +390,24 @@ Status Filter<C>::addFeature(const Vec6<S>& y, const Mat<S, 6, 13>& J, const Mat
   const int d = dim();
   const int off = L::feature(n_);
   // Cross-covariance J P_v,: — one 6x13 by 13-vector product per column.
-  const S* pv[L::kCameraDim];
-  for (int r = 0; r < L::kCameraDim; ++r) pv[r] = Pcol(r);
+  // P_v,c is column c of P_vv for a camera column, and row c of the stored
+  // camera columns past them.
+  constexpr int kV = L::kCameraDim;
+  const S* pv[kV];
+  for (int r = 0; r < kV; ++r) pv[r] = Pcol(r);
+  CameraCovariance<S> Pvv;
+  for (int c = 0; c < kV; ++c)
+    for (int r = c; r < kV; ++r) Pvv(r, c) = Pvv(c, r) = pv[c][r];
   for (int c = 0; c < d; ++c) {
-    S Pvc_values[L::kCameraDim];
-    for (int r = 0; r < L::kCameraDim; ++r) Pvc_values[r] = r >= c ? pv[c][r] : pv[r][c];
+    S Pvc_values[kV];
+    if (c < kV)
+      for (int r = 0; r < kV; ++r) Pvc_values[r] = Pvv(r, c);
+    else
+      for (int r = 0; r < kV; ++r) Pvc_values[r] = pv[r][c];
     Eigen::Map<const Mat<S, 13, 1>> Pvc(Pvc_values);
     const Vec6<S> cross = J.lazyProduct(Pvc);
     for (int r = 0; r < 6; ++r) Pcol(c)[off + r] = cross(r);
   }
-  CameraCovariance<S> Pvv;
-  for (int c = 0; c < L::kCameraDim; ++c)
-    for (int r = 0; r < L::kCameraDim; ++r) Pvv(r, c) = Pat(r, c);
   Mat6<S> B = J.lazyProduct(Pvv).lazyProduct(J.transpose()) + P_extra;
   B = (B + B.transpose()).eval() * S(0.5);
   for (int c = 0; c < 6; ++c)
