@@ -1,12 +1,13 @@
 # The bare-metal firmware example (issue 6): the real engine on a Cortex-M7
 # (mps2-an500) or Cortex-M4 (mps2-an386) under qemu-system-arm, in the
-# microcontroller configuration of mcu_capacities.cmake. Tests:
-#   firmware_run                     runs the image in qemu: exit status 0 AND the pass line
-#   firmware_instructions            the same run under qemu -icount shift=0: instructions per
+# microcontroller configuration of mcu_capacities.cmake. Tests, each named
+# for its core (<core> = DIDSLAM_CORE_NAME: cortex_m7, cortex_m4):
+#   firmware_<core>_run              runs the image in qemu: exit status 0 AND the pass line
+#   firmware_<core>_instructions     the same run under qemu -icount shift=0: instructions per
 #                                    frame, checked against a known loop (M7; M4 on request)
-#   firmware_footprint               sizes from the ELF against the 256 KiB RAM / flash budget
-#   firmware_heap_stub_negative_control  a program that allocates must fail to link
-#   firmware_no_soft_double          (Cortex-M4 only) engine code calls no __aeabi_d* helper
+#   firmware_<core>_footprint        sizes from the ELF against the 256 KiB RAM / flash budget
+#   firmware_<core>_heap_stub_negative_control  a program that allocates must fail to link
+#   firmware_<core>_no_soft_double   (Cortex-M4 only) engine code calls no __aeabi_d* helper
 
 # The firmware's figures and budget are of one configuration; in a build with
 # other capacities it is not built (and says so) rather than run out of RAM.
@@ -82,25 +83,32 @@ add_custom_command(TARGET didslam_firmware POST_BUILD
 if(NOT DIDSLAM_BUILD_TESTS)
   return()
 endif()
+# Every test names the core it runs on (issue 15: no "m7" in an M4 test):
+# firmware_<core>_run, …, from the toolchain file's DIDSLAM_CORE_NAME
+# (cortex_m7, cortex_m4), as the poison-link proofs of tests/bare_metal do.
+if(NOT DIDSLAM_CORE_NAME)
+  set(DIDSLAM_CORE_NAME bare_metal)
+endif()
+set(_fw_test firmware_${DIDSLAM_CORE_NAME})
 if(NOT CMAKE_CROSSCOMPILING_EMULATOR)
   message(STATUS "didslam firmware: no CMAKE_CROSSCOMPILING_EMULATOR (qemu-system-arm): the run test is not registered")
 else()
   # ctest's PASS_REGULAR_EXPRESSION ignores the exit status: the wrapper
   # checks both, and prints the whole console either way.
-  add_test(NAME firmware_run
+  add_test(NAME ${_fw_test}_run
     COMMAND ${CMAKE_COMMAND} "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}"
             -DELF=$<TARGET_FILE:didslam_firmware> -DTIMEOUT=1500
             "-DPASS_LINE=didslam firmware: PASS"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/run_firmware.cmake)
   # Measured: 88 s of CPU on the M7 and ~110 s on the M4 (452 s and 380 s
   # of wall time on a loaded 2-core machine); the limits allow more load.
-  set_tests_properties(firmware_run PROPERTIES TIMEOUT 1600)
+  set_tests_properties(${_fw_test}_run PROPERTIES TIMEOUT 1600)
 
   # Instructions per frame: the same image under -icount shift=0 (one
   # emulated ns per instruction; the firmware's timer then counts them),
   # inserted before the emulator's last word, -kernel. A second qemu run of
   # the whole firmware (measured on the M7: 38 s of wall time beside
-  # firmware_run's 30 s on a quiet machine, 282 s at load 11 on 2 cores — the
+  # firmware_<core>_run's 30 s on a quiet machine, 282 s at load 11 on 2 cores — the
   # counts were the same), so by
   # default on the Cortex-M7 only, the issue's target; ON registers it on
   # the M4 too. Not a timed test (firmware_instructions.cmake).
@@ -112,22 +120,22 @@ else()
     set(_fw_instructions_default ON)
     set(_fw_clock_mhz 480)
   endif()
-  option(DIDSLAM_FIRMWARE_INSTRUCTIONS "register firmware_instructions (qemu -icount shift=0)"
+  option(DIDSLAM_FIRMWARE_INSTRUCTIONS "register firmware_<core>_instructions (qemu -icount shift=0)"
          ${_fw_instructions_default})
   if(DIDSLAM_FIRMWARE_INSTRUCTIONS)
     set(_fw_icount_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})
     list(POP_BACK _fw_icount_emulator _fw_kernel)
     list(APPEND _fw_icount_emulator -icount shift=0 ${_fw_kernel})
-    add_test(NAME firmware_instructions
+    add_test(NAME ${_fw_test}_instructions
       COMMAND ${CMAKE_COMMAND} "-DEMULATOR=${_fw_icount_emulator}"
               -DELF=$<TARGET_FILE:didslam_firmware> -DTIMEOUT=1500 -DCLOCK_MHZ=${_fw_clock_mhz}
               -DCONSOLE=${CMAKE_CURRENT_BINARY_DIR}/firmware_instructions.console
               -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware_instructions.cmake)
-    set_tests_properties(firmware_instructions PROPERTIES TIMEOUT 1600 LABELS benchmark)
+    set_tests_properties(${_fw_test}_instructions PROPERTIES TIMEOUT 1600 LABELS benchmark)
   endif()
 endif()
 
-add_test(NAME firmware_footprint
+add_test(NAME ${_fw_test}_footprint
   COMMAND ${CMAKE_COMMAND} -DSIZE=${DIDSLAM_SIZE} -DNM=${DIDSLAM_FW_NM}
           -DELF=$<TARGET_FILE:didslam_firmware> -DRAM_BUDGET=262144 -DFLASH_BUDGET=262144
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_footprint.cmake)
@@ -138,12 +146,12 @@ add_executable(didslam_firmware_heap_negative heap_negative_main.cpp $<TARGET_OB
 target_compile_options(didslam_firmware_heap_negative PRIVATE -fno-exceptions -fno-rtti)
 didslam_firmware_link(didslam_firmware_heap_negative)
 set_target_properties(didslam_firmware_heap_negative PROPERTIES EXCLUDE_FROM_ALL ON)
-add_test(NAME firmware_heap_stub_negative_control
+add_test(NAME ${_fw_test}_heap_stub_negative_control
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DTARGET=didslam_firmware_heap_negative
           "-DEXPECT=__wrap_malloc;__wrap__malloc_r;__wrap__sbrk;__wrap__Znwj;__wrap__ZnwjRKSt9nothrow_t;__wrap__ZnajRKSt9nothrow_t"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_link_fails.cmake)
 # It drives the build tool in this tree, as the poison-link proofs do.
-set_tests_properties(firmware_heap_stub_negative_control PROPERTIES RESOURCE_LOCK didslam_build_tree)
+set_tests_properties(${_fw_test}_heap_stub_negative_control PROPERTIES RESOURCE_LOCK didslam_build_tree)
 
 # On a single-precision FPU (Cortex-M4 fpv4-sp-d16) double is software: the
 # float engine must not call it per frame. The test walks the image's call
@@ -152,7 +160,7 @@ set_tests_properties(firmware_heap_stub_negative_control PROPERTIES RESOURCE_LOC
 # float or integer), so any new one fails the test. The renderer and the
 # firmware's own reporting use double on purpose (the test counts them).
 if(CMAKE_CXX_FLAGS MATCHES "-mfpu=fpv[45]-sp")
-  add_test(NAME firmware_no_soft_double
+  add_test(NAME ${_fw_test}_no_soft_double
     COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${DIDSLAM_FW_OBJDUMP} -DELF=$<TARGET_FILE:didslam_firmware>
             "-DROOT=^didslam::Engine<.*>::processFrame\\(" -DKNOWN=
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_soft_double.cmake)
@@ -160,10 +168,10 @@ if(CMAKE_CXX_FLAGS MATCHES "-mfpu=fpv[45]-sp")
   # once and may use double: PnP, the candidates' wait in nanoseconds) must
   # find sites and fail (the script's exit status is the test's; the line
   # proves why).
-  add_test(NAME firmware_no_soft_double_negative_control
+  add_test(NAME ${_fw_test}_no_soft_double_negative_control
     COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${DIDSLAM_FW_OBJDUMP} -DELF=$<TARGET_FILE:didslam_firmware>
             "-DROOT=^didslam::Engine<.*>::init\\(" -DKNOWN=
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_soft_double.cmake)
-  set_tests_properties(firmware_no_soft_double_negative_control PROPERTIES
+  set_tests_properties(${_fw_test}_no_soft_double_negative_control PROPERTIES
     PASS_REGULAR_EXPRESSION "FAIL — [1-9][0-9]* per-frame engine function")
 endif()

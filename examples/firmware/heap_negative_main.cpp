@@ -1,6 +1,6 @@
 // Negative control of the heap stub (heap_stub.cmake): a firmware image that
 // allocates through each entry point the stub must reject. Its link must
-// fail naming every one of them; the test firmware_heap_stub_negative_control
+// fail naming every one of them; the test firmware_<core>_heap_stub_negative_control
 // builds it and checks that it does.
 #include <cstddef>
 #include <cstdlib>
