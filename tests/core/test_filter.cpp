@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -452,4 +453,34 @@ TEST_CASE_TEMPLATE("dense::allFinite is false exactly when one value is infinite
       CHECK(dense::allFinite(v, at));  // the bad value just past the range
       v[at] = keep;
     }
+}
+
+TEST_CASE("borrowing the scratch drops a pending innovation; the filter is otherwise unchanged") {
+  using F = Filter<ConfigD>;
+  Running<F> run(6);
+  F& f = *run.filter;
+  REQUIRE(f.predict(1.0 / 15, run.sim->motionNoise<double>()) == Status::kOk);
+  run.sim->step();
+  const int m = run.measure();
+  REQUIRE(m >= 1);
+  REQUIRE(f.computeInnovation(run.meas.data(), m) == Status::kOk);
+  const Snapshot<F> before(f);
+  unsigned char* scratch = static_cast<unsigned char*>(f.borrowScratch());
+  REQUIRE(scratch != nullptr);
+  CHECK(reinterpret_cast<std::uintptr_t>(scratch) % 16 == 0);
+  std::memset(scratch, 0xff, F::kScratchBytes);  // a borrower may write all of it
+  CHECK(f.innovationRows() == 0);
+  CHECK(f.update(nullptr) == Status::kInvalidArgument);
+  CHECK(Snapshot<F>(f) == before);
+  // The next innovation and update do not see what the borrower left: the
+  // same run without the borrowing ends bit for bit the same.
+  REQUIRE(f.computeInnovation(run.meas.data(), m) == Status::kOk);
+  CHECK(f.update(nullptr) == Status::kOk);
+  Running<F> ref(6);
+  REQUIRE(ref.filter->predict(1.0 / 15, ref.sim->motionNoise<double>()) == Status::kOk);
+  ref.sim->step();
+  REQUIRE(ref.measure() == m);
+  REQUIRE(ref.filter->computeInnovation(ref.meas.data(), m) == Status::kOk);
+  REQUIRE(ref.filter->update(nullptr) == Status::kOk);
+  CHECK(Snapshot<F>(f) == Snapshot<F>(*ref.filter));
 }
