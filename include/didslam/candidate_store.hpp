@@ -103,7 +103,8 @@ class CandidateStore {
   std::uint8_t occupied_[CornerDetector::kMaxCells] = {};
   /// The detector's workspace when the filter's scratch is too small (one
   /// unused entry otherwise).
-  CornerDetector::CellCorner own_workspace_[kDetectsInFilterScratch ? 1 : CornerDetector::kMaxCells];
+  static constexpr int kOwnWorkspaceCells = kDetectsInFilterScratch ? 1 : CornerDetector::kMaxCells;
+  CornerDetector::CellCorner own_workspace_[kOwnWorkspaceCells];
   int detect_start_cell_ = 0;
 };
 

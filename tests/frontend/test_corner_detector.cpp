@@ -82,8 +82,8 @@ TEST_CASE("corners of rendered squares: within 1 px, empty cells only, strongest
   Corner out[64];
   int count = -1;
   DetectionStats stats;
-  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, out, 64, count, gWorkspace,
-                           &stats) == Status::kOk);
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, out, 64, count,
+                           gWorkspace, &stats) == Status::kOk);
   CHECK(stats.cells_scanned == kCols * kRows - 1);
   CHECK(stats.corners_rejected >= 1);  // the straddling pair is closer than a patch
   REQUIRE(count >= 6);
@@ -128,15 +128,15 @@ TEST_CASE("the caller's capacity, avoid list, cell budget and start cell are hon
   std::memset(gOccupied, 0, sizeof gOccupied);
   Corner all[64];
   int nAll = 0;
-  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, all, 64, nAll, gWorkspace) ==
-          Status::kOk);
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, all, 64, nAll,
+                           gWorkspace) == Status::kOk);
   REQUIRE(nAll >= 4);
 
   // K = 3: the three strongest.
   Corner out[3];
   int count = 0;
-  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, out, 3, count, gWorkspace) ==
-          Status::kOk);
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 0, out, 3, count,
+                           gWorkspace) == Status::kOk);
   REQUIRE(count == 3);
   for (int i = 0; i < 3; ++i) {
     CHECK(out[i].x_px == all[i].x_px);
@@ -150,8 +150,8 @@ TEST_CASE("the caller's capacity, avoid list, cell budget and start cell are hon
   // An existing feature two pixels from the strongest corner suppresses it.
   const PixelCoord avoid[] = {{all[0].x_px + 2, all[0].y_px - 1}};
   Corner out2[64];
-  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, avoid, 1, 0, out2, 64, count, gWorkspace) ==
-          Status::kOk);
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, avoid, 1, 0, out2, 64, count,
+                           gWorkspace) == Status::kOk);
   CHECK(count == nAll - 1);
   for (int i = 0; i < count; ++i)
     CHECK(std::max(std::abs(out2[i].x_px - avoid[0].x_px), std::abs(out2[i].y_px - avoid[0].y_px)) >=
@@ -161,8 +161,8 @@ TEST_CASE("the caller's capacity, avoid list, cell budget and start cell are hon
   params.max_cells_per_call = 5;
   REQUIRE(gDetector.init(params) == Status::kOk);
   DetectionStats stats;
-  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 9, out2, 64, count, gWorkspace,
-                           &stats) == Status::kOk);
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, kCols * kRows, nullptr, 0, 9, out2, 64, count,
+                           gWorkspace, &stats) == Status::kOk);
   CHECK(stats.cells_scanned == 5);
   // Cells 9 = (1, 1) and 11 = (3, 1) hold squares (255 and 200).
   REQUIRE(count == 2);
@@ -191,15 +191,15 @@ TEST_CASE("flat and textured images; partial cells at the image edge") {
   gImg.fill(128);
   Corner out[200];
   int count = -1;
-  REQUIRE(gDetector.detect(gImg.view(), gOccupied, cols * rows, nullptr, 0, 0, out, 200, count, gWorkspace) ==
-          Status::kOk);
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, cols * rows, nullptr, 0, 0, out, 200, count,
+                           gWorkspace) == Status::kOk);
   CHECK(count == 0);
 
   renderTexture(gImg, W, H, 12u);
   DetectionStats stats;
   const auto t0 = std::chrono::steady_clock::now();
-  REQUIRE(gDetector.detect(gImg.view(), gOccupied, cols * rows, nullptr, 0, 0, out, 200, count, gWorkspace,
-                           &stats) == Status::kOk);
+  REQUIRE(gDetector.detect(gImg.view(), gOccupied, cols * rows, nullptr, 0, 0, out, 200, count,
+                           gWorkspace, &stats) == Status::kOk);
   const auto t1 = std::chrono::steady_clock::now();
   CHECK(count > cols * rows / 2);
   for (int i = 0; i < count; ++i) {
@@ -248,13 +248,16 @@ TEST_CASE("corner detector bad input gives a status") {
   const int n = kCols * kRows;
   GreyImageView bad = gImg.view();
   bad.data = nullptr;
-  CHECK(fresh.detect(bad, gOccupied, n, nullptr, 0, 0, out, 8, count, gWorkspace) == Status::kInvalidArgument);
+  CHECK(fresh.detect(bad, gOccupied, n, nullptr, 0, 0, out, 8, count,
+                     gWorkspace) == Status::kInvalidArgument);
   bad = gImg.view();
   bad.width = 0;
-  CHECK(fresh.detect(bad, gOccupied, 0, nullptr, 0, 0, out, 8, count, gWorkspace) == Status::kInvalidArgument);
+  CHECK(fresh.detect(bad, gOccupied, 0, nullptr, 0, 0, out, 8, count,
+                     gWorkspace) == Status::kInvalidArgument);
   bad = gImg.view();
   bad.stride = bad.width - 1;
-  CHECK(fresh.detect(bad, gOccupied, n, nullptr, 0, 0, out, 8, count, gWorkspace) == Status::kInvalidArgument);
+  CHECK(fresh.detect(bad, gOccupied, n, nullptr, 0, 0, out, 8, count,
+                     gWorkspace) == Status::kInvalidArgument);
   bad = gImg.view();
   bad.width = ConfigF::kMaxImageWidth + 1;  // larger than the build allows (not read)
   bad.stride = bad.width;
