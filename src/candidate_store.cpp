@@ -53,7 +53,7 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
   const CameraMotion<S> motion = filter.motion();
   // The rotation between the previous and this frame is uncertain by about
   // sigma_w dt; three sigma of it in pixels widen every candidate's window.
-  const ConstMatrixView<S> P = filter.P();
+  const ConstSymmetricView<S> P = filter.P();
   S var_w = S(0);
   for (int k = 0; k < 3; ++k) var_w = std::fmax(var_w, P(L::kW + k, L::kW + k));
   const S margin = S(params.track.half_window_px) +
@@ -158,13 +158,17 @@ bool CandidateStore<C>::promote(const Candidate& c, const GreyImageView& image,
                         pr.parallax.baseline_m >= params.b_min;
   if (!parallax && !waited) return false;
   const S sigma_prior = params.rho_prior_ratio * rho_prior;
+  Mat<S, 7, 7> P_pose1;
+  for (int col = 0; col < 7; ++col)
+    for (int r = col; r < 7; ++r)
+      P_pose1(r, col) = P_pose1(col, r) = c.P_pose1[packedColumnBase(col, 7) + r];
   if (measured) {
-    P_extra = promotionInputCovariance<S>(pr.J_y_lambda, c.P_pose1, params.sigma_px);
+    P_extra = promotionInputCovariance<S>(pr.J_y_lambda, P_pose1, params.sigma_px);
     static_cast<void>(
         fuseInverseDepthPrior<S>(filter.poseCovariance(), rho_prior, sigma_prior, pr, P_extra));
   } else {
     if (promoteOnRay<S>(*ctx.camera, c.pose1, c.uv1, rho_prior, pr) != Status::kOk) return false;
-    P_extra = promotionInputCovariance<S>(pr.J_y_lambda, c.P_pose1, params.sigma_px);
+    P_extra = promotionInputCovariance<S>(pr.J_y_lambda, P_pose1, params.sigma_px);
     P_extra(L::kRho, L::kRho) += sigma_prior * sigma_prior;
   }
   return map.add(filter, pr.y, pr.J_y_xv, P_extra, c.patch, image, now_pose.q_WC, c.uv_last,
@@ -173,7 +177,7 @@ bool CandidateStore<C>::promote(const Candidate& c, const GreyImageView& image,
 
 template <typename C>
 void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& ctx,
-                               const Filter<C>& filter, const FeatureMap<C>& map,
+                               Filter<C>& filter, const FeatureMap<C>& map,
                                FrameResult<S>& out) {
   // Detect only when visible features + candidates run short, in grid cells
   // holding neither, strongest first, a patch apart.
@@ -197,8 +201,12 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
     if (map[i].visible) mark(map[i].uv);
   for (int i = 0; i < count_; ++i) mark(candidates_[i].uv_last);
   int found = 0;
+  // The filter keeps nothing in its P H^T scratch between its update and the
+  // next frame's innovation, so detection, which runs there, can use it.
+  void* const workspace = kDetectsInFilterScratch ? filter.borrowScratch()
+                                                  : static_cast<void*>(own_workspace_);
   if (detector_.detect(image, occupied_, cells, avoid_, n_avoid, detect_start_cell_, corners_,
-                       room, found) == Status::kOk) {
+                       room, found, workspace) == Status::kOk) {
     const Pose<S> pose = filter.pose();
     const CameraMotion<S> motion = filter.motion();
     const Mat<S, 7, 7> P_pose = filter.poseCovariance();
@@ -208,7 +216,8 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
       c.uv1 = Vec2<S>(S(corners_[k].x_px), S(corners_[k].y_px));
       c.uv_last = c.uv1;
       c.pose1 = poseAtRow<S>(ctx.camera->intrinsics(), pose, motion, c.uv1(1), nullptr);
-      c.P_pose1 = P_pose;
+      for (int col = 0; col < 7; ++col)
+        for (int r = col; r < 7; ++r) c.P_pose1[packedColumnBase(col, 7) + r] = P_pose(r, col);
       c.first_frame = ctx.frame;
       c.first_timestamp_ns = ctx.timestamp_ns;
       ++count_;

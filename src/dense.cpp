@@ -2,6 +2,8 @@
 #include "dense.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include <didslam/sinks.hpp>
 
@@ -98,14 +100,9 @@ void subtractCombination(S* __restrict y, const S* x, int ldx, const S* b, int l
   }
 }
 
-namespace {
-
-// subtractCombination for two outputs at once with the same columns of X and
-// two weight rows: y0 -= X b0, y1 -= X b1 on [begin, end). Each column of X
-// is loaded once for both (measured under callgrind: 5 % fewer instructions
-// in the rank-k update at N_max 32 — the loads were not its bottleneck); the
-// sums are formed exactly as subtractCombination forms them, so each output
-// is bit-identical to a single call.
+// Each column of X is loaded once for both outputs (measured under
+// callgrind: 5 % fewer instructions in the rank-k update at N_max 32 — the
+// loads were not its bottleneck).
 template <typename S>
 void subtractCombination2(S* __restrict y0, S* __restrict y1, const S* x, int ldx, const S* b0,
                           const S* b1, int ldb, int kn, int begin, int end) {
@@ -151,8 +148,6 @@ void subtractCombination2(S* __restrict y0, S* __restrict y1, const S* x, int ld
   }
 }
 
-}  // namespace
-
 template <typename S>
 void solveRightLowerTransposeInPlace(ConstMatrixView<S> L, MatrixView<S> X) {
   // Y L^T = X  <=>  column j of Y: (X_j - sum_{k<j} Y_k L(j,k)) / L(j,j).
@@ -168,20 +163,72 @@ void solveRightLowerTransposeInPlace(ConstMatrixView<S> L, MatrixView<S> X) {
 }
 
 template <typename S>
-void subtractLowerOuterProduct(MatrixView<S> A, ConstMatrixView<S> X) {
+void subtractLowerOuterProductPacked(S* A, int capacity, ConstMatrixView<S> X) {
   // Column c of the lower triangle: A(c.., c) -= sum_k X(c.., k) X(c, k);
-  // the weights X(c, k) are row c of X.
-  const int n = A.rows;
-  DIDSLAM_ASSERT(X.rows == n);
+  // the weights X(c, k) are row c of X. a(c)[r] is A(r, c) for r >= c.
+  const int n = X.rows;
+  DIDSLAM_ASSERT(n <= capacity);
+  auto a = [&](int c) { return A + packedColumnBase(c, capacity); };
   // Columns in pairs: A(c, c) alone, then rows c+1.. of columns c and c+1.
   int c = 0;
   for (; c + 1 < n; c += 2) {
-    subtractCombination<S>(&A(0, c), X.data, X.stride, &X(c, 0), X.stride, X.cols, c, c + 1);
-    subtractCombination2<S>(&A(0, c), &A(0, c + 1), X.data, X.stride, &X(c, 0), &X(c + 1, 0),
-                            X.stride, X.cols, c + 1, n);
+    subtractCombination<S>(a(c), X.data, X.stride, &X(c, 0), X.stride, X.cols, c, c + 1);
+    subtractCombination2<S>(a(c), a(c + 1), X.data, X.stride, &X(c, 0), &X(c + 1, 0), X.stride,
+                            X.cols, c + 1, n);
   }
-  if (c < n)
-    subtractCombination<S>(&A(0, c), X.data, X.stride, &X(c, 0), X.stride, X.cols, c, n);
+  if (c < n) subtractCombination<S>(a(c), X.data, X.stride, &X(c, 0), X.stride, X.cols, c, n);
+}
+
+template <typename S>
+void subtractCombinationColumns2(S* __restrict y0, S* __restrict y1, const S* const* x,
+                                 const S* b0, const S* b1, int ldb, int kn, int begin, int end) {
+  // subtractCombination2's blocks and sums, column k of X at x[k].
+  DIDSLAM_ASSERT(kn >= 0 && begin <= end);
+  int k = 0;
+  for (; k + 8 <= kn; k += 8) {
+    const S* __restrict x0 = x[k];
+    const S* __restrict x1 = x[k + 1];
+    const S* __restrict x2 = x[k + 2];
+    const S* __restrict x3 = x[k + 3];
+    const S* __restrict x4 = x[k + 4];
+    const S* __restrict x5 = x[k + 5];
+    const S* __restrict x6 = x[k + 6];
+    const S* __restrict x7 = x[k + 7];
+    const S* p = b0 + k * ldb;
+    const S* q = b1 + k * ldb;
+    const S p0 = p[0], p1 = p[ldb], p2 = p[2 * ldb], p3 = p[3 * ldb];
+    const S p4 = p[4 * ldb], p5 = p[5 * ldb], p6 = p[6 * ldb], p7 = p[7 * ldb];
+    const S q0 = q[0], q1 = q[ldb], q2 = q[2 * ldb], q3 = q[3 * ldb];
+    const S q4 = q[4 * ldb], q5 = q[5 * ldb], q6 = q[6 * ldb], q7 = q[7 * ldb];
+    for (int r = begin; r < end; ++r) {
+      const S v0 = x0[r], v1 = x1[r], v2 = x2[r], v3 = x3[r];
+      const S v4 = x4[r], v5 = x5[r], v6 = x6[r], v7 = x7[r];
+      y0[r] -= ((v0 * p0 + v1 * p1) + (v2 * p2 + v3 * p3)) +
+               ((v4 * p4 + v5 * p5) + (v6 * p6 + v7 * p7));
+      y1[r] -= ((v0 * q0 + v1 * q1) + (v2 * q2 + v3 * q3)) +
+               ((v4 * q4 + v5 * q5) + (v6 * q6 + v7 * q7));
+    }
+  }
+  for (; k + 2 <= kn; k += 2) {
+    const S* __restrict x0 = x[k];
+    const S* __restrict x1 = x[k + 1];
+    const S p0 = b0[k * ldb], p1 = b0[(k + 1) * ldb];
+    const S q0 = b1[k * ldb], q1 = b1[(k + 1) * ldb];
+    for (int r = begin; r < end; ++r) {
+      const S v0 = x0[r], v1 = x1[r];
+      y0[r] -= v0 * p0 + v1 * p1;
+      y1[r] -= v0 * q0 + v1 * q1;
+    }
+  }
+  for (; k < kn; ++k) {
+    const S* __restrict x0 = x[k];
+    const S p0 = b0[k * ldb], q0 = b1[k * ldb];
+    for (int r = begin; r < end; ++r) {
+      const S v0 = x0[r];
+      y0[r] -= v0 * p0;
+      y1[r] -= v0 * q0;
+    }
+  }
 }
 
 template <typename S>
@@ -190,11 +237,42 @@ void mirrorLowerToUpper(MatrixView<S> A) {
     for (int r = 0; r < c; ++r) A(r, c) = A(c, r);
 }
 
+// The exponent field of an IEEE 754 value and the number that carries an
+// all-ones exponent into the sign bit: ((bits & kExponent) + kCarry) has the
+// sign bit set exactly for an infinity or a NaN.
+template <typename S>
+struct FloatBits;
+template <>
+struct FloatBits<float> {
+  using U = std::uint32_t;
+  static constexpr U kExponent = 0x7f800000u;
+  static constexpr U kCarry = 0x00800000u;
+  static constexpr U kSign = 0x80000000u;
+};
+template <>
+struct FloatBits<double> {
+  using U = std::uint64_t;
+  static constexpr U kExponent = 0x7ff0000000000000u;
+  static constexpr U kCarry = 0x0010000000000000u;
+  static constexpr U kSign = 0x8000000000000000u;
+};
+
 template <typename S>
 bool allFinite(const S* v, int n) {
-  for (int i = 0; i < n; ++i)
-    if (!std::isfinite(v[i])) return false;
-  return true;
+  // An integer OR over the bits, without a branch per element, so the
+  // compiler vectorises it (measured under callgrind: the per-element
+  // std::isfinite with its early exit was 2 % of the engine's instructions
+  // per frame, nearly all of it the d x |A| check of X in the update).
+  using B = FloatBits<S>;
+  using U = typename B::U;
+  static_assert(sizeof(U) == sizeof(S), "IEEE 754 binary32 / binary64");
+  U any = 0;
+  for (int i = 0; i < n; ++i) {
+    U u;
+    std::memcpy(&u, v + i, sizeof u);
+    any |= (u & B::kExponent) + B::kCarry;
+  }
+  return (any & B::kSign) == 0;
 }
 
 #define DIDSLAM_INSTANTIATE(S)                                               \
@@ -202,8 +280,10 @@ bool allFinite(const S* v, int n) {
   template void solveLowerInPlace<S>(ConstMatrixView<S>, S*);                \
   template void solveLowerTransposeInPlace<S>(ConstMatrixView<S>, S*);       \
   template void solveRightLowerTransposeInPlace<S>(ConstMatrixView<S>, MatrixView<S>); \
-  template void subtractLowerOuterProduct<S>(MatrixView<S>, ConstMatrixView<S>);     \
+  template void subtractLowerOuterProductPacked<S>(S*, int, ConstMatrixView<S>);    \
   template void subtractCombination<S>(S*, const S*, int, const S*, int, int, int, int); \
+  template void subtractCombinationColumns2<S>(S*, S*, const S* const*, const S*, const S*, int, int, int, int); \
+  template void subtractCombination2<S>(S*, S*, const S*, int, const S*, const S*, int, int, int, int); \
   template void mirrorLowerToUpper<S>(MatrixView<S>);                        \
   template bool allFinite<S>(const S*, int);
 DIDSLAM_INSTANTIATE(float)

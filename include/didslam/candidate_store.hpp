@@ -15,6 +15,7 @@
 #include <didslam/frame_result.hpp>
 #include <didslam/image.hpp>
 #include <didslam/patch.hpp>
+#include <didslam/types.hpp>
 #include <didslam/pose.hpp>
 #include <didslam/status.hpp>
 
@@ -30,13 +31,16 @@ class CandidateStore {
   static constexpr int kMaxFeatures = Config::kMaxFeatures;
   static constexpr int kMaxCandidates = Config::kMaxCandidates;
   static constexpr int kCapacity = kMaxCandidates > 0 ? kMaxCandidates : 1;
+  static constexpr int kPosePacked = 7 * 8 / 2;  ///< scalars of a 7x7 lower triangle
 
   struct Candidate {
     Patch patch;
     Vec2<S> uv1 = Vec2<S>::Zero();      ///< pixel when detected
     Vec2<S> uv_last = Vec2<S>::Zero();  ///< pixel in the last tracked frame
     Pose<S> pose1;                      ///< T_WC when detected (at uv1's row)
-    Mat<S, 7, 7> P_pose1 = Mat<S, 7, 7>::Zero();
+    /// P of T_WC when detected (7x7, symmetric): its lower triangle packed
+    /// by columns (packedColumnBase with capacity 7).
+    S P_pose1[kPosePacked] = {};
     std::uint32_t first_frame = 0;
     std::int64_t first_timestamp_ns = 0;
   };
@@ -73,9 +77,16 @@ class CandidateStore {
   /// When the visible features and candidates fall below
   /// min_features_on_screen, detects corners in grid cells holding neither,
   /// each a new candidate seen from the filter's current pose. Counts into
-  /// out.detected.
-  void detect(const GreyImageView& image, const FrameContext& ctx, const Filter<Config>& filter,
+  /// out.detected. The detector works in the filter's borrowed P H^T scratch
+  /// (Filter::borrowScratch(), so a pending innovation is dropped) when that
+  /// is large enough, in the store's own workspace otherwise.
+  void detect(const GreyImageView& image, const FrameContext& ctx, Filter<Config>& filter,
               const FeatureMap<Config>& map, FrameResult<S>& out);
+
+  /// Whether detection borrows the filter's scratch (true at the default and
+  /// the firmware capacities) or needs a workspace of its own.
+  static constexpr bool kDetectsInFilterScratch =
+      CornerDetector::kWorkspaceBytes <= Filter<Config>::kScratchBytes;
 
  private:
   bool mayPromote(const Candidate& c, const FrameContext& ctx, const Pose<S>& now_pose,
@@ -91,6 +102,10 @@ class CandidateStore {
   Corner corners_[kCapacity];
   PixelCoord avoid_[kMaxFeatures + kCapacity];
   std::uint8_t occupied_[CornerDetector::kMaxCells] = {};
+  /// The detector's workspace when the filter's scratch is too small (one
+  /// unused entry otherwise).
+  static constexpr int kOwnWorkspaceCells = kDetectsInFilterScratch ? 1 : CornerDetector::kMaxCells;
+  CornerDetector::CellCorner own_workspace_[kOwnWorkspaceCells];
   int detect_start_cell_ = 0;
 };
 

@@ -9,7 +9,9 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -427,7 +429,58 @@ TEST_CASE("the same input gives bit-identical output") {
   CHECK(std::memcmp(a.filter->x(), b.filter->x(), sizeof(float) * size_t(a.filter->dim())) == 0);
   bool sameP = true;
   for (int c = 0; c < a.filter->dim(); ++c)
-    sameP = sameP && std::memcmp(&a.filter->P()(0, c), &b.filter->P()(0, c),
-                                 sizeof(float) * size_t(a.filter->dim())) == 0;
+    for (int r = c; r < a.filter->dim(); ++r)
+      sameP = sameP && std::memcmp(&a.filter->P()(r, c), &b.filter->P()(r, c), sizeof(float)) == 0;
   CHECK(sameP);
+}
+
+TEST_CASE_TEMPLATE("dense::allFinite is false exactly when one value is infinite or NaN", S, float,
+                   double) {
+  const S specials[] = {std::numeric_limits<S>::infinity(), -std::numeric_limits<S>::infinity(),
+                        std::numeric_limits<S>::quiet_NaN(), -std::numeric_limits<S>::quiet_NaN()};
+  const S finite[] = {S(0), -S(0), S(1), std::numeric_limits<S>::max(),
+                      -std::numeric_limits<S>::max(), std::numeric_limits<S>::denorm_min(),
+                      std::numeric_limits<S>::min()};
+  S v[37];
+  for (int i = 0; i < 37; ++i) v[i] = finite[i % 7];
+  CHECK(dense::allFinite(v, 37));
+  CHECK(dense::allFinite(v, 0));
+  for (int at = 0; at < 37; ++at)
+    for (const S bad : specials) {
+      const S keep = v[at];
+      v[at] = bad;
+      CHECK_FALSE(dense::allFinite(v, 37));
+      CHECK(dense::allFinite(v, at));  // the bad value just past the range
+      v[at] = keep;
+    }
+}
+
+TEST_CASE("borrowing the scratch drops a pending innovation; the filter is otherwise unchanged") {
+  using F = Filter<ConfigD>;
+  Running<F> run(6);
+  F& f = *run.filter;
+  REQUIRE(f.predict(1.0 / 15, run.sim->motionNoise<double>()) == Status::kOk);
+  run.sim->step();
+  const int m = run.measure();
+  REQUIRE(m >= 1);
+  REQUIRE(f.computeInnovation(run.meas.data(), m) == Status::kOk);
+  const Snapshot<F> before(f);
+  unsigned char* scratch = static_cast<unsigned char*>(f.borrowScratch());
+  REQUIRE(scratch != nullptr);
+  CHECK(reinterpret_cast<std::uintptr_t>(scratch) % 16 == 0);
+  std::memset(scratch, 0xff, F::kScratchBytes);  // a borrower may write all of it
+  CHECK(f.innovationRows() == 0);
+  CHECK(f.update(nullptr) == Status::kInvalidArgument);
+  CHECK(Snapshot<F>(f) == before);
+  // The next innovation and update do not see what the borrower left: the
+  // same run without the borrowing ends bit for bit the same.
+  REQUIRE(f.computeInnovation(run.meas.data(), m) == Status::kOk);
+  CHECK(f.update(nullptr) == Status::kOk);
+  Running<F> ref(6);
+  REQUIRE(ref.filter->predict(1.0 / 15, ref.sim->motionNoise<double>()) == Status::kOk);
+  ref.sim->step();
+  REQUIRE(ref.measure() == m);
+  REQUIRE(ref.filter->computeInnovation(ref.meas.data(), m) == Status::kOk);
+  REQUIRE(ref.filter->update(nullptr) == Status::kOk);
+  CHECK(Snapshot<F>(f) == Snapshot<F>(*ref.filter));
 }
