@@ -6,7 +6,10 @@
 # matches and features per frame, the histogram of r (frames with 0, 1, 2
 # and 3 or more pairs rejected) and, with DIDSLAM_TABLE_CALLGRIND=1 and
 # valgrind installed, the mean instructions per processFrame (callgrind,
-# about 10 s a run). The table of docs/results.md, "Real video".
+# about 10 s a run). The table of docs/results.md, "Real video". A sequence
+# whose camera has a rolling shutter its calibration file does not give
+# (readout_of below) gets one more row, the default validator with that
+# readout (--readout-s).
 #   examples/scripts/real_data_table.sh [<didslam> [<data dir> [<validators>]]]
 # Defaults: build/examples/tool/didslam, ../shared/data, "onepoint hohct jcbb ic none".
 set -euo pipefail
@@ -15,6 +18,11 @@ data="${2:-../shared/data}"
 validators="${3:-onepoint hohct jcbb ic none}"
 work="$(mktemp -d)"
 trap 'rm -rf "${work}"' EXIT
+
+# Seconds from the first row to the last of rolling-shutter cameras whose
+# calibration.txt has no twelfth number: TUM fr1's Kinect, "about 30 ms"
+# (shared/data/README.md). The others are global-shutter cameras.
+readout_of() { case "$1" in tum_fr1_*) echo 0.03 ;; *) echo "" ;; esac; }
 
 median() { sort -n | awk '{v[NR] = $1} END {if (NR) print v[int((NR + 1) / 2)]; else print "-"}'; }
 
@@ -26,11 +34,21 @@ for seq in "${data}"/*/; do
   seq="${seq%/}"
   name="$(basename "${seq}")"
   [ -f "${seq}/rgb.txt" ] || [ -f "${seq}/mav0/cam0/data.csv" ] || [ -f "${seq}/times.txt" ] || continue
-  for v in ${validators}; do
-    out="${work}/${name}-${v}"
-    if ! "${tool}" run --dataset "${seq}" --validator "${v}" --out "${out}" --quiet \
+  readout="$(readout_of "${name}")"
+  runs="${validators}"
+  [ -n "${readout}" ] && runs="${runs} onepoint:${readout}"
+  for run in ${runs}; do
+    v="${run%%:*}"
+    label="${v}"
+    extra=()
+    if [ "${run}" != "${v}" ]; then
+      extra=(--readout-s "${run#*:}")
+      label="${v}, readout ${run#*:} s"
+    fi
+    out="${work}/${name}-${run}"
+    if ! "${tool}" run --dataset "${seq}" --validator "${v}" "${extra[@]}" --out "${out}" --quiet \
         > "${out}.log" 2>&1; then
-      echo "| ${name} | ${v} | run failed: $(tail -n 1 "${out}.log") | | | | | | | |"
+      echo "| ${name} | ${label} | run failed: $(tail -n 1 "${out}.log") | | | | | | | |"
       continue
     fi
     s="${out}/summary.txt"
@@ -49,12 +67,12 @@ for seq in "${data}"/*/; do
       # Only processFrame is counted (not decoding or output); the init frame
       # is not a processFrame call.
       valgrind --tool=callgrind --toggle-collect='*processFrame*' \
-        --callgrind-out-file="${out}.cg" "${tool}" run --dataset "${seq}" --validator "${v}" \
+        --callgrind-out-file="${out}.cg" "${tool}" run --dataset "${seq}" --validator "${v}" "${extra[@]}" \
         --out "${out}-cg" --quiet > /dev/null 2>&1
       total=$(awk '/^(summary|totals):/ {print $2; exit}' "${out}.cg")
       frames=$(awk 'END {print NR - 2}' "${csv}")
       instr=$(awk -v t="${total}" -v n="${frames}" 'BEGIN {printf "%.2f M", t / n / 1e6}')
     fi
-    echo "| ${name} | ${v} | ${raw} | ${se3} | ${scale} | ${rpe} | ${ok} | ${matched} / ${features} | ${rhist} | ${instr} |"
+    echo "| ${name} | ${label} | ${raw} | ${se3} | ${scale} | ${rpe} | ${ok} | ${matched} / ${features} | ${rhist} | ${instr} |"
   done
 done
