@@ -8,3 +8,6 @@ foreach(src IN LISTS DIDSLAM_BENCH_SOURCES)
   target_link_libraries(didslam_bench_${name} PRIVATE didslam::core didslam::measurement_sim didslam::port_sim)
   target_include_directories(didslam_bench_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
 endforeach()
+# The recorded-problems benchmark reads the tool's association-problem format.
+target_sources(didslam_bench_recorded_problems PRIVATE ${PROJECT_SOURCE_DIR}/examples/tool/association_problem.cpp)
+target_include_directories(didslam_bench_recorded_problems PRIVATE ${PROJECT_SOURCE_DIR}/tests)
