@@ -189,31 +189,41 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
   const int cols = detector_.gridCols(image.width), rows = detector_.gridRows(image.height);
   const int cells = cols * rows;
   const int cell = detector_.params().cell_size_px;
-  for (int k = 0; k < cells; ++k) occupied_[k] = 0;
+  // The filter keeps nothing in its P H^T scratch between its update and the
+  // next frame's innovation, so detection, which runs there, can use it:
+  // the detector's workspace, then (when they fit) this call's arrays.
+  void* const scratch = kDetectsInFilterScratch ? filter.borrowScratch() : nullptr;
+  void* const workspace = kDetectsInFilterScratch ? scratch : static_cast<void*>(own_workspace_);
+  unsigned char* const bytes = static_cast<unsigned char*>(scratch);
+  Corner* const corners = kDetectArraysInFilterScratch
+                              ? reinterpret_cast<Corner*>(bytes + kCornersOffset)
+                              : own_corners_;
+  PixelCoord* const avoid = kDetectArraysInFilterScratch
+                                ? reinterpret_cast<PixelCoord*>(bytes + kAvoidOffset)
+                                : own_avoid_;
+  std::uint8_t* const occupied =
+      kDetectArraysInFilterScratch ? bytes + kOccupiedOffset : own_occupied_;
+  for (int k = 0; k < cells; ++k) occupied[k] = 0;
   int n_avoid = 0;
   auto mark = [&](const Vec2<S>& uv) {
     const int x = roundPx(uv(0)), y = roundPx(uv(1));
     if (x < 0 || y < 0 || x >= image.width || y >= image.height) return;
-    occupied_[(y / cell) * cols + (x / cell)] = 1;
-    avoid_[n_avoid++] = PixelCoord{x, y};
+    occupied[(y / cell) * cols + (x / cell)] = 1;
+    avoid[n_avoid++] = PixelCoord{x, y};
   };
   for (int i = 0; i < n; ++i)
     if (map[i].visible) mark(map[i].uv);
   for (int i = 0; i < count_; ++i) mark(candidates_[i].uv_last);
   int found = 0;
-  // The filter keeps nothing in its P H^T scratch between its update and the
-  // next frame's innovation, so detection, which runs there, can use it.
-  void* const workspace = kDetectsInFilterScratch ? filter.borrowScratch()
-                                                  : static_cast<void*>(own_workspace_);
-  if (detector_.detect(image, occupied_, cells, avoid_, n_avoid, detect_start_cell_, corners_,
+  if (detector_.detect(image, occupied, cells, avoid, n_avoid, detect_start_cell_, corners,
                        room, found, workspace) == Status::kOk) {
     const Pose<S> pose = filter.pose();
     const CameraMotion<S> motion = filter.motion();
     const Mat<S, 7, 7> P_pose = filter.poseCovariance();
     for (int k = 0; k < found && count_ < kMaxCandidates; ++k) {
       Candidate& c = candidates_[count_];
-      if (c.patch.extract(image, corners_[k].x_px, corners_[k].y_px) != Status::kOk) continue;
-      c.uv1 = Vec2<S>(S(corners_[k].x_px), S(corners_[k].y_px));
+      if (c.patch.extract(image, corners[k].x_px, corners[k].y_px) != Status::kOk) continue;
+      c.uv1 = Vec2<S>(S(corners[k].x_px), S(corners[k].y_px));
       c.uv_last = c.uv1;
       c.pose1 = poseAtRow<S>(ctx.camera->intrinsics(), pose, motion, c.uv1(1), nullptr);
       for (int col = 0; col < 7; ++col)

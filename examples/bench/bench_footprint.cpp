@@ -111,7 +111,7 @@ void printEngineParts(const char* name) {
     std::printf("| %s | %zu |\n", p.what, p.bytes);
     sum += p.bytes;
   }
-  std::printf("| the rest (measurements, S_i, flags, counters) | %zu |\n",
+  std::printf("| the rest (measurements, flags, counters) | %zu |\n",
               sizeof(Engine<Cfg>) - sum);
 
   // The big members inside those parts, from their types and capacities (not

@@ -4,6 +4,7 @@
 // delayed_init.hpp's).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include <didslam/camera_model.hpp>
@@ -88,6 +89,24 @@ class CandidateStore {
   static constexpr bool kDetectsInFilterScratch =
       CornerDetector::kWorkspaceBytes <= Filter<Config>::kScratchBytes;
 
+  /// Where detect()'s own per-call arrays (the corners found, the pixels to
+  /// keep away from, the occupied cells) start in the borrowed scratch: past
+  /// the detector's workspace, each at a multiple of its alignment.
+  static constexpr std::size_t kCornersOffset = CornerDetector::kWorkspaceBytes;
+  static constexpr std::size_t kAvoidOffset =
+      kCornersOffset + sizeof(Corner) * std::size_t(kCapacity);
+  static constexpr std::size_t kOccupiedOffset =
+      kAvoidOffset + sizeof(PixelCoord) * std::size_t(kMaxFeatures + kCapacity);
+  static constexpr std::size_t kDetectArraysEnd =
+      kOccupiedOffset + std::size_t(CornerDetector::kMaxCells);
+  static_assert(CornerDetector::kWorkspaceBytes % alignof(Corner) == 0 &&
+                    sizeof(Corner) % alignof(PixelCoord) == 0,
+                "the arrays stay aligned in the scratch");
+  /// Whether those arrays live in the borrowed scratch too (true at the
+  /// default capacities) or in the store.
+  static constexpr bool kDetectArraysInFilterScratch =
+      kDetectsInFilterScratch && kDetectArraysEnd <= Filter<Config>::kScratchBytes;
+
  private:
   bool mayPromote(const Candidate& c, const FrameContext& ctx, const Pose<S>& now_pose,
                   bool waited) const;
@@ -99,9 +118,14 @@ class CandidateStore {
   Candidate candidates_[kCapacity];
   int count_ = 0;
   std::int64_t wait_ns_ = 0;  ///< candidate_wait_s in nanoseconds
-  Corner corners_[kCapacity];
-  PixelCoord avoid_[kMaxFeatures + kCapacity];
-  std::uint8_t occupied_[CornerDetector::kMaxCells] = {};
+  /// detect()'s per-call arrays when they are not in the borrowed scratch
+  /// (one unused entry each otherwise).
+  static constexpr int kOwnCorners = kDetectArraysInFilterScratch ? 1 : kCapacity;
+  static constexpr int kOwnAvoid = kDetectArraysInFilterScratch ? 1 : kMaxFeatures + kCapacity;
+  static constexpr int kOwnCells = kDetectArraysInFilterScratch ? 1 : CornerDetector::kMaxCells;
+  Corner own_corners_[kOwnCorners];
+  PixelCoord own_avoid_[kOwnAvoid];
+  std::uint8_t own_occupied_[kOwnCells] = {};
   /// The detector's workspace when the filter's scratch is too small (one
   /// unused entry otherwise).
   static constexpr int kOwnWorkspaceCells = kDetectsInFilterScratch ? 1 : CornerDetector::kMaxCells;

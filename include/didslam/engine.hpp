@@ -108,7 +108,6 @@ class Engine {
   FeatureMap<Config> map_;               // SPEC §8
   CandidateStore<Config> candidates_;    // SPEC §7
   Measurement<S> meas_[kMaxFeatures];
-  Mat2<S> S_pred_[kMaxFeatures];  ///< S_i of this frame's visible features
   std::uint8_t accepted_[kMaxFeatures] = {};
   Pose<S> prev_pose_;  ///< the pose after the previous frame's update
   std::uint32_t frame_index_ = 0;

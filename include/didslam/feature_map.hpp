@@ -24,17 +24,20 @@ class FeatureMap {
   using S = typename Config::Scalar;
   static constexpr int kMaxFeatures = Config::kMaxFeatures;
 
+  /// Members by decreasing alignment (the quaternion's 16 bytes first, the
+  /// flag last), so padding is only at the end: 560 B in float, not 576.
   struct Entry {
-    std::uint32_t id = 0;            ///< stable over the run, counting up from 0
-    Patch patch;                     ///< ZNCC template, from the first detection
-    /// Its neighbourhood when it entered the map, and the camera's
-    /// orientation then: the template once the camera has rolled (SPEC §4).
-    PatchSource source;
+    /// The camera's orientation when the feature entered the map, and its
+    /// neighbourhood then (source): the template once the camera has rolled
+    /// (SPEC §4).
     Quat<S> q_source = Quat<S>(S(1), S(0), S(0), S(0));
+    Patch patch;                     ///< ZNCC template, from the first detection
+    PatchSource source;
+    Vec2<S> uv = Vec2<S>::Zero();    ///< predicted (or matched) pixel this frame
+    std::uint32_t id = 0;            ///< stable over the run, counting up from 0
     std::uint32_t last_matched = 0;  ///< frame of the last validated match
     int rejections = 0;              ///< consecutive validator rejections
     bool visible = false;            ///< predicted inside the image this frame
-    Vec2<S> uv = Vec2<S>::Zero();    ///< predicted (or matched) pixel this frame
   };
 
   /// Forget every entry and restart the ids at 0 (the filter is reset apart).

@@ -18,13 +18,15 @@ namespace didslam {
 /// One matched feature for the batch update: the measured pixel z, the
 /// predicted pixel h and the non-zero blocks of H_i, as
 /// Filter::predictMeasurement fills them, and the pixel noise.
+/// The aligned Jacobian blocks come first and the slot last, so no padding
+/// falls between the members (144 B in float, not 160).
 template <typename S>
 struct Measurement {
-  int feature = -1;                     ///< slot of y_i in the state
+  FeatureJacobian<S> J{};               ///< H_i's non-zero blocks
   Vec2<S> z = Vec2<S>::Zero();          ///< measured pixel
   Vec2<S> h = Vec2<S>::Zero();          ///< predicted pixel
-  FeatureJacobian<S> J{};               ///< H_i's non-zero blocks
   Vec2<S> sigma_px = Vec2<S>::Ones();   ///< R_uv = diag(sigma_u², sigma_v²)
+  int feature = -1;                     ///< slot of y_i in the state
 };
 
 /// The EKF of SPEC §1–§6 over a fixed-capacity state.

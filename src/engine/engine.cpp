@@ -69,8 +69,8 @@ typename CandidateStore<C>::FrameContext Engine<C>::frameContext(S dt) const {
 
 template <typename C>
 void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) {
-  // Algorithm 5 for every feature: predict h_i and S_i (Eq. 8–10), search
-  // the ellipse. Features whose projection fails or leaves the image are
+  // Algorithm 5 for every feature: predict h_i (Eq. 8–9), then S_i (Eq. 10)
+  // and search the ellipse. Features whose projection fails or leaves the image are
   // simply not visible this frame (they age). All are predicted first, so
   // that the frame's search budget is shared among the visible ones.
   const S margin = S(Patch::kHalf + 1);
@@ -85,7 +85,7 @@ void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) 
     f.visible = true;
     f.uv = mi.h;
     mi.sigma_px = Vec2<S>::Constant(params_.sigma_px);
-    S_pred_[n_visible++] = filter_.measurementCovariance(mi);
+    ++n_visible;
   }
   out.predicted = n_visible;
   // Bounded cost (SPEC §4): a large ellipse is searched coarse-to-fine, and
@@ -101,12 +101,14 @@ void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) 
         std::fmin(params_.search.max_search_area_px, S(std::min(share, kMaxShare)));
     const Measurement<S> mk = meas_[k];  // m <= k: the matched are compacted in place
     typename FeatureMap<C>::Entry& f = map_[mk.feature];
+    // S_i (Eq. 10) of this search, from the filter, which no search changes.
+    const Mat2<S> S_k = filter_.measurementCovariance(mk);
     const std::int64_t a = now();
     Patch rolled;
     const Patch& tmpl = currentTemplate(mk.feature, pose_now, rolled);
     PatchMatch<S> match;
     const Status st = asp.max_search_area_px >= S(1)
-                          ? activeSearch<S>(tmpl, image, mk.h, S_pred_[k], asp, match)
+                          ? activeSearch<S>(tmpl, image, mk.h, S_k, asp, match)
                           : Status::kCapacityExceeded;
     t_search += now() - a;
     used += match.evaluated;

@@ -187,3 +187,21 @@ TEST_CASE("a full map is handled, not an error") {
   CHECK(s.max_candidates <= ConfigF::kMaxCandidates);
   CHECK(s.lost_or_reset == 0);
 }
+
+TEST_CASE("detection's per-call arrays lie in the filter's scratch, clear of the detector's") {
+  // CandidateStore::detect puts the corners found, the pixels to avoid and
+  // the occupied cells past the detector's workspace in the borrowed P H^T
+  // scratch: disjoint from it and from each other, and inside the scratch.
+  // (That the engine's output is unchanged by it is the digest tests'.)
+  using Store = CandidateStore<ConfigF>;
+  CHECK(Store::kCornersOffset >= CornerDetector::kWorkspaceBytes);
+  CHECK(Store::kAvoidOffset >= Store::kCornersOffset + sizeof(Corner) * Store::kCapacity);
+  CHECK(Store::kOccupiedOffset >=
+        Store::kAvoidOffset + sizeof(PixelCoord) * (ConfigF::kMaxFeatures + Store::kCapacity));
+  CHECK(Store::kDetectArraysEnd == Store::kOccupiedOffset + CornerDetector::kMaxCells);
+  CHECK(Store::kDetectArraysInFilterScratch ==
+        (Store::kDetectsInFilterScratch &&
+         Store::kDetectArraysEnd <= Filter<ConfigF>::kScratchBytes));
+  if (Store::kDetectArraysInFilterScratch)
+    CHECK(sizeof(Store) < sizeof(Store::Candidate) * Store::kCapacity + 256);
+}
