@@ -19,3 +19,7 @@ set(DIDSLAM_MAX_CANDIDATES 32 CACHE STRING "DI-D candidates tracked at once" FOR
 set(DIDSLAM_MAX_IMAGE_WIDTH 320 CACHE STRING "largest frame width, pixels" FORCE)
 set(DIDSLAM_MAX_IMAGE_HEIGHT 240 CACHE STRING "largest frame height, pixels" FORCE)
 set(DIDSLAM_DEFAULT_SCALAR float CACHE STRING "scalar of didslam::Config: float or double" FORCE)
+# - No rolled patches: 16 x ~370 B of neighbourhoods would take the RAM past
+#   160 KiB; the firmware's sequence does not roll (a board on a rolling
+#   vehicle wants them on and the bytes found elsewhere).
+set(DIDSLAM_ROLLED_PATCHES OFF CACHE BOOL "features keep a neighbourhood to be matched rolled" FORCE)

@@ -23,6 +23,9 @@ struct BasicConfig {
   static constexpr int kMaxImageHeight = DIDSLAM_MAX_IMAGE_HEIGHT;
   /// Odd side P of the stored feature patch, pixels (SPEC §4).
   static constexpr int kPatchSize = DIDSLAM_PATCH_SIZE;
+  /// Features keep a PatchSource to be matched rolled (SPEC §4); off, the
+  /// stored patch is always matched as it is and the bytes are saved.
+  static constexpr bool kRolledPatches = DIDSLAM_ROLLED_PATCHES != 0;
 
   // Derived sizes.
   /// Largest state dimension 13 + 6 N_max (SPEC §1).

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include <didslam/config.hpp>
 #include <didslam/filter.hpp>
@@ -32,7 +33,7 @@ class FeatureMap {
     /// (SPEC §4).
     Quat<S> q_source = Quat<S>(S(1), S(0), S(0), S(0));
     Patch patch;                     ///< ZNCC template, from the first detection
-    PatchSource source;
+    std::conditional_t<Config::kRolledPatches, PatchSource, NoPatchSource> source;
     Vec2<S> uv = Vec2<S>::Zero();    ///< predicted (or matched) pixel this frame
     std::uint32_t id = 0;            ///< stable over the run, counting up from 0
     std::uint32_t last_matched = 0;  ///< frame of the last validated match

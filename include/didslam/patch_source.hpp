@@ -46,6 +46,16 @@ class PatchSource {
   bool valid_ = false;
 };
 
+/// PatchSource's stand-in in a build without rolled patches
+/// (DIDSLAM_ROLLED_PATCHES=OFF): no storage and never valid, so the stored
+/// patch is always matched as it is.
+class NoPatchSource {
+ public:
+  Status sample(const GreyImageView&, float, float) { return Status::kUnsupportedFormat; }
+  bool valid() const { return false; }
+  Status rotated(float, Patch&) const { return Status::kInvalidArgument; }
+};
+
 /// The angle by which the image around a feature has turned between the
 /// camera orientation q_source (when its source was taken) and q_now, for
 /// PatchSource::rotated: the image direction of the source camera's x axis at
