@@ -55,8 +55,11 @@ template <typename S>
 Status predictFeaturePixel(const CameraModel<S>& camera, const Mat<S, 7, 1>& pose,
                            const CameraMotion<S>& motion, const Vec6<S>& y, Vec2<S>& h,
                            FeatureJacobian<S>* J) {
-  Status st = predictFeaturePixel(camera, pose, y, h, J);
-  if (st != Status::kOk || camera.intrinsics().readout_s == S(0)) return st;
+  const bool rolling = camera.intrinsics().readout_s != S(0);
+  // Under a rolling shutter this projection only starts the row search: its
+  // Jacobian would be overwritten.
+  Status st = predictFeaturePixel(camera, pose, y, h, rolling ? nullptr : J);
+  if (st != Status::kOk || !rolling) return st;
   Pose<S> at_stamp;
   at_stamp.r_WC = pose.template segment<3>(StateLayout::kR);
   at_stamp.q_WC = pose.template segment<4>(StateLayout::kQ);

@@ -28,19 +28,26 @@ template <typename S>
 Status predictFeaturePixel(const CameraModel<S>& camera, const Mat<S, 7, 1>& pose,
                            const Vec6<S>& y, Vec2<S>& h, FeatureJacobian<S>* J);
 
-/// Projections of the rolling-shutter prediction below.
+/// Projections from a row's pose in the rolling-shutter prediction below
+/// (after the global-shutter one that starts it).
 constexpr int kRowTimeIterations = 4;
+static_assert(kRowTimeIterations >= 2, "a fixed-point step, then at least one secant step");
 
-/// h_i under a rolling shutter (SPEC §3): y_i projected from the pose at the
-/// time its own row is exposed, poseAtRow(pose, motion, v). The row depends
-/// on the projection: v solves v_seen(v) = v, started from the
-/// global-shutter row by one fixed-point step, then secant steps, with
-/// kRowTimeIterations projections in all (bounded work); under 1e-4 px of
-/// a search over rows at 140 deg/s and a 30 ms readout (test_rolling_shutter).
-/// J is at that row time held fixed: the columns of v_W and omega_C, which
-/// move h_i by v tau and omega tau, are left out of H_i (the velocities are
-/// taken as known over one readout), and d q_tau / d q chains into the q
-/// columns. A global shutter (readout_s = 0) is exactly predictFeaturePixel.
+/// h_i under a rolling shutter (beyond the SPEC, whose §3 is a global
+/// shutter; docs/engine.md): y_i projected from the pose at the time its own
+/// row is exposed, poseAtRow(pose, motion, v). The row depends on the
+/// projection: v solves v_seen(v) = v, started from the global-shutter row
+/// by one fixed-point step, then secant steps, with 1 + kRowTimeIterations
+/// projections in all, the last with J (bounded work); under 1e-4 px of a
+/// search over rows at 140 deg/s and a 30 ms readout (test_rolling_shutter).
+/// J is at that row time held fixed. Two approximations, both measured only
+/// through the TUM results: the row's own dependence on the state is left
+/// out (it scales d v / d x by 1 / (1 - s), s = d v_seen / d v, about 0.06 at
+/// 1.9 rad/s of pitch), and so are the columns of v_W and omega_C, which move
+/// h_i by v tau and omega tau (a pixel or two at the top and bottom rows, not
+/// in S_i either): the velocities are taken as known over one readout.
+/// d q_tau / d q chains into the q columns. A global shutter (readout_s = 0)
+/// is exactly predictFeaturePixel.
 template <typename S>
 Status predictFeaturePixel(const CameraModel<S>& camera, const Mat<S, 7, 1>& pose,
                            const CameraMotion<S>& motion, const Vec6<S>& y, Vec2<S>& h,

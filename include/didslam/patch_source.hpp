@@ -1,6 +1,6 @@
 // PatchSource: the neighbourhood a feature's patch is resampled from when the
-// camera has rolled since the feature was seen (SPEC §4: the patch is matched
-// as the camera now sees it).
+// camera has rolled since the feature was seen (beyond the SPEC, whose §4
+// matches the stored patch as it is; docs/engine.md).
 #pragma once
 
 #include <didslam/camera_model.hpp>

@@ -1,5 +1,6 @@
-// The rolling shutter (SPEC §3): when a row of the image is exposed, and where
-// the camera is then under the constant-velocity motion of SPEC §2.
+// The rolling shutter (beyond the SPEC, whose §3 camera has a global shutter;
+// docs/engine.md): when a row of the image is exposed, and where the camera is
+// then under the constant-velocity motion of SPEC §2.
 #pragma once
 
 #include <didslam/camera_model.hpp>

@@ -15,7 +15,8 @@ namespace {
 
 constexpr std::int64_t kMaxShare = 1 << 30;  // a feature's share of the budget fits an int
 /// Radians (5 degrees): below it a feature's stored patch is matched as it
-/// is; ZNCC of an 11-pixel corner patch barely drops at that roll.
+/// is; ZNCC of a corner patch (11 pixels by default) barely drops at that
+/// turn, and the resampled source comes from a later frame than the patch.
 constexpr float kRollToResample = 0.0873f;
 
 }  // namespace

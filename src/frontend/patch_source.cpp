@@ -8,8 +8,8 @@ namespace didslam {
 
 namespace {
 
-// Bilinear grey level at (x, y) of a row-major w-wide grid; the caller keeps
-// (x, y) at least one pixel inside.
+// Bilinear grey level at (x, y) of a row-major grid with `stride` bytes a
+// row; the caller keeps (x, y) at least one pixel inside.
 float bilinear(const std::uint8_t* p, int stride, float x, float y) {
   const float fx = std::floor(x), fy = std::floor(y);
   const int x0 = int(fx), y0 = int(fy);

@@ -2,6 +2,7 @@
 // predictFeaturePixel): row times, the pose at a row against the motion
 // model, the prediction against a brute-force search over rows, and its
 // Jacobian against central differences at the row time held fixed.
+#include <didslam/filter.hpp>
 #include <didslam/inverse_depth.hpp>
 #include <didslam/measurement_model.hpp>
 #include <didslam/motion_model.hpp>
@@ -12,6 +13,7 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "support/numeric_diff.hpp"
 
@@ -188,4 +190,40 @@ TEST_CASE_TEMPLATE("camera init takes a readout in [0, 1] s only", S, SCALARS) {
   CHECK(cam.init(rollingIntrinsics<S>(S(1.5))) == Status::kInvalidArgument);
   CHECK(cam.init(rollingIntrinsics<S>(S(NAN))) == Status::kNonFinite);
   CHECK(cam.intrinsics().readout_s == S(0.03));  // the old ones kept
+}
+
+TEST_CASE("the filter predicts a feature from its own row, with the state's v_W and omega_C") {
+  using F = Filter<ConfigD>;
+  static F filter;  // large: not on the stack
+  CameraState<double> xv = CameraState<double>::Zero();
+  xv.segment<3>(L::kR) = Vec3<double>(0.1, -0.2, 0.3);
+  xv.segment<4>(L::kQ) = quatFromRotationVector<double>(Vec3<double>(0.2, -0.4, 0.1), nullptr);
+  xv.segment<3>(L::kV) = Vec3<double>(0.3, 0.2, -0.3);
+  xv.segment<3>(L::kW) = Vec3<double>(1.9, -1.2, 0.8);
+  REQUIRE(filter.reset(xv, CameraCovariance<double>::Identity() * 1e-4) == Status::kOk);
+  CameraModel<double> global_cam, cam;
+  REQUIRE(global_cam.init(rollingIntrinsics<double>(0.0)) == Status::kOk);
+  REQUIRE(cam.init(rollingIntrinsics<double>(0.03)) == Status::kOk);
+  const Pose<double> pose = filter.pose();
+  const Vec6<double> y = featureAt(global_cam, pose, Vec2<double>(400, 420), 1.5);
+  int slot = -1;
+  REQUIRE(filter.addFeature(y, Mat<double, 6, 13>::Zero(), Mat6<double>::Identity() * 1e-4, &slot) ==
+          Status::kOk);
+  Measurement<double> m;
+  REQUIRE(filter.predictMeasurement(slot, cam, m) == Status::kOk);
+  // The same prediction from the state's own velocities, and not from others.
+  CameraMotion<double> motion;
+  motion.v_W = xv.segment<3>(L::kV);
+  motion.w_C = xv.segment<3>(L::kW);
+  Vec2<double> h, h_swapped, h_global;
+  REQUIRE(predictFeaturePixel<double>(cam, vectorOf(pose), motion, filter.feature(slot), h, nullptr) ==
+          Status::kOk);
+  std::swap(motion.v_W, motion.w_C);
+  REQUIRE(predictFeaturePixel<double>(cam, vectorOf(pose), motion, filter.feature(slot), h_swapped,
+                                      nullptr) == Status::kOk);
+  REQUIRE(predictFeaturePixel<double>(cam, vectorOf(pose), filter.feature(slot), h_global, nullptr) ==
+          Status::kOk);
+  CHECK(m.h == h);
+  CHECK((m.h - h_swapped).norm() > 1.0);
+  CHECK((m.h - h_global).norm() > 5.0);  // a row near the bottom: far from the time stamp's
 }

@@ -71,7 +71,7 @@ Status parseCalibration(std::string_view text, const std::string& name, CameraIn
     data_line = number;
   }
   if (data_line == 0) {
-    *err = detail::fileError(name, "no calibration line (width height fx fy cx cy k1 k2 p1 p2 k3)");
+    *err = detail::fileError(name, "no calibration line (width height fx fy cx cy k1 k2 p1 p2 k3 [readout_s])");
     return Status::kBadData;
   }
   CameraIntrinsics<double> k;
