@@ -32,7 +32,9 @@ for line in sys.stdin:
     print("%d\t%s:%d\t%s" % (t["end"] - t["line"] + 1, t["path"], t["line"], name))
 ' | sort -k1,1nr)
 printf 'lines\twhere\tfunction\n'
-printf '%s\n' "${table}" | head -n "${top}"
+# awk reads the whole table: head would close the pipe early and, under
+# pipefail, fail the script by SIGPIPE whenever printf had not finished.
+printf '%s\n' "${table}" | awk -v k="${top}" 'NR <= k'
 if [ "${max}" -gt 0 ]; then
   over=$(printf '%s\n' "${table}" | awk -F'\t' -v m="${max}" '$1 > m' | wc -l)
   if [ "${over}" -gt 0 ]; then
