@@ -51,7 +51,7 @@ class PatchSource {
 /// patch is always matched as it is.
 class NoPatchSource {
  public:
-  Status sample(const GreyImageView&, float, float) { return Status::kUnsupportedFormat; }
+  Status sample(const GreyImageView&, float, float) { return Status::kInvalidArgument; }
   bool valid() const { return false; }
   Status rotated(float, Patch&) const { return Status::kInvalidArgument; }
 };
