@@ -27,10 +27,19 @@ constexpr int kRespCols = CornerDetector::kMaxCellSize_px + 2;  // cell + halo
 constexpr int kProdCols = kRespCols + 2 * kR;                   // + window
 constexpr float kScoreScale = 1.0f / float(4 * (2 * kR + 1) * (2 * kR + 1));
 
-// Adds sign times the gradient products of image row y, columns
-// [x0, x0 + n), to the column sums.
-inline void accumulateRow(const GreyImageView& image, int y, int x0, int n, int sign,
-                          std::int32_t* cxx, std::int32_t* cyy, std::int32_t* cxy) {
+// The gradient products of one image row, columns [x0, x0 + n).
+struct RowProducts {
+  std::int32_t xx[kProdCols];
+  std::int32_t yy[kProdCols];
+  std::int32_t xy[kProdCols];
+};
+
+// Computes row y's products into p and adds them to the column sums, after
+// taking out what p held (the row leaving the window): each row's gradients
+// are computed once, not once entering and again leaving (exact integers, so
+// the sums are the same either way).
+inline void slideInRow(const GreyImageView& image, int y, int x0, int n, bool replace,
+                       RowProducts& p, std::int32_t* cxx, std::int32_t* cyy, std::int32_t* cxy) {
   const std::uint8_t* up = image.row(y - 1);
   const std::uint8_t* mid = image.row(y);
   const std::uint8_t* down = image.row(y + 1);
@@ -38,9 +47,13 @@ inline void accumulateRow(const GreyImageView& image, int y, int x0, int n, int 
     const int x = x0 + i;
     const std::int32_t gx = std::int32_t(mid[x + 1]) - std::int32_t(mid[x - 1]);
     const std::int32_t gy = std::int32_t(down[x]) - std::int32_t(up[x]);
-    cxx[i] += sign * gx * gx;
-    cyy[i] += sign * gy * gy;
-    cxy[i] += sign * gx * gy;
+    const std::int32_t xx = gx * gx, yy = gy * gy, xy = gx * gy;
+    cxx[i] += replace ? xx - p.xx[i] : xx;
+    cyy[i] += replace ? yy - p.yy[i] : yy;
+    cxy[i] += replace ? xy - p.xy[i] : xy;
+    p.xx[i] = xx;
+    p.yy[i] = yy;
+    p.xy[i] = xy;
   }
 }
 
@@ -84,16 +97,21 @@ bool bestInCell(const GreyImageView& image, int px0, int px1, int py0, int py1, 
   std::int32_t cyy[kProdCols] = {};
   std::int32_t cxy[kProdCols] = {};
   float ring[3][kRespCols];
+  // The window's 2 kR + 1 rows of products, row y in slot y mod (2 kR + 1):
+  // the row entering takes the slot of the row leaving.
+  constexpr int kWindowRows = 2 * kR + 1;
+  RowProducts rows[kWindowRows];
+  auto slot = [](int y) { return ((y % kWindowRows) + kWindowRows) % kWindowRows; };
 
-  for (int y = ry0 - kR; y <= ry0 + kR; ++y) accumulateRow(image, y, cx0, nProd, +1, cxx, cyy, cxy);
+  for (int y = ry0 - kR; y <= ry0 + kR; ++y)
+    slideInRow(image, y, cx0, nProd, false, rows[slot(y)], cxx, cyy, cxy);
 
   bool found = false;
   for (int y = ry0; y <= ry1; ++y) {
     const int yi = y - ry0;
     if (yi > 0) {
-      // Slide the window down one row.
-      accumulateRow(image, y + kR, cx0, nProd, +1, cxx, cyy, cxy);
-      accumulateRow(image, y - kR - 1, cx0, nProd, -1, cxx, cyy, cxy);
+      // Slide the window down one row: y + kR in, y - kR - 1 (same slot) out.
+      slideInRow(image, y + kR, cx0, nProd, true, rows[slot(y + kR)], cxx, cyy, cxy);
     }
     scoreRow(cxx, cyy, cxy, nResp, ring[yi % 3]);
     pixels_scored += nResp;
