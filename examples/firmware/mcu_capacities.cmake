@@ -16,6 +16,9 @@
 set(DIDSLAM_MAX_FEATURES 16 CACHE STRING "N_max: features in the EKF state" FORCE)
 set(DIDSLAM_MAX_PAIRS 16 CACHE STRING "M_max: matched pairs one validation call takes" FORCE)
 set(DIDSLAM_MAX_CANDIDATES 32 CACHE STRING "DI-D candidates tracked at once" FORCE)
+# - 8 relocalisation points (148 B each), not 32: 32 would take the RAM past
+#   160 KiB; 8 is the least pose check (min_inliers) a relocalisation needs.
+set(DIDSLAM_MAX_RELOC_POINTS 8 CACHE STRING "world points the relocalisation map keeps" FORCE)
 set(DIDSLAM_MAX_IMAGE_WIDTH 320 CACHE STRING "largest frame width, pixels" FORCE)
 set(DIDSLAM_MAX_IMAGE_HEIGHT 240 CACHE STRING "largest frame height, pixels" FORCE)
 set(DIDSLAM_DEFAULT_SCALAR float CACHE STRING "scalar of didslam::Config: float or double" FORCE)

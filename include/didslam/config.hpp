@@ -19,6 +19,8 @@ struct BasicConfig {
   static constexpr int kMaxPairs = DIDSLAM_MAX_PAIRS;
   /// DI-D candidates tracked at once (SPEC §7).
   static constexpr int kMaxCandidates = DIDSLAM_MAX_CANDIDATES;
+  /// World points the relocalisation map keeps for a lost engine (SPEC §10).
+  static constexpr int kMaxRelocPoints = DIDSLAM_MAX_RELOC_POINTS;
   static constexpr int kMaxImageWidth = DIDSLAM_MAX_IMAGE_WIDTH;
   static constexpr int kMaxImageHeight = DIDSLAM_MAX_IMAGE_HEIGHT;
   /// Odd side P of the stored feature patch, pixels (SPEC §4).
@@ -38,6 +40,8 @@ struct BasicConfig {
   static_assert(kMaxFeatures >= 1 && kMaxFeatures <= 256, "N_max in 1..256");
   static_assert(kMaxPairs >= 1 && kMaxPairs <= 128, "M_max in 1..128");
   static_assert(kMaxCandidates >= 0, "candidate capacity is not negative");
+  static_assert(kMaxRelocPoints >= 0 && kMaxRelocPoints <= 256,
+                "relocalisation map capacity in 0..256");
   static_assert(kPatchSize >= 3 && kPatchSize % 2 == 1, "patch side is odd and at least 3");
   static_assert(kMaxImageWidth >= kPatchSize && kMaxImageHeight >= kPatchSize,
                 "an image holds at least one patch");

@@ -18,6 +18,7 @@
 #include <didslam/patch.hpp>
 #include <didslam/pnp.hpp>
 #include <didslam/pose.hpp>
+#include <didslam/relocalisation_map.hpp>
 #include <didslam/status.hpp>
 #include <didslam/validation.hpp>
 
@@ -89,6 +90,10 @@ class Engine {
   int candidateCount() const { return candidates_.count(); }
   /// Stable id of the feature in slot i (ids count up from 0 over the run).
   std::uint32_t featureId(int slot) const { return map_[slot].id; }
+  /// The world points a lost engine searches for (SPEC §8a).
+  const RelocalisationMap<Config>& relocalisationMap() const { return reloc_map_; }
+  /// Lost and searching the relocalisation map each frame.
+  bool relocalising() const { return relocalising_; }
 
  private:
   Status checkFrame(const Frame& frame) const;
@@ -99,6 +104,10 @@ class Engine {
   void validateAndUpdate(FrameResult<S>& out);
   void updateTrackingState(FrameResult<S>& out);
   void resetTracking();
+  void keepForRelocalisation(int slot);
+  void giveUpMap();
+  void relocaliseFrame(const GreyImageView& image, FrameResult<S>& out);
+  Status restartFrom(const RelocalisationResult<S>& found, const GreyImageView& image);
   void fillResult(FrameResult<S>& out) const;
 
   Filter<Config> filter_;
@@ -107,12 +116,15 @@ class Engine {
   EngineParams<S> params_{};
   FeatureMap<Config> map_;               // SPEC §8
   CandidateStore<Config> candidates_;    // SPEC §7
+  RelocalisationMap<Config> reloc_map_;  // SPEC §8a
   Measurement<S> meas_[kMaxFeatures];
   std::uint8_t accepted_[kMaxFeatures] = {};
   Pose<S> prev_pose_;  ///< the pose after the previous frame's update
   std::uint32_t frame_index_ = 0;
   std::int64_t last_timestamp_ns_ = 0;
   int frames_without_match_ = 0;
+  std::uint32_t reloc_attempts_ = 0;  ///< seeds each attempt's RANSAC samples
+  bool relocalising_ = false;
   bool initialised_ = false;
   ProblemSink sink_ = nullptr;
   void* sink_context_ = nullptr;

@@ -7,6 +7,7 @@
 #include <didslam/active_search.hpp>
 #include <didslam/candidate_tracker.hpp>
 #include <didslam/corner_detector.hpp>
+#include <didslam/relocalisation.hpp>
 #include <didslam/validation.hpp>
 
 namespace didslam {
@@ -85,7 +86,26 @@ struct EngineParams {
   int reject_max = 3;              ///< consecutive validator rejections
   // Robustness.
   S max_gap_s = S(1);        ///< larger time gaps reset the velocities
-  int lost_frames = 15;      ///< frames without an accepted match before a reset
+  /// Frames without an accepted match before the engine is lost at the
+  /// latest: it then keeps its well-estimated features in the relocalisation
+  /// map and relocalises (SPEC §8a), or, with relocalisation.enabled false,
+  /// resets after twice as many.
+  int lost_frames = 15;
+  /// Pixels: with relocalisation, a frame without an accepted match is lost
+  /// (not degraded) once the median predicted search sigma
+  /// (FrameResult::search_sigma_px) exceeds this: the prediction alone no
+  /// longer says where the features are. Tracking runs at 2-5 px; a black
+  /// frame adds about 4 px a frame at 15 fps.
+  S lost_sigma_px = S(15);
+  /// When at least min_predicted_for_support features are predicted in view
+  /// and the validator accepts fewer than min_support_fraction of them, the
+  /// frame does not support the estimate: the few accepted are likelier
+  /// look-alikes than the features (a violent shake, a diverged estimate),
+  /// so their update is not applied. On the real sequences such frames
+  /// occur only after an estimate diverged (docs/results.md).
+  S min_support_fraction = S(0.2);
+  int min_predicted_for_support = 8;
+  RelocalisationParams<S> relocalisation{};
   /// Optional monotonic clock for the per-stage times; null gives zeros (the
   /// core reads no clock of its own).
   std::int64_t (*clock_ns)() = nullptr;

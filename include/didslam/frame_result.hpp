@@ -14,11 +14,12 @@ namespace didslam {
 enum class TrackingState : std::uint8_t {
   kOk,        ///< matches accepted, the estimate is being corrected
   kDegraded,  ///< a frame without accepted matches, a skipped update, or a time gap
-  kLost,      ///< lost_frames frames in a row without an accepted match
-  kReset,     ///< after kLost: map cleared, velocities zeroed, mapping restarted at the last pose
+  kLost,      ///< no longer supported by matches: the pose is not a measurement (SPEC §8a)
+  kReset,     ///< relocalisation disabled: after kLost, map cleared, mapping restarted at the last pose
+  kRelocalised,  ///< the frame a lost engine found its pose in the relocalisation map again
 };
 
-/// "ok", "degraded", "lost", "reset".
+/// "ok", "degraded", "lost", "reset", "relocalised".
 const char* toString(TrackingState state);
 
 /// A stage's wall time in microseconds from two clock readings in ns.
@@ -58,6 +59,9 @@ struct FrameResult {
   int searched = 0;     ///< of those, searched (whole ellipse, or coarse-to-fine)
   std::int64_t search_windows = 0;  ///< ZNCC windows active search evaluated (the budget's unit)
   int matched = 0;      ///< m: pairs handed to the validator
+  /// The median over the visible features of sqrt(trace(S_i) / 2), pixels:
+  /// how far the prediction confines where features are (0: none visible).
+  float search_sigma_px = 0.0f;
   int rejected = 0;     ///< r: pairs the validator rejected
   int features = 0;     ///< features in the state after the frame
   int candidates = 0;   ///< DI-D candidates after the frame
@@ -68,6 +72,16 @@ struct FrameResult {
   bool validator_budget_hit = false;
   Status filter_status = Status::kOk;  ///< of the update when it was skipped
   bool time_gap = false;               ///< dt exceeded max_gap_s
+  /// Of min_predicted_for_support or more features predicted in view, fewer
+  /// than min_support_fraction were accepted, or three or more pairs were
+  /// rejected against fewer accepted: the update was not applied and the
+  /// frame counts as one without an accepted match.
+  bool unsupported = false;
+  /// A lost engine's relocalisation attempt this frame (SPEC §8a): pairs
+  /// of map points and corners, and the inliers of the pose found (0 when
+  /// none was).
+  int reloc_pairs = 0;
+  int reloc_inliers = 0;
   StageTimes times;
 };
 

@@ -36,6 +36,21 @@ template <typename S>
 CameraCovariance<S> resetCameraCovariance(const Quat<S>& q_WC, const Mat<S, 7, 7>& P_pose,
                                           const EngineParams<S>& params);
 
+/// P0 of x_v = [r, q, 0, 0] at a pose solved from n points (SPEC §8a, a
+/// relocalisation): the pose block is the inverse of the points' Fisher
+/// information, sum over j of J_j^T (sigma_px² I + J_p S_j J_p^T)^-1 J_j,
+/// where J_j is the distorted pixel's Jacobian in [r_WC, rotation vector in
+/// C] and S_j = sigma_m[j]² I the point's own uncertainty, so the filter is
+/// as unsure of the pose as the points' geometry says (a compact cluster
+/// leaves translation and rotation nearly interchangeable) and can correct
+/// it; the rotation block mapped to q as in initialCameraCovariance and at
+/// least sigma_r0, sigma_q0 on the diagonal. kDegenerate when the points do
+/// not determine the pose (information not definite), kOutsideImage when a
+/// point does not project.
+template <typename S>
+Status solvedCameraCovariance(const CameraModel<S>& camera, const Pose<S>& pose,
+                              const ReferencePoint<S>* points, const S* sigma_m, int n,
+                              const EngineParams<S>& params, CameraCovariance<S>* P0);
 /// A reference point as a feature (SPEC §9): anchored at the camera centre
 /// r_WC, the ray to X_j, rho = 1/|X_j - r_WC|. y depends on the camera
 /// through the anchor and d = X_j - r_WC (J_y_xv), and on X_j's own

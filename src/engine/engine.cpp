@@ -4,6 +4,7 @@
 #include <didslam/engine.hpp>
 #include <didslam/metric_start.hpp>
 #include <didslam/inverse_depth.hpp>
+#include <didslam/relocalisation.hpp>
 #include <didslam/state_layout.hpp>
 
 #include <algorithm>
@@ -18,6 +19,18 @@ constexpr std::int64_t kMaxShare = 1 << 30;  // a feature's share of the budget 
 /// is; ZNCC of a corner patch (11 pixels by default) barely drops at that
 /// turn, and the resampled source comes from a later frame than the patch.
 constexpr float kRollToResample = 0.0873f;
+/// Rejections that outvote the accepted pairs of a frame (two against one
+/// is noise; on the real sequences three or more against fewer occur only
+/// once an estimate diverged, and in two frames of the checkerboard's).
+constexpr int kMinRejectedMajority = 3;
+
+/// Relocalisation works in the filter's P H^T scratch, idle while lost; a
+/// build whose scratch is too small for it resets as before (SPEC §8a).
+template <typename C>
+constexpr bool relocalisesInScratch() {
+  return relocalisationWorkspaceBytes<C>() <= Filter<C>::kScratchBytes &&
+         RelocalisationMap<C>::kCapacity > 0;
+}
 
 }  // namespace
 
@@ -56,6 +69,9 @@ Status Engine<C>::init(const CameraIntrinsics<S>& calibration, const EngineParam
   if (st != Status::kOk) return st;  // Algorithm 2
   frame_index_ = 0;
   frames_without_match_ = 0;
+  reloc_map_.clear();
+  reloc_attempts_ = 0;
+  relocalising_ = false;
   last_timestamp_ns_ = first_frame.timestamp_ns;
   FrameResult<S> scratch;
   candidates_.detect(first_frame.image, frameContext(S(0)), filter_, map_, scratch);
@@ -96,6 +112,7 @@ void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) 
   const Pose<S> pose_now = filter_.pose();
   std::int64_t used = 0, t_search = 0;
   int m = 0;
+  float sigma_px[kMaxFeatures];
   for (int k = 0; k < n_visible; ++k) {
     const std::int64_t share = (params_.search.budget_windows - used) / (n_visible - k);
     asp.max_search_area_px =
@@ -104,6 +121,7 @@ void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) 
     typename FeatureMap<C>::Entry& f = map_[mk.feature];
     // S_i (Eq. 10) of this search, from the filter, which no search changes.
     const Mat2<S> S_k = filter_.measurementCovariance(mk);
+    sigma_px[k] = float(std::sqrt(std::fmax(S(0.5) * S_k.trace(), S(0))));
     const std::int64_t a = now();
     Patch rolled;
     const Patch& tmpl = currentTemplate(mk.feature, pose_now, rolled);
@@ -123,6 +141,10 @@ void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) 
   }
   out.matched = m;
   out.search_windows = used;
+  if (n_visible > 0) {
+    std::nth_element(sigma_px, sigma_px + n_visible / 2, sigma_px + n_visible);
+    out.search_sigma_px = sigma_px[n_visible / 2];
+  }
   out.times.search_us = stageMicroseconds(0, t_search);
   out.times.measurement_us = stageMicroseconds(t0, now()) - out.times.search_us;
 }
@@ -170,26 +192,48 @@ void Engine<C>::validateAndUpdate(FrameResult<S>& out) {
   if (sink_)
     sink_(sink_context_, AssociationProblemView<S>{frame_index_, m, filter_.innovation(),
                                                    filter_.innovationCovariance()});
-  if (vr.r < m) {
+  const int accepted = m - vr.r;
+  // The frame does not support the estimate when few of the features it
+  // should see are accepted, or when the validator rejects most of what was
+  // found (three or more against fewer: a diverged or shaken estimate).
+  out.unsupported = (out.predicted >= params_.min_predicted_for_support &&
+                     S(accepted) < params_.min_support_fraction * S(out.predicted)) ||
+                    (vr.r > accepted && vr.r >= kMinRejectedMajority);
+  const bool update = accepted > 0 && !out.unsupported;
+  if (update) {
     st = filter_.update(accepted_);
     if (st != Status::kOk) out.filter_status = st;
   }
   out.times.update_us = stageMicroseconds(t1, now());
-  map_.recordValidation(meas_, accepted_, m, vr.r < m && st == Status::kOk, frame_index_);
+  // An unsupported frame's verdicts say nothing of single features (a shake
+  // rejects them all): their rejection counts stay as they were, so the map
+  // that is kept for relocalisation is not aged out by it.
+  if (!out.unsupported)
+    map_.recordValidation(meas_, accepted_, m, update && st == Status::kOk, frame_index_);
 }
 
 template <typename C>
 void Engine<C>::updateTrackingState(FrameResult<S>& out) {
-  // SPEC §10: lost after lost_frames frames without an accepted match, reset
-  // after twice as many; degraded for a single such frame, a skipped update
-  // or a time gap.
-  const int accepted = out.matched - out.rejected;
+  // SPEC §10: degraded for a frame without an accepted match, a skipped
+  // update or a time gap.
+  const int accepted = out.unsupported ? 0 : out.matched - out.rejected;
   if (accepted > 0) {
     frames_without_match_ = 0;
   } else if (filter_.featureCount() > 0) {
     ++frames_without_match_;
   }
-  if (frames_without_match_ >= 2 * params_.lost_frames) {
+  // With relocalisation, lost as soon as the estimate is unsupported: no
+  // accepted match while the prediction no longer places the features
+  // within lost_sigma_px (SPEC §8a), or lost_frames frames without one.
+  const bool relocalises = params_.relocalisation.enabled && relocalisesInScratch<C>();
+  const bool unsupported =
+      accepted == 0 && filter_.featureCount() > 0 &&
+      (out.search_sigma_px > float(params_.lost_sigma_px) ||
+       frames_without_match_ >= params_.lost_frames);
+  if (relocalises && unsupported) {
+    giveUpMap();
+    out.state = TrackingState::kLost;
+  } else if (frames_without_match_ >= 2 * params_.lost_frames) {
     resetTracking();
     out.state = TrackingState::kReset;
   } else if (frames_without_match_ >= params_.lost_frames) {
@@ -210,6 +254,96 @@ void Engine<C>::resetTracking() {
     static_cast<void>(filter_.reset(xv, initialCameraCovariance<S>(pose, params_)));
   candidates_.dropAll();
   frames_without_match_ = 0;
+}
+
+template <typename C>
+void Engine<C>::keepForRelocalisation(int slot) {
+  // A feature leaving the state joins the relocalisation map when its
+  // position is known to max_relative_sigma of its distance (SPEC §8a):
+  // X = anchor + m(theta, phi) / rho and its covariance J P_yy J^T.
+  const Vec6<S> y = filter_.feature(slot);
+  Vec3<S> X_W;
+  Mat<S, 3, 6> J;
+  if (inverseDepthToEuclidean<S>(y, X_W, &J) != Status::kOk) return;
+  const int base = StateLayout::feature(slot);
+  const ConstSymmetricView<S> P = filter_.P();
+  Mat6<S> P_yy;
+  for (int c = 0; c < 6; ++c)
+    for (int r = 0; r < 6; ++r) P_yy(r, c) = P(base + r, base + c);
+  const S sigma = std::sqrt(std::fmax((J * P_yy * J.transpose()).trace(), S(0)));
+  const S distance = (X_W - filter_.pose().r_WC).norm();
+  if (!(sigma <= params_.relocalisation.max_relative_sigma * distance)) return;
+  static_cast<void>(reloc_map_.keep(X_W, sigma, map_[slot].patch, map_[slot].id, frame_index_));
+}
+
+template <typename C>
+void Engine<C>::giveUpMap() {
+  // Lost: what the map knows well goes to the relocalisation map, and every
+  // later frame searches it until a pose is found (relocaliseFrame).
+  for (int i = 0; i < filter_.featureCount(); ++i) keepForRelocalisation(i);
+  candidates_.dropAll();
+  relocalising_ = true;
+  frames_without_match_ = 0;
+}
+
+template <typename C>
+Status Engine<C>::restartFrom(const RelocalisationResult<S>& found, const GreyImageView& image) {
+  // The metric start of SPEC §9 with map points in place of the marker: the
+  // filter at rest at the relocalised pose, each inlier a feature anchored
+  // there, its uncertainty the larger of the reference points' and its own
+  // when kept, its patch cut from this frame. The map's ids keep counting.
+  const Pose<S> T = found.T_WC;
+  const int n = std::min(found.n_inliers, kMaxFeatures);
+  S sigma[kPnPMaxPoints];
+  for (int k = 0; k < n; ++k)
+    sigma[k] = std::fmax(params_.sigma_reference_m, reloc_map_[found.slots[k]].sigma_m);
+  CameraCovariance<S> P0;
+  Status st = solvedCameraCovariance<S>(camera_, T, found.inliers, sigma, n, params_, &P0);
+  if (st != Status::kOk) return st;
+  st = filter_.reset(cameraStateAtRest(T), P0);
+  if (st != Status::kOk) return st;
+  for (int k = 0; k < n; ++k) {
+    const int slot = found.slots[k];
+    Vec6<S> y;
+    Mat<S, 6, 13> J_y_xv;
+    Mat6<S> P_extra;
+    if (referenceFeature<S>(T.r_WC, found.inliers[k].X_W, sigma[k], y, J_y_xv, P_extra) !=
+        Status::kOk)
+      continue;
+    Patch patch;
+    const Vec2<S> uv = found.inliers[k].uv;
+    if (patch.extract(image, int(uv(0)), int(uv(1))) != Status::kOk) continue;
+    if (map_.add(filter_, y, J_y_xv, P_extra, patch, image, T.q_WC, uv, frame_index_) !=
+        Status::kOk)
+      continue;
+    reloc_map_.rebind(slot, map_[filter_.featureCount() - 1].id);
+  }
+  return filter_.featureCount() >= kPnPMinPoints ? Status::kOk : Status::kNotFound;
+}
+
+template <typename C>
+void Engine<C>::relocaliseFrame(const GreyImageView& image, FrameResult<S>& out) {
+  // SPEC §8a. The pose stays the last estimate while lost, reported as lost.
+  out.state = TrackingState::kLost;
+  RelocalisationResult<S> found;
+  const Status st = relocalise<C>(camera_, params_.detector, reloc_map_, image, filter_.pose(),
+                                  params_.relocalisation, reloc_attempts_++,
+                                  filter_.borrowScratch(), Filter<C>::kScratchBytes, &found);
+  out.reloc_pairs = found.pairs;
+  if (st != Status::kOk) return;
+  const Pose<S> lost_pose = filter_.pose();
+  const Mat<S, 7, 7> lost_covariance = filter_.poseCovariance();
+  if (restartFrom(found, image) != Status::kOk) {
+    // Too few inliers became features: stay lost where the engine was.
+    static_cast<void>(filter_.reset(cameraStateAtRest(lost_pose),
+                                    resetCameraCovariance<S>(lost_pose.q_WC, lost_covariance,
+                                                             params_)));
+    return;
+  }
+  out.reloc_inliers = found.n_inliers;
+  relocalising_ = false;
+  frames_without_match_ = 0;
+  out.state = TrackingState::kRelocalised;
 }
 
 template <typename C>
@@ -253,6 +387,15 @@ FrameResult<typename C::Scalar> Engine<C>::processFrame(const Frame& frame) {
     dt = params_.max_gap_s;
   }
 
+  if (relocalising_) {
+    relocaliseFrame(frame.image, out);
+    if (!relocalising_) candidates_.detect(frame.image, frameContext(dt), filter_, map_, out);
+    fillResult(out);
+    prev_pose_ = out.pose;
+    out.times.total_us = stageMicroseconds(t_start, now());
+    return out;
+  }
+
   // Prediction (Eq. 5–7).
   const Status pst = filter_.predict(dt, MotionNoise<S>{params_.sigma_a, params_.sigma_alpha});
   if (pst != Status::kOk) out.filter_status = pst;
@@ -260,6 +403,13 @@ FrameResult<typename C::Scalar> Engine<C>::processFrame(const Frame& frame) {
 
   searchFeatures(frame.image, out);      // Algorithm 5
   validateAndUpdate(out);                // Algorithm 8 (or JCBB, IC, none), Eq. 11–14
+  for (int i = 0; i < filter_.featureCount(); ++i) {
+    // Those about to age out unrejected are kept for relocalisation (§8a).
+    const typename FeatureMap<C>::Entry& f = map_[i];
+    if (frame_index_ - f.last_matched > std::uint32_t(params_.age_max) &&
+        f.rejections < params_.reject_max)
+      keepForRelocalisation(i);
+  }
   out.removed = map_.ageOut(filter_, frame_index_, params_.age_max, params_.reject_max);  // §8
   const auto ctx = frameContext(dt);
   candidates_.trackAndPromote(frame.image, ctx, filter_, map_, out);  // Algorithm 7

@@ -9,6 +9,7 @@ const char* toString(TrackingState state) {
     case TrackingState::kDegraded: return "degraded";
     case TrackingState::kLost: return "lost";
     case TrackingState::kReset: return "reset";
+    case TrackingState::kRelocalised: return "relocalised";
   }
   return "unknown";
 }

@@ -4,6 +4,8 @@
 #include <didslam/pnp.hpp>
 #include <didslam/rotation.hpp>
 
+#include <Eigen/Cholesky>
+
 #include <cmath>
 
 namespace didslam {
@@ -59,6 +61,56 @@ CameraCovariance<S> resetCameraCovariance(const Quat<S>& q_WC, const Mat<S, 7, 7
   setVelocityPrior(P0, params);
   P0.template block<4, 4>(L::kQ, L::kQ) += quaternionNormVariance(q_WC, params.sigma_q0);
   return P0;
+}
+
+template <typename S>
+Status solvedCameraCovariance(const CameraModel<S>& camera, const Pose<S>& pose,
+                              const ReferencePoint<S>* points, const S* sigma_m, int n,
+                              const EngineParams<S>& params, CameraCovariance<S>* P0) {
+  // p_C = R^T (X - r); under r + dr and R exp([dtheta]x):
+  // dp_C = -R^T dr + [p_C]x dtheta.
+  const Mat3<S> R_CW = rotationMatrix<S>(pose.q_WC).transpose();
+  Mat6<S> info = Mat6<S>::Zero();
+  for (int j = 0; j < n; ++j) {
+    const Vec3<S> p_C = R_CW * (points[j].X_W - pose.r_WC);
+    Vec2<S> uv;
+    Mat<S, 2, 3> J_p;
+    if (!(p_C(2) > S(0)) || camera.project(p_C, uv, &J_p) != Status::kOk)
+      return Status::kOutsideImage;
+    Mat3<S> cross;
+    cross << S(0), -p_C(2), p_C(1), p_C(2), S(0), -p_C(0), -p_C(1), p_C(0), S(0);
+    Mat<S, 2, 6> J;
+    J.template leftCols<3>() = -J_p * R_CW;
+    J.template rightCols<3>() = J_p * cross;
+    // The point's error seen from here: R_CW (sigma_m² I) R_CW^T = sigma_m² I in C.
+    const Mat2<S> cov = Mat2<S>::Identity() * (params.sigma_px * params.sigma_px) +
+                        J_p * J_p.transpose() * (sigma_m[j] * sigma_m[j]);
+    const S det = cov(0, 0) * cov(1, 1) - cov(0, 1) * cov(1, 0);  // > 0: sigma_px > 0
+    Mat2<S> W;
+    W << cov(1, 1) / det, -cov(0, 1) / det, -cov(1, 0) / det, cov(0, 0) / det;
+    info += J.transpose() * W * J;
+  }
+  const Eigen::LLT<Mat6<S>> llt(info);
+  if (llt.info() != Eigen::Success) return Status::kDegenerate;
+  Mat6<S> cov;
+  for (int c = 0; c < 6; ++c) cov.col(c) = llt.solve(Vec6<S>::Unit(c));  // vector solves: no blocking
+  if (!cov.allFinite()) return Status::kDegenerate;
+  const Mat<S, 4, 3> J_q_e = quatLeft<S>(pose.q_WC).template rightCols<3>() * S(0.5);
+  CameraCovariance<S> P = CameraCovariance<S>::Zero();
+  Mat3<S> rr = cov.template topLeftCorner<3, 3>();
+  Mat3<S> ee = cov.template bottomRightCorner<3, 3>();
+  for (int i = 0; i < 3; ++i) {
+    rr(i, i) += params.sigma_r0 * params.sigma_r0;
+    ee(i, i) += params.sigma_q0 * params.sigma_q0;
+  }
+  P.template block<3, 3>(L::kR, L::kR) = rr;
+  P.template block<3, 4>(L::kR, L::kQ) = cov.template topRightCorner<3, 3>() * J_q_e.transpose();
+  P.template block<4, 3>(L::kQ, L::kR) = P.template block<3, 4>(L::kR, L::kQ).transpose();
+  P.template block<4, 4>(L::kQ, L::kQ) =
+      J_q_e * ee * J_q_e.transpose() + quaternionNormVariance(pose.q_WC, params.sigma_q0);
+  setVelocityPrior(P, params);
+  *P0 = (P + P.transpose()) * S(0.5);
+  return Status::kOk;
 }
 
 template <typename S>
@@ -145,7 +197,10 @@ template Status addReferenceFeatures<ConfigD>(Filter<ConfigD>&, FeatureMap<Confi
   template CameraCovariance<S> resetCameraCovariance<S>(const Quat<S>&, const Mat<S, 7, 7>&, \
                                                         const EngineParams<S>&);             \
   template Status referenceFeature<S>(const Vec3<S>&, const Vec3<S>&, S, Vec6<S>&,           \
-                                      Mat<S, 6, 13>&, Mat6<S>&);
+                                      Mat<S, 6, 13>&, Mat6<S>&);                            \
+  template Status solvedCameraCovariance<S>(const CameraModel<S>&, const Pose<S>&,           \
+                                            const ReferencePoint<S>*, const S*, int,         \
+                                            const EngineParams<S>&, CameraCovariance<S>*);
 DIDSLAM_INSTANTIATE(float)
 DIDSLAM_INSTANTIATE(double)
 #undef DIDSLAM_INSTANTIATE

@@ -22,6 +22,23 @@ if(TARGET didslam_port_sim)
   if(CMAKE_CROSSCOMPILING_EMULATOR OR DIDSLAM_SANITIZE)
     set_tests_properties(test_engine_moving_object_0s test_engine_moving_object_4s PROPERTIES DISABLED TRUE)
   endif()
+  # Lost and found (SPEC §8a), one ctest entry per case. The scenarios
+  # measure recovery, the same code on every target: in a slow build only
+  # the determinism case runs (its allocations: test_engine_no_heap).
+  add_executable(test_relocalisation test_relocalisation.cpp)
+  target_link_libraries(test_relocalisation PRIVATE didslam_test_main didslam::port_sim)
+  didslam_add_test_cases(test_relocalisation
+    cover "the lens covered*"
+    blank "turned to a textureless wall*"
+    shake "a violent shake*"
+    other_scene "a different scene*"
+    deterministic "a loss and a recovery*")
+  didslam_mark_long(test_relocalisation_deterministic)
+  if(CMAKE_CROSSCOMPILING_EMULATOR OR DIDSLAM_SANITIZE)
+    set_tests_properties(test_relocalisation_cover test_relocalisation_blank
+                         test_relocalisation_shake test_relocalisation_other_scene
+                         PROPERTIES DISABLED TRUE)
+  endif()
   didslam_add_test(test_engine_input LONG test_engine_input.cpp)
   target_link_libraries(test_engine_input PRIVATE didslam::port_sim)
   if(TARGET didslam_alloc_counter)
@@ -30,4 +47,5 @@ if(TARGET didslam_port_sim)
   endif()
 endif()
 didslam_add_test(test_feature_map test_feature_map.cpp)
+didslam_add_test(test_relocalisation_map test_relocalisation_map.cpp)
 didslam_add_test(test_metric_start test_metric_start.cpp)
