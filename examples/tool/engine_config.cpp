@@ -87,6 +87,16 @@ const Key* keys(int* count) {
       integer(DIDSLAM_FIELD(reject_max), 1, 1000000),
       real(DIDSLAM_FIELD(max_gap_s), 0, kInf, true),
       integer(DIDSLAM_FIELD(lost_frames), 1, 1000000),
+      real(DIDSLAM_FIELD(lost_sigma_px), 0, kInf, true),
+      real(DIDSLAM_FIELD(min_support_fraction), 0, 1, false),
+      integer(DIDSLAM_FIELD(min_predicted_for_support), 1, 1000000),
+      real(DIDSLAM_FIELD(relocalisation.max_relative_sigma), 0, kInf, true),
+      real(DIDSLAM_FIELD(relocalisation.min_zncc), -1, 1, false),
+      real(DIDSLAM_FIELD(relocalisation.near_radius_px), 0, kInf, true),
+      integer(DIDSLAM_FIELD(relocalisation.ransac_iterations), 1, 1000000),
+      real(DIDSLAM_FIELD(relocalisation.inlier_px), 0, kInf, true),
+      integer(DIDSLAM_FIELD(relocalisation.min_inliers), 5, kPnPMaxPoints),
+      real(DIDSLAM_FIELD(relocalisation.min_verified_fraction), 0, 1, false),
   };
   static_assert(sizeof table / sizeof table[0] <= kMaxKeys, "seen[] holds every key");
   *count = int(sizeof table / sizeof table[0]);

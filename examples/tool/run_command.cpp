@@ -236,7 +236,17 @@ struct RunTally {
   long r_hist[4] = {0, 0, 0, 0};
   long matched = 0, features = 0;
   double sum_t = 0, sum_t2 = 0, max_t = 0;
-  std::vector<StampedPose> estimate;
+  std::vector<StampedPose> estimate;  ///< the poses that are measurements (not lost)
+  long lost = 0;                       ///< frames lost (their poses left out)
+  /// Each loss and relocalisation: the frame, its time, and for a
+  /// relocalisation the inliers of its pose (SPEC §8a).
+  struct Event {
+    long frame;
+    double t;
+    TrackingState state;
+    int inliers;
+  };
+  std::vector<Event> events;
   std::map<std::uint32_t, Eigen::Vector3d> map_points;  // last estimate per feature id
   bool interrupted = false;
   std::string stop_reason;  // non-empty: the source failed
@@ -346,6 +356,19 @@ std::string summarise(const RunOptions& o, const RunSource& src, const EnginePar
       percent(t.r_hist[0], with_m).c_str(), percent(t.r_hist[1], with_m).c_str(),
       percent(t.r_hist[2], with_m).c_str(), percent(t.r_hist[3], with_m).c_str());
   add("map points  %zu features over the run\n", t.map_points.size());
+  add("tracked     %s of processed frames (%ld lost, their poses left out of trajectory.tum)\n",
+      percent(t.processed - t.lost, t.processed).c_str(), t.lost);
+  constexpr std::size_t kEventsListed = 20;  // a long run's summary stays readable
+  for (std::size_t k = 0; k < t.events.size() && k < kEventsListed; ++k) {
+    const RunTally::Event& e = t.events[k];
+    if (e.state == TrackingState::kLost)
+      add("lost        frame %ld (%.3f s)\n", e.frame, e.t);
+    else
+      add("relocalised frame %ld (%.3f s), %d inliers\n", e.frame, e.t, e.inliers);
+  }
+  if (t.events.size() > kEventsListed)
+    add("            ... and %zu more losses and relocalisations (frames.csv has them all)\n",
+        t.events.size() - kEventsListed);
   if (errors) {
     const TrajectoryErrors& e = *errors;
     const double pct = e.path_length_m > 0 ? 100.0 / e.path_length_m : 0.0;
@@ -443,15 +466,31 @@ class RunSink {
     }
     fillRow(r, &row);
     out_.writeFrame(row);
-    const StampedPose p = stampedPose<S>(row.t, r.pose.r_WC, r.pose.q_WC);
-    tally_.estimate.push_back(p);
-    out_.writePose(p);
+    noteEvent(row, r.state, r.reloc_inliers);
+    if (r.state == TrackingState::kLost || r.state == TrackingState::kReset) {
+      // Not a measurement: a frozen pose nobody should evaluate (SPEC §8a).
+      ++tally_.lost;
+      out_.writeLost(row.t);
+    } else {
+      const StampedPose p = stampedPose<S>(row.t, r.pose.r_WC, r.pose.q_WC);
+      tally_.estimate.push_back(p);
+      out_.writePose(p);
+    }
     recordMapPoints(engine_, &tally_);
     count(r);
     report(row.index, r);
   }
 
  private:
+  // A loss is its first lost frame; a relocalisation, the frame it came back.
+  void noteEvent(const FrameRow& row, TrackingState state, int inliers) {
+    const bool lost = state == TrackingState::kLost || state == TrackingState::kReset;
+    if (lost && !lost_) tally_.events.push_back({row.index, row.t, TrackingState::kLost, 0});
+    if (state == TrackingState::kRelocalised)
+      tally_.events.push_back({row.index, row.t, state, inliers});
+    lost_ = lost;
+  }
+
   static void fillRow(const FrameResult<S>& r, FrameRow* row) {
     row->state = toString(r.state);
     row->predicted = r.predicted;
@@ -464,6 +503,10 @@ class RunSink {
     row->removed = r.removed;
     row->evaluated = r.validator_evaluated;
     row->times = r.times;
+    row->search_sigma_px = r.search_sigma_px;
+    row->unsupported = r.unsupported ? 1 : 0;
+    row->reloc_pairs = r.reloc_pairs;
+    row->reloc_inliers = r.reloc_inliers;
   }
 
   void count(const FrameResult<S>& r) {
@@ -497,6 +540,7 @@ class RunSink {
   RunTally& tally_;
   std::vector<ReferencePoint<S>> refs_;
   bool progress_ = false;
+  bool lost_ = false;  // the previous frame was lost
   long total_ = -1;
   bool started_ = false;  // the metric start is done
 };

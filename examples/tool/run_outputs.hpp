@@ -29,6 +29,9 @@ struct FrameRow {
   int initialised = 0, removed = 0;
   long long evaluated = 0;  ///< validator hypotheses (HOHCT) or nodes (JCBB)
   StageTimes times;
+  float search_sigma_px = 0;  ///< FrameResult::search_sigma_px
+  int unsupported = 0;        ///< 1: the update was not applied (FrameResult::unsupported)
+  int reloc_pairs = 0, reloc_inliers = 0;  ///< a lost engine's relocalisation attempt
 };
 
 class RunOutputs {
@@ -48,6 +51,9 @@ class RunOutputs {
 
   /// Appends one pose line (t tx ty tz qx qy qz qw) and flushes.
   bool writePose(const StampedPose& pose);
+  /// A frame whose pose is not a measurement (the engine is lost): a
+  /// comment line "# lost t" in trajectory.tum, which readers skip.
+  bool writeLost(double t);
   /// Appends one frames.csv row and flushes.
   bool writeFrame(const FrameRow& row);
 

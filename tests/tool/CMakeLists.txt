@@ -32,7 +32,7 @@ if(DIDSLAM_BUILD_EXAMPLES)
   # 0.25 % (a lost track: 20-35 %); EuRoC 1.85 %, 1.7-2.0 % under nine
   # perturbed process noises (HOHCT 5.9-10.3 %, a lost track tens of %): the
   # 3 % bound keeps that gain, short of the real-video issue's 1 % target.
-  # tum_fr1_rpy has no test: the track is lost at frame ~39 (docs/results.md).
+  # tum_fr1_rpy has no ATE test: the track is lost at frame ~50 (docs/results.md).
   set(DIDSLAM_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
       "folder holding the real test data (vamr_checkerboard/, euroc_v1_01/)")
   if(NOT CMAKE_CROSSCOMPILING AND NOT DIDSLAM_SANITIZE AND CMAKE_BUILD_TYPE STREQUAL "Release")
@@ -44,6 +44,27 @@ if(DIDSLAM_BUILD_EXAMPLES)
         COMMAND ${DIDSLAM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_real_sequence_test.sh
           $<TARGET_FILE:didslam> ${DIDSLAM_DATA_DIR}/${seq} ${bound} ${min_frames})
       set_tests_properties(test_run_${seq} PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+    endforeach()
+    # The lens covered for 1 s and for 5 s in the middle of each sequence
+    # (EuRoC's 4.5 s: 1 s and 2 s), SPEC §8a: never tracked "ok" while
+    # covered, lost frames left out of trajectory.tum, ATE over the frames
+    # not lost within 1.5x of the uncovered run (a wrong relocalisation
+    # fails it). The checkerboard must come back within 15 frames of a 1 s
+    # cover (it measures 10); after its 5 s cover, and on EuRoC and TUM, the
+    # engine does not come back soon or at all yet (docs/results.md,
+    # "Relocalisation"), so there that is printed, not asserted.
+    foreach(cover IN ITEMS "vamr_checkerboard;353;30;relocalised;15" "vamr_checkerboard;293;150;any;0"
+                           "euroc_v1_01;35;20;any;0" "euroc_v1_01;25;40;any;0"
+                           "tum_fr1_rpy;105;30;any;0" "tum_fr1_rpy;45;150;any;0")
+      list(GET cover 0 seq)
+      list(GET cover 1 start)
+      list(GET cover 2 frames)
+      list(GET cover 3 want)
+      list(GET cover 4 within)
+      add_test(NAME test_run_${seq}_cover_${frames}
+        COMMAND ${DIDSLAM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_real_cover_test.sh
+          $<TARGET_FILE:didslam> ${DIDSLAM_DATA_DIR}/${seq} ${start} ${frames} 1.5 ${want} ${within})
+      set_tests_properties(test_run_${seq}_cover_${frames} PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
     endforeach()
   endif()
 endif()

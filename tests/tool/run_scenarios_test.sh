@@ -2,9 +2,11 @@
 # `didslam run` under the scenarios that break tracking (--cover, --freeze,
 # --blank, --shake): bad values are usage errors; on the synthetic rail each
 # completes, its summary says what was applied on which frames, the
-# disturbed frames are not tracked "ok", and a shake's jump is in the ground
-# truth. Recovery after a scenario is not asserted (docs/engine.md records
-# what the engine does today). With the dataset maker, --cover on a dataset.
+# disturbed frames are not tracked "ok", the engine is relocalised within 5
+# frames of a cover or a blank wall ending (SPEC §8a; the summary lists the
+# loss and the relocalisation, trajectory.tum leaves the lost frames out),
+# and a shake's jump is in the ground truth. With the dataset maker, --cover
+# on a dataset.
 #   run_scenarios_test.sh <didslam> [<make_synthetic_dataset>] [<emulator;args>]
 set -u
 tool="$1" maker="${2:-}"
@@ -62,6 +64,19 @@ scenario_run() {  # <name> <switch> <start> <frames> <summary text> [any]
 }
 scenario_run cover --cover 100 15 "black, every pixel 0"
 scenario_run blank --blank 100 15 "uniform grey 128"
+# Relocalised within 5 frames of the image returning; lost frames are
+# comments in trajectory.tum and listed in the summary.
+for name in cover blank; do
+  out="${work}/${name}"
+  states "${out}/frames.csv" 115 119 | grep -qx relocalised ||
+    fail "${name}: not relocalised in frames 115-119: $(states "${out}/frames.csv" 115 119 | tr '\n' ' ')"
+  lost=$(states "${out}/frames.csv" 1 199 | grep -cx lost)
+  [ "${lost}" -gt 0 ] || fail "${name}: no frame lost"
+  [ "$(grep -c '^# lost ' "${out}/trajectory.tum")" = "${lost}" ] ||
+    fail "${name}: trajectory.tum marks $(grep -c '^# lost ' "${out}/trajectory.tum") lost frames, frames.csv ${lost}"
+  grep -q '^relocalised frame 11[5-9] ' "${out}/summary.txt" ||
+    fail "${name}: summary: $(grep -E '^(lost|relocalised)' "${out}/summary.txt" | tr '\n' ' ')"
+done
 # A frozen image is a camera standing still to the engine: today it tracks
 # those frames "ok" (and drifts: docs/engine.md), so their state is printed,
 # not asserted.
@@ -92,8 +107,10 @@ if [ -n "${maker}" ]; then
   grep -q '^scenario    cover frames 20-24 (black, every pixel 0): 5 of 5 applied' "${work}/ds/summary.txt" ||
     fail "dataset cover: summary: $(grep '^scenario' "${work}/ds/summary.txt")"
   states "${work}/ds/frames.csv" 20 24 | grep -qx ok && fail "dataset cover: a covered frame is tracked ok"
-  grep -q '^ground truth 60 poses associated' "${work}/ds/summary.txt" ||
-    fail "dataset cover: ground truth not associated (time stamps changed?)"
+  # Every frame not lost (the metric start included) has its ground truth.
+  tracked=$((60 - $(states "${work}/ds/frames.csv" 1 59 | grep -cx lost)))
+  grep -q "^ground truth ${tracked} poses associated" "${work}/ds/summary.txt" ||
+    fail "dataset cover: ground truth not associated for the ${tracked} frames not lost: $(grep '^ground' "${work}/ds/summary.txt")"
   didslam run --dataset "${work}/seq" --shake 20:30:3 --out "${work}/dsw" --quiet > "${work}/dsw.stdout" 2>&1 ||
     fail "dataset shake: $(tail -n 1 "${work}/dsw.stdout")"
   grep -q '^scenario    shake frames 20-22 (warped as a pan of +30.0 deg, distortion ignored): 3 of 3 applied' \
