@@ -281,9 +281,8 @@ void Engine<C>::giveUpMap() {
   // Lost: what the map knows well goes to the relocalisation map, and every
   // later frame searches it until a pose is found (relocaliseFrame).
   for (int i = 0; i < filter_.featureCount(); ++i) keepForRelocalisation(i);
-  candidates_.dropAll();
+  resetTracking();  // the filter at the last pose, no features, no candidates
   relocalising_ = true;
-  frames_without_match_ = 0;
 }
 
 template <typename C>
