@@ -102,6 +102,8 @@ void printEngineParts(const char* name) {
        sizeof(typename Engine<Cfg>::Validator)},
       {"CandidateStore (candidates, corners, detection grid)", sizeof(CandidateStore<Cfg>)},
       {"FeatureMap (per-feature records and patches)", sizeof(FeatureMap<Cfg>)},
+      {"RelocalisationMap (world points and patches kept for a lost engine)",
+       sizeof(RelocalisationMap<Cfg>)},
       {"CameraModel", sizeof(CameraModel<S>)},
       {"EngineParams", sizeof(EngineParams<S>)},
   };
