@@ -52,6 +52,7 @@ scenario() {  # <label> <trajectory> <end frame> <switches…>
 scenario "rail, lens covered 1 s (\`--cover 100:15\`)" rail 115 --cover 100:15
 scenario "rail, lens covered 5 s (\`--cover 100:75\`)" rail 175 --cover 100:75
 scenario "rail, textureless wall 2 s (\`--blank 100:30\`)" rail 130 --blank 100:30
+scenario "rail, frozen frames 1 s (\`--freeze 100:15\`)" rail 115 --freeze 100:15
 scenario "rail, shake 30° and back after 1 s (\`--shake 100:30:15\`)" rail 115 --shake 100:30:15
 scenario "hand-held, lens covered 1 s" handheld 115 --cover 100:15
 scenario "hand-held, shake 30° and back after 1 s" handheld 115 --shake 100:30:15

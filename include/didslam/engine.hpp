@@ -99,13 +99,13 @@ class Engine {
   Status checkFrame(const Frame& frame) const;
   std::int64_t now() const { return params_.clock_ns ? params_.clock_ns() : 0; }
   typename CandidateStore<Config>::FrameContext frameContext(S dt) const;
-  void searchFeatures(const GreyImageView& image, FrameResult<S>& out);
+  void searchFeatures(const GreyImageView& image, bool frozen, FrameResult<S>& out);
   const Patch& currentTemplate(int i, const Pose<S>& pose, Patch& rolled) const;
   void validateAndUpdate(FrameResult<S>& out);
   void updateTrackingState(FrameResult<S>& out);
   void resetTracking();
   void keepForRelocalisation(int slot);
-  void giveUpMap();
+  bool giveUpMap();
   void relocaliseFrame(const GreyImageView& image, FrameResult<S>& out);
   Status restartFrom(const RelocalisationResult<S>& found, const GreyImageView& image);
   void fillResult(FrameResult<S>& out) const;
@@ -122,6 +122,7 @@ class Engine {
   Pose<S> prev_pose_;  ///< the pose after the previous frame's update
   std::uint32_t frame_index_ = 0;
   std::int64_t last_timestamp_ns_ = 0;
+  std::uint64_t last_signature_ = 0;  ///< of the previous frame's image (frozen frames)
   int frames_without_match_ = 0;
   std::uint32_t reloc_attempts_ = 0;  ///< seeds each attempt's RANSAC samples
   bool relocalising_ = false;

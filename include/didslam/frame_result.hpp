@@ -13,7 +13,7 @@ namespace didslam {
 /// How well the engine is tracking (SPEC §10).
 enum class TrackingState : std::uint8_t {
   kOk,        ///< matches accepted, the estimate is being corrected
-  kDegraded,  ///< a frame without accepted matches, a skipped update, or a time gap
+  kDegraded,  ///< a frame without accepted matches (or frozen), a skipped update, or a time gap
   kLost,      ///< no longer supported by matches: the pose is not a measurement (SPEC §8a)
   kReset,     ///< relocalisation disabled: after kLost, map cleared, mapping restarted at the last pose
   kRelocalised,  ///< the frame a lost engine found its pose in the relocalisation map again
@@ -77,6 +77,9 @@ struct FrameResult {
   /// rejected against fewer accepted: the update was not applied and the
   /// frame counts as one without an accepted match.
   bool unsupported = false;
+  /// The image is the previous frame's (the same pixels at a sparse
+  /// lattice): predicted through, nothing matched, nothing detected.
+  bool frozen = false;
   /// A lost engine's relocalisation attempt this frame (SPEC §8a): pairs
   /// of map points and corners, and the inliers of the pose found (0 when
   /// none was).

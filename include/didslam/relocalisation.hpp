@@ -21,8 +21,9 @@ namespace didslam {
 /// Tuning of relocalisation. Checked by paramsValid (engine_params.hpp).
 template <typename S>
 struct RelocalisationParams {
-  /// A lost engine relocalises (false: the map is forgotten and mapping
-  /// restarts at the last pose, as before relocalisation existed).
+  /// A lost engine relocalises (false: lost after lost_frames, then the map
+  /// is forgotten and mapping restarts at the last pose, as before
+  /// relocalisation existed; the rule of unsupported frames still applies).
   bool enabled = true;
   /// A feature leaving the state is kept when the standard deviation of its
   /// position (sqrt of the trace) is at most this fraction of its distance
@@ -33,13 +34,13 @@ struct RelocalisationParams {
   S max_relative_sigma = S(0.05);
   /// The least ZNCC of a point's patch at a corner for the pair to count.
   float min_zncc = 0.8f;
-  /// Even attempts pair a point only with corners this close (pixels) to
-  /// its projection at the last pose (poses near the last one first: the
+  /// Even attempts pair a point only with corners within this many pixels
+  /// in x and in y (a square) of its projection at the last pose (poses near the last one first: the
   /// right corner among look-alikes); odd attempts with any corner.
   S near_radius_px = S(120);
   /// Minimal sets (4 pairs) an attempt solves at most; it stops early when
   /// a pose explains every pair. With the detection, the attempt's work is
-  /// bounded: 18.1 M instructions at 752x480 (docs/results.md).
+  /// bounded: 18.1 M instructions on average at 752x480 (docs/results.md).
   int ransac_iterations = 32;
   /// A pair supports a pose when it reprojects within this many pixels.
   S inlier_px = S(3);
@@ -56,8 +57,9 @@ struct RelocalisationParams {
 /// The most corners one attempt detects and pairs with points.
 inline constexpr int kRelocMaxCorners = 256;
 
-/// What one attempt found; inliers[0 .. n_inliers) (the pairs supporting T_WC,
-/// at most kPnPMaxPoints, their map slots in slots[]) are valid with kOk.
+/// What one attempt found; inliers[0 .. n_inliers) (the map points verified
+/// at T_WC, at most kPnPMaxPoints, their map slots in slots[]) are valid
+/// with kOk.
 template <typename S>
 struct RelocalisationResult {
   Pose<S> T_WC;

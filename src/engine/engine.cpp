@@ -24,6 +24,24 @@ constexpr float kRollToResample = 0.0873f;
 /// once an estimate diverged, and in two frames of the checkerboard's).
 constexpr int kMinRejectedMajority = 3;
 
+/// A signature of a frame: FNV-1a over every kSignatureStep-th pixel of every
+/// kSignatureStep-th row (1/64 of the pixels: ~17 k instructions at
+/// 752x480). Two frames of a live sensor differ there by noise alone; the
+/// same signature means the source handed the same image again (a frozen
+/// driver, a stalled DMA), which is no measurement.
+constexpr int kSignatureStep = 8;
+std::uint64_t frameSignature(const GreyImageView& image) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (int y = 0; y < image.height; y += kSignatureStep) {
+    const std::uint8_t* row = image.row(y);
+    for (int x = 0; x < image.width; x += kSignatureStep) {
+      h ^= row[x];
+      h *= 1099511628211ull;
+    }
+  }
+  return h;
+}
+
 /// Relocalisation works in the filter's P H^T scratch, idle while lost; a
 /// build whose scratch is too small for it resets as before (SPEC §8a).
 template <typename C>
@@ -73,6 +91,7 @@ Status Engine<C>::init(const CameraIntrinsics<S>& calibration, const EngineParam
   reloc_attempts_ = 0;
   relocalising_ = false;
   last_timestamp_ns_ = first_frame.timestamp_ns;
+  last_signature_ = frameSignature(first_frame.image);
   FrameResult<S> scratch;
   candidates_.detect(first_frame.image, frameContext(S(0)), filter_, map_, scratch);
   initialised_ = true;
@@ -85,7 +104,7 @@ typename CandidateStore<C>::FrameContext Engine<C>::frameContext(S dt) const {
 }
 
 template <typename C>
-void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) {
+void Engine<C>::searchFeatures(const GreyImageView& image, bool frozen, FrameResult<S>& out) {
   // Algorithm 5 for every feature: predict h_i (Eq. 8–9), then S_i (Eq. 10)
   // and search the ellipse. Features whose projection fails or leaves the image are
   // simply not visible this frame (they age). All are predicted first, so
@@ -122,6 +141,7 @@ void Engine<C>::searchFeatures(const GreyImageView& image, FrameResult<S>& out) 
     // S_i (Eq. 10) of this search, from the filter, which no search changes.
     const Mat2<S> S_k = filter_.measurementCovariance(mk);
     sigma_px[k] = float(std::sqrt(std::fmax(S(0.5) * S_k.trace(), S(0))));
+    if (frozen) continue;  // the previous image again: nothing new to match
     const std::int64_t a = now();
     Patch rolled;
     const Patch& tmpl = currentTemplate(mk.feature, pose_now, rolled);
@@ -170,7 +190,10 @@ const Patch& Engine<C>::currentTemplate(int i, const Pose<S>& pose, Patch& rolle
 template <typename C>
 void Engine<C>::validateAndUpdate(FrameResult<S>& out) {
   const int m = out.matched;
-  if (m == 0) return;
+  if (m == 0) {
+    out.unsupported = out.predicted >= params_.min_predicted_for_support;
+    return;
+  }
   const std::int64_t t0 = now();
   Status st = filter_.computeInnovation(meas_, m);
   ValidationResult<S> vr;
@@ -230,13 +253,14 @@ void Engine<C>::updateTrackingState(FrameResult<S>& out) {
       accepted == 0 && filter_.featureCount() > 0 &&
       (out.search_sigma_px > float(params_.lost_sigma_px) ||
        frames_without_match_ >= params_.lost_frames);
-  if (relocalises && unsupported) {
-    giveUpMap();
+  if (relocalises && unsupported && giveUpMap()) {
     out.state = TrackingState::kLost;
   } else if (frames_without_match_ >= 2 * params_.lost_frames) {
+    // Without relocalisation, or with too few points kept to check a pose
+    // by: mapping restarts at the last pose (SPEC §10).
     resetTracking();
     out.state = TrackingState::kReset;
-  } else if (frames_without_match_ >= params_.lost_frames) {
+  } else if (frames_without_match_ >= params_.lost_frames || (relocalises && unsupported)) {
     out.state = TrackingState::kLost;
   } else if (accepted == 0 || out.filter_status != Status::kOk || out.time_gap) {
     out.state = TrackingState::kDegraded;
@@ -277,12 +301,17 @@ void Engine<C>::keepForRelocalisation(int slot) {
 }
 
 template <typename C>
-void Engine<C>::giveUpMap() {
+bool Engine<C>::giveUpMap() {
   // Lost: what the map knows well goes to the relocalisation map, and every
-  // later frame searches it until a pose is found (relocaliseFrame).
+  // later frame searches it until a pose is found (relocaliseFrame) — when
+  // it holds enough points for a pose to be checked by; else the engine
+  // goes on as without relocalisation (lost, then reset).
   for (int i = 0; i < filter_.featureCount(); ++i) keepForRelocalisation(i);
+  if (reloc_map_.count() < params_.relocalisation.min_inliers) return false;
   resetTracking();  // the filter at the last pose, no features, no candidates
   relocalising_ = true;
+  reloc_attempts_ = 0;  // each loss starts near the last pose
+  return true;
 }
 
 template <typename C>
@@ -311,7 +340,9 @@ Status Engine<C>::restartFrom(const RelocalisationResult<S>& found, const GreyIm
       continue;
     Patch patch;
     const Vec2<S> uv = found.inliers[k].uv;
-    if (patch.extract(image, int(uv(0)), int(uv(1))) != Status::kOk) continue;
+    if (patch.extract(image, int(std::floor(double(uv(0)) + 0.5)),
+                      int(std::floor(double(uv(1)) + 0.5))) != Status::kOk)
+      continue;
     if (map_.add(filter_, y, J_y_xv, P_extra, patch, image, T.q_WC, uv, frame_index_) !=
         Status::kOk)
       continue;
@@ -329,7 +360,12 @@ void Engine<C>::relocaliseFrame(const GreyImageView& image, FrameResult<S>& out)
                                   params_.relocalisation, reloc_attempts_++,
                                   filter_.borrowScratch(), Filter<C>::kScratchBytes, &found);
   out.reloc_pairs = found.pairs;
-  if (st != Status::kOk) return;
+  if (st != Status::kOk) {
+    // Not found: stay lost and try the next frame. Any other status is an
+    // error of the attempt itself (its workspace, its detector): reported.
+    if (st != Status::kNotFound) out.filter_status = st;
+    return;
+  }
   const Pose<S> lost_pose = filter_.pose();
   const Mat<S, 7, 7> lost_covariance = filter_.poseCovariance();
   if (restartFrom(found, image) != Status::kOk) {
@@ -371,7 +407,7 @@ FrameResult<typename C::Scalar> Engine<C>::processFrame(const Frame& frame) {
     out.status = Status::kBadData;  // a repeated or backwards time stamp
   if (out.status != Status::kOk) {
     fillResult(out);
-    out.state = TrackingState::kDegraded;
+    out.state = relocalising_ ? TrackingState::kLost : TrackingState::kDegraded;
     return out;
   }
   const std::int64_t t_start = now();
@@ -386,8 +422,15 @@ FrameResult<typename C::Scalar> Engine<C>::processFrame(const Frame& frame) {
     dt = params_.max_gap_s;
   }
 
+  // A frame identical to the previous one (at the signature's pixels) is
+  // predicted through, not measured: no match, no candidate tracked on it,
+  // no relocalisation from it (a covered lens's black frames cost nothing).
+  const std::uint64_t signature = frameSignature(frame.image);
+  out.frozen = signature == last_signature_;
+  last_signature_ = signature;
   if (relocalising_) {
-    relocaliseFrame(frame.image, out);
+    out.state = TrackingState::kLost;
+    if (!out.frozen) relocaliseFrame(frame.image, out);
     if (!relocalising_) candidates_.detect(frame.image, frameContext(dt), filter_, map_, out);
     fillResult(out);
     prev_pose_ = out.pose;
@@ -400,7 +443,7 @@ FrameResult<typename C::Scalar> Engine<C>::processFrame(const Frame& frame) {
   if (pst != Status::kOk) out.filter_status = pst;
   out.times.prediction_us = stageMicroseconds(t_start, now());
 
-  searchFeatures(frame.image, out);      // Algorithm 5
+  searchFeatures(frame.image, out.frozen, out);  // Algorithm 5
   validateAndUpdate(out);                // Algorithm 8 (or JCBB, IC, none), Eq. 11–14
   for (int i = 0; i < filter_.featureCount(); ++i) {
     // Those about to age out unrejected are kept for relocalisation (§8a).
@@ -411,8 +454,10 @@ FrameResult<typename C::Scalar> Engine<C>::processFrame(const Frame& frame) {
   }
   out.removed = map_.ageOut(filter_, frame_index_, params_.age_max, params_.reject_max);  // §8
   const auto ctx = frameContext(dt);
-  candidates_.trackAndPromote(frame.image, ctx, filter_, map_, out);  // Algorithm 7
-  candidates_.detect(frame.image, ctx, filter_, map_, out);           // SPEC §7
+  if (!out.frozen) {
+    candidates_.trackAndPromote(frame.image, ctx, filter_, map_, out);  // Algorithm 7
+    candidates_.detect(frame.image, ctx, filter_, map_, out);           // SPEC §7
+  }
 
   updateTrackingState(out);
   fillResult(out);

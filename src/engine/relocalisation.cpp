@@ -40,7 +40,7 @@ struct Workspace {
   std::uint8_t* occupied = nullptr;
   int* corner_of = nullptr;  ///< per map slot: its corner, or -1
   float* score_of = nullptr; ///< per map slot: its ZNCC there
-  int* paired = nullptr;     ///< the slots holding a pair, in slot order
+  int* paired = nullptr;     ///< the slots holding a pair (by ZNCC for RANSAC), then the verified
   S* uv_of = nullptr;        ///< per map slot: its pixel (2 values), the corner's, then verified
 };
 

@@ -30,12 +30,13 @@ if(TARGET didslam_port_sim)
   didslam_add_test_cases(test_relocalisation
     cover "the lens covered*"
     blank "turned to a textureless wall*"
+    frozen "frozen frames*"
     shake "a violent shake*"
     other_scene "a different scene*"
     deterministic "a loss and a recovery*")
   didslam_mark_long(test_relocalisation_deterministic)
   if(CMAKE_CROSSCOMPILING_EMULATOR OR DIDSLAM_SANITIZE)
-    set_tests_properties(test_relocalisation_cover test_relocalisation_blank
+    set_tests_properties(test_relocalisation_cover test_relocalisation_blank test_relocalisation_frozen
                          test_relocalisation_shake test_relocalisation_other_scene
                          PROPERTIES DISABLED TRUE)
   endif()

@@ -1,6 +1,7 @@
 // Lost and found on the synthetic camera (SPEC §8a): one rendering, two
 // engines — one given the clean frames, one the disturbed (covered, blank,
-// another scene) — each scored on the frames whose pose is a measurement.
+// frozen, another scene) — each scored on the frames whose pose is a
+// measurement.
 // The harness of the relocalisation and no-heap tests.
 #pragma once
 
@@ -20,7 +21,7 @@ using S = float;
 using Run = EngineRun<Cfg>;
 
 /// What happens to the frames [start, start + frames) of the disturbed run.
-enum class Disturbance { kNone, kCover, kBlank, kOtherScene };
+enum class Disturbance { kNone, kCover, kBlank, kFreeze, kOtherScene };
 
 struct Scenario {
   Disturbance kind = Disturbance::kNone;
@@ -43,6 +44,7 @@ struct Outcome {
 
 inline std::uint8_t g_black[Cfg::kMaxImageWidth * Cfg::kMaxImageHeight];
 inline std::uint8_t g_grey[Cfg::kMaxImageWidth * Cfg::kMaxImageHeight];
+inline std::uint8_t g_frozen[Cfg::kMaxImageWidth * Cfg::kMaxImageHeight];
 inline std::uint8_t g_other_buffer[Cfg::kMaxImageWidth * Cfg::kMaxImageHeight];
 
 inline bool startCamera(sim::SyntheticCamera& cam, const sim::SyntheticCameraConfig& sc) {
@@ -82,9 +84,12 @@ inline void runPair(const sim::SyntheticCameraConfig& sc, const Scenario& sn, Ou
     Pose<double> gt;
     REQUIRE(cam.groundTruth(index, &gt) == Status::kOk);
     Frame seen = frame;
+    if (index == sn.start - 1)  // the last good image, which a freeze repeats
+      std::memcpy(g_frozen, frame.image.data, std::size_t(frame.image.stride) * frame.image.height);
     if (index >= sn.start && index < sn.start + sn.frames) {
       if (sn.kind == Disturbance::kCover) seen.image.data = g_black;
       if (sn.kind == Disturbance::kBlank) seen.image.data = g_grey;
+      if (sn.kind == Disturbance::kFreeze) seen.image.data = g_frozen;
       if (sn.kind == Disturbance::kOtherScene) seen.image = other_frame.image;
     }
     for (int k = 0; k < 2; ++k) {

@@ -1,5 +1,6 @@
 // Lost and found (SPEC §8a) on the synthetic camera: the lens covered for
-// 1 s and for 5 s, the camera turned to a textureless wall, a violent shake;
+// 1 s and for 5 s, the camera turned to a textureless wall, frozen frames, a
+// violent shake;
 // each time the engine says "lost" while it is, relocalises within 5 frames
 // of the image returning, and keeps the clean run's accuracy. A different
 // scene with the same texture statistics never relocalises it; a loss and a
@@ -44,6 +45,21 @@ TEST_CASE("turned to a textureless wall and back: relocalised, ATE kept") {
   CHECK(blank.relocalised_at >= 130);
   CHECK(blank.relocalised_at <= 135);
   CHECK(blank.rms_m <= 1.2 * clean.rms_m);
+}
+
+TEST_CASE("frozen frames (the last image repeated): lost, relocalised when they move again") {
+  // Before frozen frames were detected the engine matched every feature
+  // on them and reported "ok" while the camera moved on (docs/engine.md).
+  Outcome clean, frozen;
+  runPair(rail(220), Scenario{Disturbance::kFreeze, 100, 15}, &clean, &frozen);
+  REQUIRE(frozen.init == Status::kOk);
+  report("frozen", clean, frozen);
+  CHECK(frozen.first_lost >= 100);
+  CHECK(frozen.first_lost <= 105);
+  CHECK(frozen.relocalisations == 1);  // not from a frozen frame
+  CHECK(frozen.relocalised_at >= 115);
+  CHECK(frozen.relocalised_at <= 120);
+  CHECK(frozen.rms_m <= 1.2 * clean.rms_m);
 }
 
 TEST_CASE("a violent shake: lost within 5 frames, relocalised when it turns back") {

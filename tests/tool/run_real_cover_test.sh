@@ -43,7 +43,7 @@ last=$((start + frames - 1))
 states() { awk -F, -v a="$1" -v b="$2" 'NR > 1 && $1 >= a && $1 <= b {print $4}' "${csv}"; }
 states "${start}" "${last}" | grep -qx ok && fail "a covered frame is tracked ok"
 states "${start}" "${last}" | grep -qx lost || fail "no covered frame is reported lost"
-lost=$(awk -F, 'NR > 1 && $4 == "lost"' "${csv}" | wc -l)
+lost=$(awk -F, 'NR > 1 && ($4 == "lost" || $4 == "reset")' "${csv}" | wc -l)
 [ "$(grep -c '^# lost ' "${work}/covered/trajectory.tum")" = "${lost}" ] ||
   fail "trajectory.tum marks $(grep -c '^# lost ' "${work}/covered/trajectory.tum") lost frames, frames.csv ${lost}"
 back=$(awk -F, -v a="$((last + 1))" 'NR > 1 && $1 >= a && $4 == "relocalised" {print $1; exit}' "${csv}")

@@ -3,7 +3,7 @@
 # --blank, --shake): bad values are usage errors; on the synthetic rail each
 # completes, its summary says what was applied on which frames, the
 # disturbed frames are not tracked "ok", the engine is relocalised within 5
-# frames of a cover or a blank wall ending (SPEC §8a; the summary lists the
+# frames of a cover, a blank wall or a freeze ending (SPEC §8a; the summary lists the
 # loss and the relocalisation, trajectory.tum leaves the lost frames out),
 # and a shake's jump is in the ground truth. With the dataset maker, --cover
 # on a dataset.
@@ -64,23 +64,21 @@ scenario_run() {  # <name> <switch> <start> <frames> <summary text> [any]
 }
 scenario_run cover --cover 100 15 "black, every pixel 0"
 scenario_run blank --blank 100 15 "uniform grey 128"
+# A frozen image (the same pixels again) is detected: no frame of it "ok".
+scenario_run freeze --freeze 100 15 "the last good image repeated"
 # Relocalised within 5 frames of the image returning; lost frames are
 # comments in trajectory.tum and listed in the summary.
-for name in cover blank; do
+for name in cover blank freeze; do
   out="${work}/${name}"
   states "${out}/frames.csv" 115 119 | grep -qx relocalised ||
     fail "${name}: not relocalised in frames 115-119: $(states "${out}/frames.csv" 115 119 | tr '\n' ' ')"
-  lost=$(states "${out}/frames.csv" 1 199 | grep -cx lost)
+  lost=$(states "${out}/frames.csv" 1 199 | grep -cxE 'lost|reset')
   [ "${lost}" -gt 0 ] || fail "${name}: no frame lost"
   [ "$(grep -c '^# lost ' "${out}/trajectory.tum")" = "${lost}" ] ||
     fail "${name}: trajectory.tum marks $(grep -c '^# lost ' "${out}/trajectory.tum") lost frames, frames.csv ${lost}"
   grep -q '^relocalised frame 11[5-9] ' "${out}/summary.txt" ||
     fail "${name}: summary: $(grep -E '^(lost|relocalised)' "${out}/summary.txt" | tr '\n' ' ')"
 done
-# A frozen image is a camera standing still to the engine: today it tracks
-# those frames "ok" (and drifts: docs/engine.md), so their state is printed,
-# not asserted.
-scenario_run freeze --freeze 100 15 "the last good image repeated" any
 
 # 3. A shake of 30 degrees at frame 100, back after 5 frames: the run
 # completes and the ground truth turns by 30 degrees between frames 99 and
@@ -107,8 +105,8 @@ if [ -n "${maker}" ]; then
   grep -q '^scenario    cover frames 20-24 (black, every pixel 0): 5 of 5 applied' "${work}/ds/summary.txt" ||
     fail "dataset cover: summary: $(grep '^scenario' "${work}/ds/summary.txt")"
   states "${work}/ds/frames.csv" 20 24 | grep -qx ok && fail "dataset cover: a covered frame is tracked ok"
-  # Every frame not lost (the metric start included) has its ground truth.
-  tracked=$((60 - $(states "${work}/ds/frames.csv" 1 59 | grep -cx lost)))
+  # Every frame not lost or reset (the metric start included) has its ground truth.
+  tracked=$((60 - $(states "${work}/ds/frames.csv" 1 59 | grep -cxE 'lost|reset')))
   grep -q "^ground truth ${tracked} poses associated" "${work}/ds/summary.txt" ||
     fail "dataset cover: ground truth not associated for the ${tracked} frames not lost: $(grep '^ground' "${work}/ds/summary.txt")"
   didslam run --dataset "${work}/seq" --shake 20:30:3 --out "${work}/dsw" --quiet > "${work}/dsw.stdout" 2>&1 ||
