@@ -40,7 +40,8 @@ struct RelocalisationParams {
   S near_radius_px = S(120);
   /// Minimal sets (4 pairs) an attempt solves at most; it stops early when
   /// a pose explains every pair. With the detection, the attempt's work is
-  /// bounded: 18.1 M instructions on average at 752x480 (docs/results.md).
+  /// bounded: 26.3 M instructions on average on a textured 752x480 frame
+  /// (docs/results.md).
   int ransac_iterations = 32;
   /// A pair supports a pose when it reprojects within this many pixels.
   S inlier_px = S(3);
