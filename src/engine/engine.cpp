@@ -340,8 +340,9 @@ Status Engine<C>::restartFrom(const RelocalisationResult<S>& found, const GreyIm
       continue;
     Patch patch;
     const Vec2<S> uv = found.inliers[k].uv;
-    if (patch.extract(image, int(std::floor(double(uv(0)) + 0.5)),
-                      int(std::floor(double(uv(1)) + 0.5))) != Status::kOk)
+    // Rounded in S: no double software per frame on a single-precision FPU.
+    if (patch.extract(image, int(std::floor(uv(0) + S(0.5))), int(std::floor(uv(1) + S(0.5)))) !=
+        Status::kOk)
       continue;
     if (map_.add(filter_, y, J_y_xv, P_extra, patch, image, T.q_WC, uv, frame_index_) !=
         Status::kOk)
