@@ -63,15 +63,22 @@ bool carve(void* workspace, std::size_t bytes, int capacity, Workspace<S>& w) {
   return at <= bytes;
 }
 
-/// True when X_W lies in front of the camera at T_WC and projects within
-/// max_px of uv; *e2 receives the squared pixel error.
+/// The distorted pixel of X_W seen from T_WC (R_CW its rotation, world to
+/// camera); false when X_W is not in front of the camera or does not project.
+template <typename S>
+bool projectPoint(const CameraModel<S>& camera, const Pose<S>& T_WC, const Mat3<S>& R_CW,
+                  const Vec3<S>& X_W, Vec2<S>& uv) {
+  const Vec3<S> p_C = R_CW * (X_W - T_WC.r_WC);
+  return p_C(2) > S(0) && camera.project(p_C, uv, nullptr) == Status::kOk;
+}
+
+/// True when X_W projects within max_px of uv from T_WC; *e2 receives the
+/// squared pixel error.
 template <typename S>
 bool supports(const CameraModel<S>& camera, const Pose<S>& T_WC, const Mat3<S>& R_CW,
               const Vec3<S>& X_W, const Vec2<S>& uv, S max_px, S* e2) {
-  const Vec3<S> p_C = R_CW * (X_W - T_WC.r_WC);
-  if (!(p_C(2) > S(0))) return false;
   Vec2<S> uv_hat;
-  if (camera.project(p_C, uv_hat, nullptr) != Status::kOk) return false;
+  if (!projectPoint<S>(camera, T_WC, R_CW, X_W, uv_hat)) return false;
   *e2 = (uv_hat - uv).squaredNorm();
   return *e2 <= max_px * max_px;
 }
@@ -142,8 +149,7 @@ Status relocalise(const CameraModel<typename Config::Scalar>& camera,
       if (patch.assign(map[j].pixels) != Status::kOk || patch.flat()) continue;
       Vec2<S> uv_last = Vec2<S>::Zero();  // where the last pose saw it
       if (near) {
-        const Vec3<S> p_C = R_last * (map[j].X_W - last_pose.r_WC);
-        if (!(p_C(2) > S(0)) || camera.project(p_C, uv_last, nullptr) != Status::kOk)
+        if (!projectPoint<S>(camera, last_pose, R_last, map[j].X_W, uv_last))
           continue;  // behind the last pose: not near it
       }
       for (int c = 0; c < n_corners; ++c) {
@@ -269,9 +275,8 @@ Status relocalise(const CameraModel<typename Config::Scalar>& camera,
     const Mat2<S> S_guided = Mat2<S>::Identity() * (sigma_g * sigma_g);
     int visible = 0, verified = 0;
     for (int j = 0; j < n_points; ++j) {
-      const Vec3<S> p_C = R_CW * (map[j].X_W - out->T_WC.r_WC);
       Vec2<S> uv;
-      if (!(p_C(2) > S(0)) || camera.project(p_C, uv, nullptr) != Status::kOk ||
+      if (!projectPoint<S>(camera, out->T_WC, R_CW, map[j].X_W, uv) ||
           !camera.inImage(uv, S(Patch::kHalf + 1)))
         continue;
       ++visible;
