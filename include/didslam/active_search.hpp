@@ -54,14 +54,17 @@ struct ActiveSearchParams {
   S n_sigma = S(3);
   /// The largest region scanned pixel by pixel (> 0). A larger region is
   /// scanned coarse-to-fine: about this many windows on a lattice of stride
-  /// s = ceil(sqrt(region / max_search_area_px)), then the kCoarseKept best
-  /// lattice windows' neighbourhoods at full resolution; a region needing a
-  /// stride above kMaxStride is not searched (kAreaTooLarge). This bounds the
-  /// cost per feature to max_search_area_px + kCoarseKept (2 kMaxStride − 1)²
-  /// windows.
+  /// s = ceil(sqrt(region / max_search_area_px)), scored at half resolution
+  /// (2 x 2 block sums), then the kCoarseKept best lattice windows' cells
+  /// (± s/2) at full resolution; a region needing a stride above kMaxStride
+  /// is not searched (kAreaTooLarge). This bounds the cost per feature to
+  /// max_search_area_px + kCoarseKept (kMaxStride + 1)² windows. kCoarseKept
+  /// is 16, not 3: in a large ellipse over a dashed tape or a checkerboard
+  /// the true peak is often only among the best dozen lattice scores
+  /// (docs/results.md, "Coarse-to-fine").
   S max_search_area_px = S(1000);
   static constexpr int kMaxStride = 8;
-  static constexpr int kCoarseKept = 3;
+  static constexpr int kCoarseKept = 16;
   /// The ZNCC windows the searches of one frame may evaluate together
   /// (>= 1): the per-frame bound on the search's cost. The engine shares it
   /// among the visible features, lowering each one's max_search_area_px to

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "frontend/coarse_zncc.hpp"
 #include "frontend/scan_result.hpp"
 
 namespace didslam {
@@ -88,19 +89,24 @@ struct SearchRegion {
 
 // The coarse-to-fine scan of a large region (see activeSearch). Lattice
 // points are taken on rows y0, y0 + s, ... and, in each row, from the span's
-// first pixel on; ties keep the first in raster order, as everywhere.
+// first pixel on, and scored at half resolution (coarse_zncc.hpp: a full-
+// resolution score sampled every s pixels misses a corner's narrow peak);
+// the kCoarseKept best are re-scanned at full resolution over the lattice
+// cell each stands for (± s/2). Ties keep the first in raster order, as
+// everywhere.
 template <typename S>
 Status coarseToFine(const Patch& patch, const GreyImageView& image, const SearchRegion<S>& region,
                     int y0, int y1, int stride, const ActiveSearchParams<S>& params,
                     PatchMatch<S>& result) {
   constexpr int kKept = ActiveSearchParams<S>::kCoarseKept;
   frontend::detail::ScanBest kept[kKept];
+  const frontend::detail::CoarsePatch coarse(patch);
   int evaluated = 0;
   for (int y = y0; y <= y1; y += stride) {
     int x0, x1;
     region.span(y, x0, x1);
     for (int x = x0; x <= x1; x += stride) {
-      const float score = frontend::detail::znccCentred(patch, image, x, y);
+      const float score = coarse.score(image, x, y);
       ++evaluated;
       // Insert into the kKept best (sorted, best first; strict '>' keeps
       // the earlier on ties).
@@ -114,7 +120,7 @@ Status coarseToFine(const Patch& patch, const GreyImageView& image, const Search
   frontend::detail::ScanBest best;
   for (int k = 0; k < kKept; ++k) {
     if (kept[k].score == kZnccNoScore) break;
-    const int reach = stride - 1;
+    const int reach = stride / 2;
     const int ya = std::max(kept[k].y - reach, region.y_min);
     const int yb = std::min(kept[k].y + reach, region.y_max);
     for (int y = ya; y <= yb; ++y) {
@@ -206,11 +212,11 @@ Status activeSearch(const Patch& patch, const GreyImageView& image, const Vec2<S
   result.region_pixels = count;
   if (S(count) > params.max_search_area_px) {
     // Coarse-to-fine (SPEC §4): a region too large to scan whole is scored on
-    // a lattice of stride s (about max_search_area_px windows), and the best
-    // kCoarseKept lattice windows are re-scanned at full resolution over the
-    // s-neighbourhood they stand for. An 11-pixel patch still correlates
-    // well s/2 pixels off its peak for s <= kMaxStride; a larger region is
-    // refused rather than sampled too thinly to find anything.
+    // a lattice of stride s (about max_search_area_px windows) at half
+    // resolution, and the best kCoarseKept lattice windows are re-scanned at
+    // full resolution over the cell they stand for. The half-resolution
+    // score still peaks within s/2 of a corner for s <= kMaxStride; a larger
+    // region is refused rather than sampled too thinly to find anything.
     const int stride = int(std::ceil(std::sqrt(S(count) / params.max_search_area_px)));
     if (stride > kMaxStride) {
       result.outcome = MatchOutcome::kAreaTooLarge;

@@ -55,6 +55,19 @@ void pastePatch(TestImage& img, const Patch& p, int cx, int cy, int perturb) {
     }
 }
 
+// A copy degraded by uniform noise of ±amplitude grey levels from a small
+// generator (not the alternating ±perturb of pastePatch, which 2 x 2 block
+// sums cancel exactly).
+void pasteNoisy(TestImage& img, const Patch& p, int cx, int cy, int amplitude, std::uint32_t& rng) {
+  for (int r = 0; r < Patch::kSize; ++r)
+    for (int c = 0; c < Patch::kSize; ++c) {
+      rng = rng * 1664525u + 1013904223u;
+      const int noise = int((rng >> 8) % std::uint32_t(2 * amplitude + 1)) - amplitude;
+      img.at(cx - Patch::kHalf + c, cy - Patch::kHalf + r) =
+          toGrey(p.pixels()[r * Patch::kSize + c] + noise);
+    }
+}
+
 }  // namespace
 
 TEST_CASE_TEMPLATE("active search finds an integer shift exactly", S, float, double) {
@@ -194,7 +207,7 @@ TEST_CASE_TEMPLATE("active search scans large regions coarse-to-fine and refuses
   ActiveSearchParams<S> params;
   params.max_search_area_px = S(1000);
   constexpr int kS = ActiveSearchParams<S>::kMaxStride;
-  const int bound = 1000 + ActiveSearchParams<S>::kCoarseKept * (2 * kS - 1) * (2 * kS - 1);
+  const int bound = 1000 + ActiveSearchParams<S>::kCoarseKept * (kS + 1) * (kS + 1);
   PatchMatch<S> m;
   // pi 5.991 400 = 7528 px² > 1000, the prediction 9 px off the patch:
   // searched on a lattice, then at full resolution, and the exact pixel found.
@@ -231,6 +244,55 @@ TEST_CASE_TEMPLATE("active search scans large regions coarse-to-fine and refuses
   CHECK(double(m.ellipse_area_px) > double(kS * kS) * 10.0);
   CHECK(m.outcome == MatchOutcome::kAreaTooLarge);
   CHECK(m.evaluated == 0);
+}
+
+TEST_CASE_TEMPLATE("coarse-to-fine finds what the whole scan finds among look-alikes", S, float,
+                   double) {
+  // The independent reference is the same ellipse scanned pixel by pixel.
+  // Each trial hides the feature at a random pixel of a large ellipse (off
+  // the lattice, as a real peak is) beside six noisy copies of it (ZNCC
+  // ~0.9: a dashed tape, a checkerboard), on a smooth texture where many
+  // unrelated windows score 0.85-0.9 too; the lattice must keep the true
+  // peak among its best and the refinement must find it. Measured: the
+  // earlier lattice (full-resolution score, 3 kept, ± s − 1) agrees in 13 of
+  // the 40 trials, a full-resolution score with 16 kept in 23, this one (half
+  // resolution, 16 kept, ± s/2) in 28; 64 kept would give 34. The misses
+  // are windows of the smooth texture, not the copies.
+  renderTexture(gB, W, H, 99u);
+  Patch p;
+  REQUIRE(p.extract(gB.view(), 40, 40) == Status::kOk);
+  const Mat2<S> Si = cov<S>(30 * 30, 0, 22 * 22);  // pi 5.991 660 = 12 400 px²
+  ActiveSearchParams<S> coarse;
+  coarse.max_search_area_px = S(900);  // stride ~4
+  ActiveSearchParams<S> whole;
+  whole.max_search_area_px = S(1e6);
+  std::uint32_t rng = 12345u;
+  auto below = [&rng](int n) {
+    rng = rng * 1664525u + 1013904223u;
+    return int((rng >> 8) % std::uint32_t(n));
+  };
+  constexpr int kTrials = 40;
+  int same = 0;
+  for (int t = 0; t < kTrials; ++t) {
+    renderTexture(gA, W, H, 500u + std::uint32_t(t));
+    const int hx = 80, hy = 60;
+    for (int d = 0; d < 6; ++d) {
+      const int dx = hx - 40 + below(80), dy = hy - 30 + below(60);
+      pasteNoisy(gA, p, dx, dy, 40, rng);
+    }
+    const int tx = hx - 35 + below(70), ty = hy - 25 + below(50);
+    pastePatch(gA, p, tx, ty, 0);
+    PatchMatch<S> a, b;
+    REQUIRE(activeSearch(p, gA.view(), Vec2<S>(S(hx), S(hy)), Si, whole, a) == Status::kOk);
+    REQUIRE(activeSearch(p, gA.view(), Vec2<S>(S(hx), S(hy)), Si, coarse, b) == Status::kOk);
+    REQUIRE(a.evaluated == a.region_pixels);
+    CHECK(b.evaluated < b.region_pixels / 4);
+    if (a.outcome == MatchOutcome::kMatched && b.outcome == MatchOutcome::kMatched &&
+        a.peak_x_px == b.peak_x_px && a.peak_y_px == b.peak_y_px)
+      ++same;
+  }
+  MESSAGE("coarse-to-fine = whole scan in " << same << " of " << kTrials << " trials");
+  CHECK(same >= 26);
 }
 
 TEST_CASE_TEMPLATE("active search: no match, off-image and flat regions", S, float, double) {

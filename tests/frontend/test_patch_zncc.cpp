@@ -1,5 +1,6 @@
 // Patch extraction bounds and ZNCC: identity, gain/offset invariance,
-// unrelated texture, flat patches and windows, bad input.
+// unrelated texture, flat patches and windows, bad input; the half-resolution
+// score of the coarse lattice against a direct computation.
 #include <didslam/patch.hpp>
 #include <didslam/zncc.hpp>
 #include <doctest/doctest.h>
@@ -8,6 +9,7 @@
 #include <initializer_list>
 
 #include "frontend/frontend_images.hpp"
+#include "frontend/coarse_zncc.hpp"
 #include "frontend/zncc_kernel.hpp"
 
 using namespace didslam;
@@ -320,4 +322,43 @@ TEST_CASE("both block kernels give the direct window sums, at the image border t
   }
   CHECK(blocks > 500);
   CHECK(runs > 500);
+}
+
+TEST_CASE("the half-resolution score is ZNCC over 2x2 block sums") {
+  // Independent reference: the Q x Q block sums of patch and window formed
+  // directly, ZNCC over them in double.
+  renderTexture(gA, 64, 48, 21u);
+  renderTexture(gB, 64, 48, 22u);
+  Patch p;
+  REQUIRE(p.extract(gB.view(), 30, 20) == Status::kOk);
+  const frontend::detail::CoarsePatch coarse(p);
+  constexpr int Q = Patch::kSize / 2;
+  for (int y = H; y < 48 - H; y += 3) {
+    for (int x = H; x < 64 - H; x += 5) {
+      double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+      for (int i = 0; i < Q; ++i)
+        for (int j = 0; j < Q; ++j) {
+          double a = 0, b = 0;
+          for (int r = 0; r < 2; ++r)
+            for (int c = 0; c < 2; ++c) {
+              a += p.pixels()[(2 * i + r) * Patch::kSize + 2 * j + c];
+              b += gA.at(x - H + 2 * j + c, y - H + 2 * i + r);
+            }
+          sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b;
+        }
+      const double n = Q * Q;
+      const double ref = (n * sab - sa * sb) / std::sqrt((n * saa - sa * sa) * (n * sbb - sb * sb));
+      CHECK(double(coarse.score(gA.view(), x, y)) == doctest::Approx(ref).epsilon(1e-5));
+    }
+  }
+  // The patch's own window scores 1; a flat window or patch no match.
+  CHECK(coarse.score(gB.view(), 30, 20) == doctest::Approx(1.0f).epsilon(1e-6));
+  static TestImage flat;  // 77 KB: not on the stack
+  flat.resize(32, 32);
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) flat.at(x, y) = 90;
+  CHECK(coarse.score(flat.view(), 16, 16) == kZnccNoScore);
+  Patch f;
+  REQUIRE(f.extract(flat.view(), 16, 16) == Status::kOk);
+  CHECK(frontend::detail::CoarsePatch(f).score(gA.view(), 30, 20) == kZnccNoScore);
 }
