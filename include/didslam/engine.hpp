@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 
 #include <didslam/active_search.hpp>
 #include <didslam/camera_model.hpp>
@@ -106,6 +107,7 @@ class Engine {
   void resetTracking();
   void keepForRelocalisation(int slot);
   bool giveUpMap();
+  int makeRoom();
   void relocaliseFrame(const GreyImageView& image, FrameResult<S>& out);
   Status restartFrom(const RelocalisationResult<S>& found, const GreyImageView& image);
   void fillResult(FrameResult<S>& out) const;
@@ -124,6 +126,9 @@ class Engine {
   std::int64_t last_timestamp_ns_ = 0;
   std::uint64_t last_signature_ = 0;  ///< of the previous frame's image (frozen frames)
   int frames_without_match_ = 0;
+  // The median search sigma of the last frame with accepted matches (px);
+  // infinite until there is one (see EngineParams::lost_sigma_growth).
+  float supported_sigma_px_ = std::numeric_limits<float>::infinity();
   std::uint32_t reloc_attempts_ = 0;  ///< seeds each attempt's RANSAC samples
   bool relocalising_ = false;
   bool initialised_ = false;

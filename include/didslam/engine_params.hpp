@@ -91,12 +91,21 @@ struct EngineParams {
   /// map and relocalises (SPEC §8a), or, with relocalisation.enabled false,
   /// resets after twice as many.
   int lost_frames = 15;
-  /// Pixels: with relocalisation, a frame without an accepted match is lost
-  /// (not degraded) once the median predicted search sigma
-  /// (FrameResult::search_sigma_px) exceeds this: the prediction alone no
-  /// longer says where the features are. Tracking runs at 2-5 px; a black
-  /// frame adds about 4 px a frame at 15 fps.
-  S lost_sigma_px = S(15);
+  /// With relocalisation, a frame without an accepted match is lost (not
+  /// degraded) once the median predicted search sigma
+  /// (FrameResult::search_sigma_px) exceeds this many times its value in the
+  /// last frame with accepted matches: the prediction alone no longer says
+  /// where the features are. A ratio, not pixels: the sigma tracking runs
+  /// at is 2-5 px at 15-30 fps on a smooth rig and over 20 px at 10 fps on a
+  /// drone, while a covered lens doubles it within a few frames at any rate.
+  S lost_sigma_growth = S(2);
+  /// With relocalisation, lost after this many frames without an accepted
+  /// match in which no feature of the map is predicted in view: the camera
+  /// has turned away from everything it mapped, the pose is dead reckoning
+  /// and the map's metric scale cannot carry over to what is seen now
+  /// (tum_fr1_rpy turns away within a second; carried on, its estimate ran
+  /// 0.7 m away while reported ok — docs/results.md, "A map in view").
+  int lost_unseen_frames = 3;
   /// When at least min_predicted_for_support features are predicted in view
   /// and the validator accepts fewer than min_support_fraction of them, the
   /// frame does not support the estimate: the few accepted are likelier

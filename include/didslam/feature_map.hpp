@@ -73,6 +73,11 @@ class FeatureMap {
   /// Features predicted inside the image this frame, of the filter's n.
   int visibleCount(int n) const;
 
+  /// The slot, of the filter's n, of the feature out of view this frame
+  /// that was validated longest ago (the lowest slot on ties); -1 when every
+  /// feature is in view.
+  int longestUnseen(int n) const;
+
   /// The median inverse depth of the visible features (anchor-relative,
   /// close enough for a prior); fallback when none is visible.
   S medianVisibleInverseDepth(const Filter<Config>& filter, S fallback) const;

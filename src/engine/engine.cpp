@@ -87,6 +87,7 @@ Status Engine<C>::init(const CameraIntrinsics<S>& calibration, const EngineParam
   if (st != Status::kOk) return st;  // Algorithm 2
   frame_index_ = 0;
   frames_without_match_ = 0;
+  supported_sigma_px_ = std::numeric_limits<float>::infinity();
   reloc_map_.clear();
   reloc_attempts_ = 0;
   relocalising_ = false;
@@ -242,16 +243,20 @@ void Engine<C>::updateTrackingState(FrameResult<S>& out) {
   const int accepted = out.unsupported ? 0 : out.matched - out.rejected;
   if (accepted > 0) {
     frames_without_match_ = 0;
+    supported_sigma_px_ = out.search_sigma_px;
   } else if (filter_.featureCount() > 0) {
     ++frames_without_match_;
   }
   // With relocalisation, lost as soon as the estimate is unsupported: no
   // accepted match while the prediction no longer places the features
-  // within lost_sigma_px (SPEC §8a), or lost_frames frames without one.
+  // within lost_sigma_growth of where the last supported frame did (SPEC
+  // §8a), or nothing of the map is in view any more (lost_unseen_frames),
+  // or lost_frames frames without one.
   const bool relocalises = params_.relocalisation.enabled && relocalisesInScratch<C>();
   const bool unsupported =
       accepted == 0 && filter_.featureCount() > 0 &&
-      (out.search_sigma_px > float(params_.lost_sigma_px) ||
+      (out.search_sigma_px > float(params_.lost_sigma_growth) * supported_sigma_px_ ||
+       (out.predicted == 0 && frames_without_match_ >= params_.lost_unseen_frames) ||
        frames_without_match_ >= params_.lost_frames);
   if (relocalises && unsupported && giveUpMap()) {
     out.state = TrackingState::kLost;
@@ -278,6 +283,7 @@ void Engine<C>::resetTracking() {
     static_cast<void>(filter_.reset(xv, initialCameraCovariance<S>(pose, params_)));
   candidates_.dropAll();
   frames_without_match_ = 0;
+  supported_sigma_px_ = std::numeric_limits<float>::infinity();
 }
 
 template <typename C>
@@ -298,6 +304,28 @@ void Engine<C>::keepForRelocalisation(int slot) {
   const S distance = (X_W - filter_.pose().r_WC).norm();
   if (!(sigma <= params_.relocalisation.max_relative_sigma * distance)) return;
   static_cast<void>(reloc_map_.keep(X_W, sigma, map_[slot].patch, map_[slot].id, frame_index_));
+}
+
+template <typename C>
+int Engine<C>::makeRoom() {
+  // SPEC §8: a map full of features out of view leaves no slot for the
+  // scene in view — a turning camera leaves its features behind faster than
+  // they age out (tum_fr1_rpy turns away from all 32 within a second and saw
+  // nothing for 11 frames). When the map is full and short of features in
+  // view while candidates wait, this frame's promotions get room from the
+  // features out of view validated longest ago; those well known are kept
+  // for relocalisation, as when they age out.
+  const int wanted = std::max(params_.max_promotions_per_frame, 1);
+  int removed = 0;
+  while (removed < wanted && filter_.featureCount() == kMaxFeatures && candidates_.count() > 0 &&
+         map_.visibleCount(filter_.featureCount()) < params_.min_features_on_screen) {
+    const int slot = map_.longestUnseen(filter_.featureCount());
+    if (slot < 0) break;
+    if (map_[slot].rejections < params_.reject_max) keepForRelocalisation(slot);
+    if (map_.removeAt(filter_, slot) != Status::kOk) break;
+    ++removed;
+  }
+  return removed;
 }
 
 template <typename C>
@@ -379,6 +407,7 @@ void Engine<C>::relocaliseFrame(const GreyImageView& image, FrameResult<S>& out)
   out.reloc_inliers = found.n_inliers;
   relocalising_ = false;
   frames_without_match_ = 0;
+  supported_sigma_px_ = std::numeric_limits<float>::infinity();
   out.state = TrackingState::kRelocalised;
 }
 
@@ -456,6 +485,7 @@ FrameResult<typename C::Scalar> Engine<C>::processFrame(const Frame& frame) {
   out.removed = map_.ageOut(filter_, frame_index_, params_.age_max, params_.reject_max);  // §8
   const auto ctx = frameContext(dt);
   if (!out.frozen) {
+    out.removed += makeRoom();
     candidates_.trackAndPromote(frame.image, ctx, filter_, map_, out);  // Algorithm 7
     candidates_.detect(frame.image, ctx, filter_, map_, out);           // SPEC §7
   }

@@ -72,6 +72,15 @@ int FeatureMap<C>::visibleCount(int n) const {
 }
 
 template <typename C>
+int FeatureMap<C>::longestUnseen(int n) const {
+  int slot = -1;
+  for (int i = 0; i < n; ++i)
+    if (!entries_[i].visible && (slot < 0 || entries_[i].last_matched < entries_[slot].last_matched))
+      slot = i;
+  return slot;
+}
+
+template <typename C>
 typename C::Scalar FeatureMap<C>::medianVisibleInverseDepth(const Filter<C>& filter,
                                                             S fallback) const {
   S rho[kMaxFeatures];

@@ -121,3 +121,21 @@ TEST_CASE("the inverse-depth prior is the median over visible features with posi
   CHECK(map.visibleCount(filter.featureCount()) == 0);
   CHECK(map.medianVisibleInverseDepth(filter, 7.0) == 7.0);
 }
+
+TEST_CASE("the feature out of view validated longest ago is the one to make room with") {
+  Filter<ConfigD> filter;
+  startFilter(filter);
+  Map map;
+  // Last matched at frames 5, 2, 9, 2, 7: slots 1 and 3 tie at frame 2.
+  const std::uint32_t matched[] = {5, 2, 9, 2, 7};
+  for (std::uint32_t f : matched) REQUIRE(addFeature(filter, map, 0.5, f) == Status::kOk);
+  for (int k = 0; k < 5; ++k) map[k].visible = false;
+  CHECK(map.longestUnseen(filter.featureCount()) == 1);  // the lower slot of the tie
+  map[1].visible = true;
+  CHECK(map.longestUnseen(filter.featureCount()) == 3);
+  map[3].visible = true;
+  CHECK(map.longestUnseen(filter.featureCount()) == 0);
+  for (int k = 0; k < 5; ++k) map[k].visible = true;
+  CHECK(map.longestUnseen(filter.featureCount()) == -1);  // all in view: none
+  CHECK(map.longestUnseen(0) == -1);
+}

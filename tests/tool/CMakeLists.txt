@@ -32,7 +32,7 @@ if(DIDSLAM_BUILD_EXAMPLES)
   # 0.25 % (a lost track: 20-35 %); EuRoC 1.85 %, 1.7-2.0 % under nine
   # perturbed process noises (HOHCT 5.9-10.3 %, a lost track tens of %): the
   # 3 % bound keeps that gain, short of the real-video issue's 1 % target.
-  # tum_fr1_rpy has no ATE test: the track is lost at frame ~50 (docs/results.md).
+  # tum_fr1_rpy has no ATE test: the track is lost at frame ~41 (docs/results.md).
   set(DIDSLAM_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
       "folder holding the real test data (vamr_checkerboard/, euroc_v1_01/)")
   if(NOT CMAKE_CROSSCOMPILING AND NOT DIDSLAM_SANITIZE AND CMAKE_BUILD_TYPE STREQUAL "Release")
@@ -44,6 +44,26 @@ if(DIDSLAM_BUILD_EXAMPLES)
         COMMAND ${DIDSLAM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_real_sequence_test.sh
           $<TARGET_FILE:didslam> ${DIDSLAM_DATA_DIR}/${seq} ${bound} ${min_frames})
       set_tests_properties(test_run_${seq} PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+    endforeach()
+    # No silent wrong pose: every pose reported tracked (not a "# lost" line)
+    # within a bound of the ground truth, no alignment. Measured (docs/
+    # results.md, "A map in view"): checkerboard 0.016 m, EuRoC 0.028 m, TUM
+    # 0.083 m (0.034 m with its 0.03 s readout) before it is lost at frame
+    # ~41; carried on past the turn-away, TUM's pose ran 0.77 m off while
+    # reported ok.
+    foreach(honest IN ITEMS "vamr_checkerboard;0.05;" "euroc_v1_01;0.08;" "tum_fr1_rpy;0.1;"
+                            "tum_fr1_rpy;0.1;0.03")
+      list(GET honest 0 seq)
+      list(GET honest 1 bound)
+      list(GET honest 2 readout)
+      set(suffix "")
+      if(readout)
+        set(suffix "_readout")
+      endif()
+      add_test(NAME test_run_${seq}_tracked_poses${suffix}
+        COMMAND ${DIDSLAM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_real_honest_test.sh
+          $<TARGET_FILE:didslam> ${DIDSLAM_DATA_DIR}/${seq} ${bound} ${readout})
+      set_tests_properties(test_run_${seq}_tracked_poses${suffix} PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
     endforeach()
     # The lens covered for 1 s and for 5 s in the middle of each sequence
     # (EuRoC's 4.5 s: 1 s and 2 s), SPEC §8a: never tracked "ok" while
