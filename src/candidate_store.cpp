@@ -97,7 +97,7 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
     const bool waited = ctx.timestamp_ns - c.first_timestamp_ns >= wait_ns_ &&
                         visible + out.initialised < params.min_features_on_screen;
     bool promoted = false;
-    if (filter.featureCount() < kMaxFeatures && under_cap &&
+    if (filter.featureCount() < kMaxFeatures && under_cap && ctx.may_promote &&
         mayPromote(c, ctx, seen_pose, waited)) {
       if (!prior_known) {
         rho_prior = map.medianVisibleInverseDepth(filter, S(1) / params.depth_prior_m);

@@ -38,11 +38,11 @@ make_variant() {
   local t0
   t0="$(awk '!/^#/ { print $1; exit }' "${out}/rgb.txt")"
   awk -v t0="${t0}" '
-    FILENAME ~ /calibration/ && !/^#/ && NF >= 11 && !cal { W=$1; H=$2; fx=$3; fy=$4; cx=$5; cy=$6;
+    FILENAME ~ /calibration\.txt$/ && !/^#/ && NF >= 11 && !cal { W=$1; H=$2; fx=$3; fy=$4; cx=$5; cy=$6;
       k1=$7; k2=$8; p1=$9; p2=$10; k3=$11; cal=1; next }
-    FILENAME ~ /groundtruth/ && !/^#/ && sprintf("%.4f", $1) == sprintf("%.4f", t0) {
+    FILENAME ~ /groundtruth\.txt$/ && !/^#/ && sprintf("%.4f", $1) == sprintf("%.4f", t0) {
       tx=$2; ty=$3; tz=$4; x=$5; y=$6; z=$7; w=$8; pose=1; next }
-    FILENAME ~ /reference/ && !/^#/ && NF >= 5 && pose {
+    FILENAME ~ /reference_points\.txt$/ && !/^#/ && NF >= 5 && pose {
       # R from the Hamilton quaternion (x y z w); columns are the camera axes.
       r00=1-2*(y*y+z*z); r01=2*(x*y-z*w); r02=2*(x*z+y*w)
       r10=2*(x*y+z*w); r11=1-2*(x*x+z*z); r12=2*(y*z-x*w)

@@ -61,7 +61,7 @@ struct ActiveSearchParams {
   /// max_search_area_px + kCoarseKept (kMaxStride + 1)² windows. kCoarseKept
   /// is 16, not 3: in a large ellipse over a dashed tape or a checkerboard
   /// the true peak is often only among the best dozen lattice scores
-  /// (docs/results.md, "Coarse-to-fine").
+  /// (docs/results.md, "Faster motion").
   S max_search_area_px = S(1000);
   static constexpr int kMaxStride = 8;
   static constexpr int kCoarseKept = 16;

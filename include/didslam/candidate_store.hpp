@@ -54,6 +54,10 @@ class CandidateStore {
     std::uint32_t frame = 0;         ///< frame index
     std::int64_t timestamp_ns = 0;
     S dt = S(0);                     ///< seconds since the previous frame
+    /// False while the camera sees nothing of the map: a feature promoted
+    /// then would be anchored to a dead-reckoned pose (the engine is lost
+    /// after lost_unseen_frames of it); candidates are still tracked.
+    bool may_promote = true;
   };
 
   /// Takes params' detector and wait, and empties the store. The

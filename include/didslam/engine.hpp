@@ -126,6 +126,7 @@ class Engine {
   std::int64_t last_timestamp_ns_ = 0;
   std::uint64_t last_signature_ = 0;  ///< of the previous frame's image (frozen frames)
   int frames_without_match_ = 0;
+  int frames_unseen_ = 0;  ///< frames in a row with no map feature in view nor accepted
   // The median search sigma of the last frame with accepted matches (px);
   // infinite until there is one (see EngineParams::lost_sigma_growth).
   float supported_sigma_px_ = std::numeric_limits<float>::infinity();

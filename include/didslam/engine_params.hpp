@@ -93,11 +93,13 @@ struct EngineParams {
   int lost_frames = 15;
   /// With relocalisation, a frame without an accepted match is lost (not
   /// degraded) once the median predicted search sigma
-  /// (FrameResult::search_sigma_px) exceeds this many times its value in the
-  /// last frame with accepted matches: the prediction alone no longer says
-  /// where the features are. A ratio, not pixels: the sigma tracking runs
-  /// at is 2-5 px at 15-30 fps on a smooth rig and over 20 px at 10 fps on a
-  /// drone, while a covered lens doubles it within a few frames at any rate.
+  /// (FrameResult::search_sigma_px) exceeds both lost_sigma_px and
+  /// lost_sigma_growth (> 1) times its value in the last frame with
+  /// accepted matches: the prediction alone no longer says where the
+  /// features are. Tracking runs at 2-5 px at 15-30 fps on a smooth rig (a
+  /// black frame adds about 4 px a frame at 15 fps), but at over 20 px at 10
+  /// fps on a drone, where pixels alone made every unmatched frame a loss.
+  S lost_sigma_px = S(15);
   S lost_sigma_growth = S(2);
   /// With relocalisation, lost after this many frames without an accepted
   /// match in which no feature of the map is predicted in view: the camera

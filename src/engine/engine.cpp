@@ -87,6 +87,7 @@ Status Engine<C>::init(const CameraIntrinsics<S>& calibration, const EngineParam
   if (st != Status::kOk) return st;  // Algorithm 2
   frame_index_ = 0;
   frames_without_match_ = 0;
+  frames_unseen_ = 0;
   supported_sigma_px_ = std::numeric_limits<float>::infinity();
   reloc_map_.clear();
   reloc_attempts_ = 0;
@@ -247,16 +248,22 @@ void Engine<C>::updateTrackingState(FrameResult<S>& out) {
   } else if (filter_.featureCount() > 0) {
     ++frames_without_match_;
   }
+  if (accepted > 0 || out.predicted > 0) {
+    frames_unseen_ = 0;
+  } else if (filter_.featureCount() > 0) {
+    ++frames_unseen_;
+  }
   // With relocalisation, lost as soon as the estimate is unsupported: no
   // accepted match while the prediction no longer places the features
-  // within lost_sigma_growth of where the last supported frame did (SPEC
-  // §8a), or nothing of the map is in view any more (lost_unseen_frames),
-  // or lost_frames frames without one.
+  // within lost_sigma_growth of where the last supported frame did and
+  // within lost_sigma_px (SPEC §8a), or nothing of the map has been in view
+  // for lost_unseen_frames, or lost_frames frames without one.
   const bool relocalises = params_.relocalisation.enabled && relocalisesInScratch<C>();
+  const float sigma_limit = std::fmax(float(params_.lost_sigma_growth) * supported_sigma_px_,
+                                      float(params_.lost_sigma_px));
   const bool unsupported =
       accepted == 0 && filter_.featureCount() > 0 &&
-      (out.search_sigma_px > float(params_.lost_sigma_growth) * supported_sigma_px_ ||
-       (out.predicted == 0 && frames_without_match_ >= params_.lost_unseen_frames) ||
+      (out.search_sigma_px > sigma_limit || frames_unseen_ >= params_.lost_unseen_frames ||
        frames_without_match_ >= params_.lost_frames);
   if (relocalises && unsupported && giveUpMap()) {
     out.state = TrackingState::kLost;
@@ -283,6 +290,7 @@ void Engine<C>::resetTracking() {
     static_cast<void>(filter_.reset(xv, initialCameraCovariance<S>(pose, params_)));
   candidates_.dropAll();
   frames_without_match_ = 0;
+  frames_unseen_ = 0;
   supported_sigma_px_ = std::numeric_limits<float>::infinity();
 }
 
@@ -315,13 +323,17 @@ int Engine<C>::makeRoom() {
   // view while candidates wait, this frame's promotions get room from the
   // features out of view validated longest ago; those well known are kept
   // for relocalisation, as when they age out.
-  const int wanted = std::max(params_.max_promotions_per_frame, 1);
+  // Only features out of view for kUnseenToMakeRoom frames or more: one
+  // that left the view a frame ago may be back the next (and with N_max 16
+  // against min_features_on_screen 20, the MCU build is always short).
+  constexpr std::uint32_t kUnseenToMakeRoom = 5;
+  const int wanted = params_.max_promotions_per_frame > 0 ? params_.max_promotions_per_frame : 2;
   int removed = 0;
-  while (removed < wanted && filter_.featureCount() == kMaxFeatures && candidates_.count() > 0 &&
+  while (kMaxFeatures - filter_.featureCount() < wanted && candidates_.count() > 0 &&
          map_.visibleCount(filter_.featureCount()) < params_.min_features_on_screen) {
     const int slot = map_.longestUnseen(filter_.featureCount());
-    if (slot < 0) break;
-    if (map_[slot].rejections < params_.reject_max) keepForRelocalisation(slot);
+    if (slot < 0 || frame_index_ - map_[slot].last_matched < kUnseenToMakeRoom) break;
+    keepForRelocalisation(slot);  // ageOut has already removed the rejected
     if (map_.removeAt(filter_, slot) != Status::kOk) break;
     ++removed;
   }
@@ -407,6 +419,7 @@ void Engine<C>::relocaliseFrame(const GreyImageView& image, FrameResult<S>& out)
   out.reloc_inliers = found.n_inliers;
   relocalising_ = false;
   frames_without_match_ = 0;
+  frames_unseen_ = 0;
   supported_sigma_px_ = std::numeric_limits<float>::infinity();
   out.state = TrackingState::kRelocalised;
 }
@@ -483,9 +496,10 @@ FrameResult<typename C::Scalar> Engine<C>::processFrame(const Frame& frame) {
       keepForRelocalisation(i);
   }
   out.removed = map_.ageOut(filter_, frame_index_, params_.age_max, params_.reject_max);  // §8
-  const auto ctx = frameContext(dt);
+  auto ctx = frameContext(dt);
+  ctx.may_promote = out.predicted > 0 || filter_.featureCount() == 0;
   if (!out.frozen) {
-    out.removed += makeRoom();
+    if (ctx.may_promote) out.removed += makeRoom();
     candidates_.trackAndPromote(frame.image, ctx, filter_, map_, out);  // Algorithm 7
     candidates_.detect(frame.image, ctx, filter_, map_, out);           // SPEC §7
   }

@@ -33,7 +33,7 @@ bool paramsValid(const EngineParams<S>& p) {
                         p.sigma_w0, p.sigma_reference_m, S(track.min_depth_m), p.candidate_wait_s,
                         p.depth_prior_m, p.rho_prior_ratio, search.chi2_gate, search.n_sigma,
                         search.max_search_area_px, p.alpha_min, p.b_min, p.max_gap_s,
-                        p.lost_sigma_growth};
+                        p.lost_sigma_px};
   for (S v : positive)
     if (!positiveFinite(v)) return false;
   return std::isfinite(search.tau_ncc) && search.tau_ncc >= -1.0f && search.tau_ncc <= 1.0f &&
@@ -42,6 +42,7 @@ bool paramsValid(const EngineParams<S>& p) {
          p.candidate_max_age >= 1 && p.max_promotions_per_frame >= 0 &&
          p.min_features_on_screen >= 0 && search.budget_windows >= 1 && p.age_max >= 1 &&
          p.reject_max >= 1 && p.lost_frames >= 1 && p.lost_unseen_frames >= 1 &&
+         std::isfinite(p.lost_sigma_growth) && p.lost_sigma_growth > S(1) &&
          std::isfinite(p.min_support_fraction) && p.min_support_fraction >= S(0) &&
          p.min_support_fraction <= S(1) && p.min_predicted_for_support >= 1 && relocalisationParamsValid(p.relocalisation);
 }

@@ -88,12 +88,14 @@ struct SearchRegion {
 };
 
 // The coarse-to-fine scan of a large region (see activeSearch). Lattice
-// points are taken on rows y0, y0 + s, ... and, in each row, from the span's
-// first pixel on, and scored at half resolution (coarse_zncc.hpp: a full-
+// points are taken every s rows and every s pixels of each row's span,
+// centred in both, and scored at half resolution (coarse_zncc.hpp: a full-
 // resolution score sampled every s pixels misses a corner's narrow peak);
 // the kCoarseKept best are re-scanned at full resolution over the lattice
-// cell each stands for (± s/2). Ties keep the first in raster order, as
-// everywhere.
+// cell each stands for (± s/2), best-ranked first, so a tie between cells
+// goes to the better-ranked one and, within a cell, to the first in raster
+// order (deterministic either way; with an even s neighbouring cells share
+// a pixel, which is then scanned twice).
 template <typename S>
 Status coarseToFine(const Patch& patch, const GreyImageView& image, const SearchRegion<S>& region,
                     int y0, int y1, int stride, const ActiveSearchParams<S>& params,
@@ -101,12 +103,22 @@ Status coarseToFine(const Patch& patch, const GreyImageView& image, const Search
   constexpr int kKept = ActiveSearchParams<S>::kCoarseKept;
   frontend::detail::ScanBest kept[kKept];
   const frontend::detail::CoarsePatch coarse(patch);
+  // A patch of 5 pixels or less has too few blocks (2 x 2 of them at most)
+  // to rank anything, and a texture that lives in the last row and column
+  // or repeats every 2 pixels is flat in its blocks: those are scored at
+  // full resolution, as all were before.
+  const bool half = frontend::detail::CoarsePatch::kQ >= 3 && coarse.textured();
   int evaluated = 0;
-  for (int y = y0; y <= y1; y += stride) {
+  // The lattice centred in the rows and in each row's span, so that every
+  // region pixel is within s/2 of a lattice point: the cells refined below
+  // cover the region.
+  for (int y = y0 + ((y1 - y0) % stride) / 2; y <= y1; y += stride) {
     int x0, x1;
     region.span(y, x0, x1);
-    for (int x = x0; x <= x1; x += stride) {
-      const float score = coarse.score(image, x, y);
+    if (x1 < x0) continue;
+    for (int x = x0 + ((x1 - x0) % stride) / 2; x <= x1; x += stride) {
+      const float score = half ? coarse.score(image, x, y)
+                               : frontend::detail::znccCentred(patch, image, x, y);
       ++evaluated;
       // Insert into the kKept best (sorted, best first; strict '>' keeps
       // the earlier on ties).

@@ -26,9 +26,9 @@ class CoarsePatch {
  public:
   static constexpr int kQ = Patch::kSize / 2;
   static constexpr int kN = kQ * kQ;
-  // Block sums are at most 4 · 255; n Σ a b over them must fit in 64 bits
-  // (it does by far) and Σ a b in 32: n (4 · 255)² <= 2^31 − 1.
-  static_assert(std::int64_t(kN) * 1020 * 1020 <= 2147483647, "patch too large");
+  // Block sums are at most 4 · 255 and n <= (181 / 2)² (patch.hpp's bound
+  // on P): Σ a b and Σ b² are accumulated in 64 bits, n Σ a b and (Σ b)²
+  // fit there by far.
 
   explicit CoarsePatch(const Patch& patch) {
     const std::uint8_t* a = patch.pixels();
@@ -47,6 +47,9 @@ class CoarsePatch {
     inverse_norm_ = energy > 0 ? 1.0f / std::sqrt(float(energy)) : 0.0f;
   }
 
+  /// False when the blocks are flat (every block sum equal): no score.
+  bool textured() const { return inverse_norm_ != 0.0f; }
+
   /// ZNCC of the block sums against those of the image window centred on
   /// (x, y) (the P x P window must fit); kZnccNoScore for a flat window or
   /// patch.
@@ -54,8 +57,8 @@ class CoarsePatch {
     if (inverse_norm_ == 0.0f) return kZnccNoScore;
     const std::uint8_t* top = image.row(y - Patch::kHalf) + (x - Patch::kHalf);
     const int stride = image.stride;
-    std::int32_t sb = 0, sab = 0;
-    std::int64_t sbb = 0;
+    std::int32_t sb = 0;
+    std::int64_t sab = 0, sbb = 0;
     for (int i = 0; i < kQ; ++i) {
       const std::uint8_t* r0 = top + 2 * i * stride;
       const std::uint8_t* r1 = r0 + stride;
@@ -63,7 +66,7 @@ class CoarsePatch {
         const std::int32_t v = std::int32_t(r0[2 * j]) + r0[2 * j + 1] + r1[2 * j] + r1[2 * j + 1];
         sb += v;
         sbb += std::int64_t(v) * v;
-        sab += blocks_[i * kQ + j] * v;
+        sab += std::int64_t(blocks_[i * kQ + j]) * v;
       }
     }
     const std::int64_t energyB = std::int64_t(kN) * sbb - std::int64_t(sb) * sb;

@@ -159,8 +159,8 @@ TEST_CASE("engine: the frame's search budget bounds active search and is shared"
   EngineParams<float> p = syntheticParams<float>(ValidationMethod::kHohct);
   // Each feature may overrun its share by its coarse-to-fine refinement.
   const std::int64_t overrun = ActiveSearchParams<float>::kCoarseKept *
-                               (2 * ActiveSearchParams<float>::kMaxStride - 1) *
-                               (2 * ActiveSearchParams<float>::kMaxStride - 1);
+                               (ActiveSearchParams<float>::kMaxStride + 1) *
+                               (ActiveSearchParams<float>::kMaxStride + 1);
   // A budget that never binds gives the output of no budget at all.
   Pose<float> unbounded[10];
   p.search.budget_windows = std::int64_t(1) << 40;

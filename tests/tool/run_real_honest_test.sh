@@ -32,7 +32,8 @@ fi
 if [ "${st}" != 0 ]; then
   echo "FAIL: didslam run exited ${st}"; cat "${work}/stderr"; exit 1
 fi
-# Time stamps match to the microsecond: both files carry the image stamps.
+# Both files carry the image stamps: matched to 0.1 ms, and every pose
+# written must have its ground truth.
 awk -v bound="${bound}" '
   function key(t) { return sprintf("%.4f", t) }
   FNR == NR { if ($0 !~ /^#/ && NF >= 4) { gx[key($1)] = $2; gy[key($1)] = $3; gz[key($1)] = $4 }; next }
@@ -47,6 +48,7 @@ awk -v bound="${bound}" '
   END {
     printf "%d poses reported tracked (%d without ground truth), largest error %.4f m at t = %s (bound %s m)\n", n, missing, worst, at, bound
     if (n < 10) { print "FAIL: fewer than 10 poses reported tracked"; exit 1 }
+    if (missing > 0) { print "FAIL: poses without ground truth at their time stamp"; exit 1 }
     if (worst > bound) { print "FAIL: a pose reported tracked is wrong by more than the bound"; exit 1 }
     print "PASS"
   }' "${data}/groundtruth.txt" "${work}/trajectory.tum"
