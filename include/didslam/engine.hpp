@@ -105,6 +105,7 @@ class Engine {
   void validateAndUpdate(FrameResult<S>& out);
   void updateTrackingState(FrameResult<S>& out);
   void resetTracking();
+  void clearLossCounters();
   void keepForRelocalisation(int slot);
   bool giveUpMap();
   int makeRoom();

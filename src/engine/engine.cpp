@@ -86,9 +86,7 @@ Status Engine<C>::init(const CameraIntrinsics<S>& calibration, const EngineParam
   st = startMetric(camera_, params, refs, n, first_frame.image, filter_, map_, &prev_pose_);
   if (st != Status::kOk) return st;  // Algorithm 2
   frame_index_ = 0;
-  frames_without_match_ = 0;
-  frames_unseen_ = 0;
-  supported_sigma_px_ = std::numeric_limits<float>::infinity();
+  clearLossCounters();
   reloc_map_.clear();
   reloc_attempts_ = 0;
   relocalising_ = false;
@@ -280,6 +278,15 @@ void Engine<C>::updateTrackingState(FrameResult<S>& out) {
 }
 
 template <typename C>
+void Engine<C>::clearLossCounters() {
+  // A new start (init, reset, relocalisation): no frame without a match yet,
+  // and no supported sigma to compare with until the first accepted match.
+  frames_without_match_ = 0;
+  frames_unseen_ = 0;
+  supported_sigma_px_ = std::numeric_limits<float>::infinity();
+}
+
+template <typename C>
 void Engine<C>::resetTracking() {
   // Keep the pose and its covariance, forget the map and the motion: mapping
   // restarts from DI-D candidates at the last estimate.
@@ -289,9 +296,7 @@ void Engine<C>::resetTracking() {
       Status::kOk)
     static_cast<void>(filter_.reset(xv, initialCameraCovariance<S>(pose, params_)));
   candidates_.dropAll();
-  frames_without_match_ = 0;
-  frames_unseen_ = 0;
-  supported_sigma_px_ = std::numeric_limits<float>::infinity();
+  clearLossCounters();
 }
 
 template <typename C>
@@ -418,9 +423,7 @@ void Engine<C>::relocaliseFrame(const GreyImageView& image, FrameResult<S>& out)
   }
   out.reloc_inliers = found.n_inliers;
   relocalising_ = false;
-  frames_without_match_ = 0;
-  frames_unseen_ = 0;
-  supported_sigma_px_ = std::numeric_limits<float>::infinity();
+  clearLossCounters();
   out.state = TrackingState::kRelocalised;
 }
 
