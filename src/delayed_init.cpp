@@ -176,11 +176,18 @@ Status promoteOnRay(const CameraModel<S>& camera, const Pose<S>& pose1, const Ve
 }
 
 template <typename S>
+S measuredInverseDepthVariance(const Mat<S, 7, 7>& P_pose, const Promotion<S>& pr,
+                               const Mat6<S>& P_extra) {
+  constexpr int kRho = StateLayout::kRho;
+  const Mat<S, 1, 7> J = pr.J_y_xv.template block<1, 7>(kRho, 0);
+  return J.lazyProduct(P_pose).lazyProduct(J.transpose())(0, 0) + P_extra(kRho, kRho);
+}
+
+template <typename S>
 S fuseInverseDepthPrior(const Mat<S, 7, 7>& P_pose, S rho_prior, S sigma_prior, Promotion<S>& pr,
                         Mat6<S>& P_extra) {
   constexpr int kRho = StateLayout::kRho;
-  const Mat<S, 1, 7> J = pr.J_y_xv.template block<1, 7>(kRho, 0);
-  const S var_measured = J.lazyProduct(P_pose).lazyProduct(J.transpose())(0, 0) + P_extra(kRho, kRho);
+  const S var_measured = measuredInverseDepthVariance<S>(P_pose, pr, P_extra);
   const S var_prior = sigma_prior * sigma_prior;
   const S w = var_prior / (var_measured + var_prior);
   // rho = w rho_D + (1 - w) rho_prior: the rho row and column of every
@@ -213,6 +220,8 @@ Mat6<S> promotionInputCovariance(const Mat<S, 6, 11>& J, const Mat<S, 7, 7>& P_p
   template Mat6<S> promotionInputCovariance<S>(const Mat<S, 6, 11>&, const Mat<S, 7, 7>&, S);  \
   template Status promoteOnRay<S>(const CameraModel<S>&, const Pose<S>&, const Vec2<S>&, S,     \
                                   Promotion<S>&);                                               \
+  template S measuredInverseDepthVariance<S>(const Mat<S, 7, 7>&, const Promotion<S>&,          \
+                                             const Mat6<S>&);                                   \
   template S fuseInverseDepthPrior<S>(const Mat<S, 7, 7>&, S, S, Promotion<S>&, Mat6<S>&);
 DIDSLAM_INSTANTIATE(float)
 DIDSLAM_INSTANTIATE(double)

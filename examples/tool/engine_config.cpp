@@ -71,6 +71,7 @@ const Key* keys(int* count) {
       int64(DIDSLAM_FIELD(validation.node_budget), 1, 1e15),
       real(DIDSLAM_FIELD(alpha_min), 0, 3.14159265358979, true),
       real(DIDSLAM_FIELD(b_min), 0, kInf, false),
+      real(DIDSLAM_FIELD(promotion_sigma_ratio), 0, kInf, false),
       real(DIDSLAM_FIELD(candidate_wait_s), 0, kInf, true),
       real(DIDSLAM_FIELD(depth_prior_m), 0, kInf, true),
       real(DIDSLAM_FIELD(rho_prior_ratio), 0, kInf, true),

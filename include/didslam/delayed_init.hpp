@@ -64,6 +64,15 @@ template <typename S>
 Status promoteOnRay(const CameraModel<S>& camera, const Pose<S>& pose1, const Vec2<S>& uv1,
                     S rho_prior, Promotion<S>& out);
 
+/// sigma_D² = J_rho,pose P_pose J_rho,pose^T + P_extra(rho, rho): the
+/// variance of the inverse depth the parallax measured, from the current
+/// pose's covariance P_pose (7x7, [r_WC, q_WC]) through the rho row of
+/// pr.J_y_xv, and from the candidate's inputs (P_extra,
+/// promotionInputCovariance).
+template <typename S>
+S measuredInverseDepthVariance(const Mat<S, 7, 7>& P_pose, const Promotion<S>& pr,
+                               const Mat6<S>& P_extra);
+
 /// Fuses the promoted feature's inverse depth with an independent prior
 /// rho ~ N(rho_prior, sigma_prior²) (SPEC §7: the depth from the parallax,
 /// weighed by how well the parallax measured it): with sigma_D² =

@@ -55,6 +55,13 @@ struct EngineParams {
   /// noise only: an absolute length suits one scene, so the parallax
   /// alpha_min is the test.
   S b_min = S(0.01);
+  /// With a value above 0, a parallax promotion also needs the measured
+  /// inverse depth's sigma within this fraction of it (SPEC §7, beyond the
+  /// paper): the test that follows depth, baseline, both poses' uncertainty
+  /// and the pixel noise together. 0 = off (the default): 0.05 halves the
+  /// synthetic hand-held error but slows relocalisation on the checkerboard
+  /// (docs/results.md, "A depth the parallax measured").
+  S promotion_sigma_ratio = S(0);
   /// A candidate tracked this long while the map is short of visible
   /// features is promoted whatever its parallax, its inverse depth fused
   /// with the prior below (SPEC §7; Civera's undelayed start): under

@@ -232,6 +232,41 @@ TEST_CASE("Monte-Carlo: the promoted covariance matches the sampled spread") {
   // check can tell a wrong covariance from a right one.
   const Mat6<double> incomplete = promotionInputCovariance<double>(pr.J_y_lambda, P1, spx);
   CHECK(std::fabs(sampled(5, 5) - incomplete(5, 5)) / predicted(5, 5) > 0.08);
+  // The variance the promotion test reads (measuredInverseDepthVariance)
+  // is the sampled spread of rho, with both poses' terms.
+  const double var_rho = measuredInverseDepthVariance<double>(P2, pr, incomplete);
+  CHECK(var_rho == doctest::Approx(sampled(5, 5)).epsilon(0.08));
+  CHECK(std::fabs(var_rho - incomplete(5, 5)) / var_rho > 0.08);
+}
+
+TEST_CASE("the measured inverse depth's sigma grows with the poses' uncertainty, not the angle") {
+  // The promotion test (EngineParams::promotion_sigma_ratio) must turn away
+  // a triangle whose angle passes alpha_min when the poses it was measured
+  // from are uncertain, and pass the same triangle from well-known poses.
+  using S = double;
+  const CameraModel<S> cam = camera<S>();
+  sim::Random rng(17);
+  Scene<S> sc;
+  Promotion<S> pr;
+  while (!makeScene(rng, cam, 0.3, sc) ||
+         promoteCandidate<S>(cam, sc.pose1, sc.uv1, sc.pose2, sc.uv2, pr) != Status::kOk ||
+         pr.parallax.alpha < 0.14) {
+  }
+  auto sigmaRho = [&](double sr, double sq) {
+    Mat<S, 7, 7> P = Mat<S, 7, 7>::Zero();
+    P.block<3, 3>(0, 0) = Mat3<S>::Identity() * sr * sr;
+    P.block<4, 4>(3, 3) = Mat4<S>::Identity() * sq * sq * 0.25;
+    const Mat6<S> P_extra = promotionInputCovariance<S>(pr.J_y_lambda, P, 1.0);
+    return std::sqrt(measuredInverseDepthVariance<S>(P, pr, P_extra)) / pr.y(5);
+  };
+  const double well = sigmaRho(5e-4, 5e-4), unsure = sigmaRho(2e-2, 2e-2);
+  const double ratio = 0.05;  // docs/results.md, "A depth the parallax measured"
+  std::printf("parallax %.2f deg, baseline %.3f m: sigma_rho / rho %.4f from 0.5 mm / 0.5 mrad "
+              "poses, %.4f from 2 cm / 20 mrad (the test: %.2f)\n",
+              pr.parallax.alpha * 57.29578, pr.parallax.baseline_m, well, unsure, ratio);
+  CHECK(well < ratio);
+  CHECK(unsure > ratio);
+  CHECK(unsure > 5 * well);
 }
 
 TEST_CASE_TEMPLATE("promotion on the ray: the ray's angles, the prior's depth, Jacobians against central differences", S, float, double) {

@@ -147,6 +147,11 @@ TEST_CASE("engine: bad init input gives a status and no engine") {
   bad = p;
   bad.max_promotions_per_frame = -1;
   CHECK(e.init(s.calibration, bad, s.frame(0), s.refs, s.n) == Status::kInvalidArgument);
+  for (float ratio : {-0.05f, NAN, INFINITY}) {
+    bad = p;
+    bad.promotion_sigma_ratio = ratio;
+    CHECK(e.init(s.calibration, bad, s.frame(0), s.refs, s.n) == Status::kInvalidArgument);
+  }
   CHECK(!e.initialised());
   // And after all that, a good init works.
   CHECK(e.init(s.calibration, p, s.frame(0), s.refs, s.n) == Status::kOk);
