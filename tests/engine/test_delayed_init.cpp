@@ -235,11 +235,12 @@ TEST_CASE("Monte-Carlo: the promoted covariance matches the sampled spread") {
   // The variance the promotion test reads (measuredInverseDepthVariance)
   // is the sampled spread of rho, with both poses' terms.
   const double var_rho = measuredInverseDepthVariance<double>(P2, pr, incomplete);
+  CHECK(var_rho == doctest::Approx(predicted(5, 5)).epsilon(1e-12));
   CHECK(var_rho == doctest::Approx(sampled(5, 5)).epsilon(0.08));
   CHECK(std::fabs(var_rho - incomplete(5, 5)) / var_rho > 0.08);
 }
 
-TEST_CASE("the measured inverse depth's sigma grows with the poses' uncertainty, not the angle") {
+TEST_CASE("at a fixed angle, the measured inverse depth's sigma grows with the poses' uncertainty") {
   // The promotion test (EngineParams::promotion_sigma_ratio) must turn away
   // a triangle whose angle passes alpha_min when the poses it was measured
   // from are uncertain, and pass the same triangle from well-known poses.

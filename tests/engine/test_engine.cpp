@@ -153,6 +153,30 @@ TEST_CASE("DI-D promotions are capped per frame") {
   CHECK(s[1].max_initialised > 0);  // and the capped run still promotes
 }
 
+TEST_CASE("promotion_sigma_ratio refuses parallax promotions whose depth is not measured") {
+  // The rail's first 40 frames hold a burst of parallax promotions (above).
+  // A ratio no depth meets refuses them; one every depth meets changes
+  // nothing against the test off.
+  const sim::SyntheticCameraConfig c = sequence(sim::TrajectoryKind::kRail, 40);
+  EngineParams<float> params[2] = {syntheticParams<float>(ValidationMethod::kHohct),
+                                   syntheticParams<float>(ValidationMethod::kHohct)};
+  RunSummary s[3];
+  params[1].promotion_sigma_ratio = 1e-4f;
+  Run::runSideBySide(c, params, 2, s);  // s[0]: off, s[1]: 1e-4
+  params[1].promotion_sigma_ratio = 1e4f;
+  RunSummary pair[2];
+  Run::runSideBySide(c, params, 2, pair);
+  s[2] = pair[1];
+  for (const RunSummary& r : s) REQUIRE(r.init_status == Status::kOk);
+  CHECK(pair[0].digest == s[0].digest);  // the rendering repeats exactly
+  std::printf("promotions over 40 rail frames: test off %ld, ratio 1e-4 %ld, ratio 1e4 %ld\n",
+              s[0].initialised, s[1].initialised, s[2].initialised);
+  CHECK(s[0].initialised > 0);
+  CHECK(s[1].initialised < s[0].initialised);
+  CHECK(s[1].lost_or_reset == 0);
+  CHECK(s[2].digest == s[0].digest);
+}
+
 TEST_CASE("the same input gives bit-identical output") {
   // 120 frames (60 in a slow build, support/slow_build.hpp): DI-D promotes
   // its first features within both.

@@ -153,7 +153,10 @@ TEST_CASE("engine: bad init input gives a status and no engine") {
     CHECK(e.init(s.calibration, bad, s.frame(0), s.refs, s.n) == Status::kInvalidArgument);
   }
   CHECK(!e.initialised());
-  // And after all that, a good init works.
+  // And after all that, a good init works (with the promotion test on, too).
+  bad = p;
+  bad.promotion_sigma_ratio = 0.05f;
+  CHECK(e.init(s.calibration, bad, s.frame(0), s.refs, s.n) == Status::kOk);
   CHECK(e.init(s.calibration, p, s.frame(0), s.refs, s.n) == Status::kOk);
   CHECK(e.processFrame(s.frame(1)).status == Status::kOk);
 }
