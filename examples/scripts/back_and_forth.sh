@@ -14,14 +14,23 @@
 # Prints one row per sequence: frames, ATE raw in % of path over the frames
 # not lost, the tracked fraction, ATE after Sim(3) and its scale, matches per
 # frame. legs defaults to 4. The folders are built in a temporary directory
-# (rgb.txt and groundtruth.txt point at the originals) and removed at the end.
+# (rgb.txt names the original images, groundtruth.txt is rewritten with the
+# new stamps) and removed at the end.
 set -u
+if [ $# -lt 2 ]; then
+  echo "usage: $0 <didslam> <data dir> [legs] [extra didslam run args]" >&2
+  exit 2
+fi
 tool="$1" data="$2"
 shift 2
 legs=4
 if [ $# -gt 0 ] && [[ "$1" =~ ^[0-9]+$ ]]; then
   legs="$1"
   shift
+fi
+if [ "${legs}" -lt 1 ]; then
+  echo "legs must be at least 1" >&2
+  exit 2
 fi
 work="$(mktemp -d)"
 trap 'rm -rf "${work}"' EXIT
@@ -35,7 +44,10 @@ make_back_and_forth() {
   # its END writes the legs.
   awk -v src="${src}" -v legs="${n_legs}" -v out="${out}" '
     BEGIN { n = 0 }
-    FILENAME ~ /groundtruth\.txt$/ { if (!/^#/ && NF >= 8) gt[sprintf("%.3f", $1)] = substr($0, index($0, $2)); next }
+    FILENAME ~ /groundtruth\.txt$/ {
+      if (!/^#/ && NF >= 8) { pose = $0; sub(/^[ \t]*[^ \t]+[ \t]+/, "", pose); gt[sprintf("%.3f", $1)] = pose }
+      next
+    }
     !/^#/ && NF >= 2 { t[n] = $1; img[n] = $2; n++ }
     END {
       if (n < 2) exit 1

@@ -9,9 +9,14 @@
 #   examples/scripts/synthetic_seeds.sh <didslam> [extra didslam run args]
 #
 # Prints, per sequence and validator, the median and worst ATE raw in % of
-# path and how many runs are under 1 %. 40 runs, ~40 s on 2 cores. The runs'
-# folders are in a temporary directory, removed at the end.
+# path and how many runs are under 1 %, of the runs that wrote a summary (a run
+# that failed is missing from the count). 40 runs, ~40 s on 2 idle cores. The
+# runs' folders are in a temporary directory, removed at the end.
 set -u
+if [ $# -lt 1 ]; then
+  echo "usage: $0 <didslam> [extra didslam run args]" >&2
+  exit 2
+fi
 tool="$1"
 shift
 work="$(mktemp -d)"
@@ -20,7 +25,7 @@ trap 'rm -rf "${work}"' EXIT
 run() {  # run <name> <seed> <validator> [args]
   local name="$1" seed="$2" validator="$3"
   shift 3
-  "${tool}" run --quiet --noise 2 --seed "${seed}" --validator "${validator}" "$@" "${extra[@]}" \
+  "${tool}" run --quiet --noise 2 --seed "${seed}" --validator "${validator}" "$@" ${extra[@]+"${extra[@]}"} \
     --out "${work}/${name}-${validator}-${seed}" > /dev/null 2>&1
 }
 extra=("$@")
