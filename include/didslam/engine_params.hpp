@@ -58,8 +58,8 @@ struct EngineParams {
   /// With a value above 0, a parallax promotion also needs the measured
   /// inverse depth's sigma within this fraction of it (SPEC §7, beyond the
   /// paper): the test that follows depth, baseline, both poses' uncertainty
-  /// and the pixel noise together. 0 = off (the default): 0.05 halves the
-  /// synthetic hand-held error but slows relocalisation on the checkerboard
+  /// and the pixel noise together. 0 = off (the default): 0.05 lowers the
+  /// synthetic hand-held medians by about 40 % but costs relocalisation
   /// (docs/results.md, "A depth the parallax measured").
   S promotion_sigma_ratio = S(0);
   /// A candidate tracked this long while the map is short of visible
