@@ -154,7 +154,15 @@ bool CandidateStore<C>::promote(const Candidate& c, const GreyImageView& image,
     pr.J_y_xv.template block<6, 4>(0, L::kQ) = J_y_qrow.lazyProduct(J_now_q);
   }
   const bool measured = st == Status::kOk && pr.y(L::kRho) > S(0);
-  if (!measured && !waited) return false;
+  // The parallax promotes at alpha_min and b_min (SPEC §7) and, with
+  // promotion_sigma_ratio set (beyond the paper), when the inverse depth's
+  // own sigma — from both poses' covariances and the pixel noise — is within
+  // that fraction of it (below): an angle alone passes a triangle whose poses
+  // the filter is unsure of (the first frames, a fast turn), and a first
+  // passage over alpha_min favours the noise that enlarged alpha.
+  bool parallax = measured && pr.parallax.alpha >= params.alpha_min &&
+                  pr.parallax.baseline_m >= params.b_min;
+  if (!parallax && !waited) return false;
   const S sigma_prior = params.rho_prior_ratio * rho_prior;
   Mat<S, 7, 7> P_pose1;
   for (int col = 0; col < 7; ++col)
@@ -163,18 +171,11 @@ bool CandidateStore<C>::promote(const Candidate& c, const GreyImageView& image,
   const Mat<S, 7, 7> P_pose = filter.poseCovariance();
   if (measured) {
     P_extra = promotionInputCovariance<S>(pr.J_y_lambda, P_pose1, params.sigma_px);
-    // The parallax promotes at alpha_min and b_min (SPEC §7) and, with
-    // promotion_sigma_ratio set (beyond the paper), when the inverse depth's
-    // own sigma — from both poses' covariances and the pixel noise — is
-    // within that fraction of it: an angle alone passes a triangle whose
-    // poses the filter is unsure of (the first frames, a fast turn), and a
-    // first passage over alpha_min favours the noise that enlarged alpha.
-    bool parallax = pr.parallax.alpha >= params.alpha_min && pr.parallax.baseline_m >= params.b_min;
     if (parallax && params.promotion_sigma_ratio > S(0)) {
       const S limit = params.promotion_sigma_ratio * pr.y(L::kRho);
       parallax = measuredInverseDepthVariance<S>(P_pose, pr, P_extra) <= limit * limit;
+      if (!parallax && !waited) return false;
     }
-    if (!parallax && !waited) return false;
     static_cast<void>(fuseInverseDepthPrior<S>(P_pose, rho_prior, sigma_prior, pr, P_extra));
   } else {
     if (promoteOnRay<S>(*ctx.camera, c.pose1, c.uv1, rho_prior, pr) != Status::kOk) return false;

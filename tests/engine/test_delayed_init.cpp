@@ -83,6 +83,16 @@ bool makeScene(sim::Random& rng, const CameraModel<S>& cam, double baseline, Sce
   return true;
 }
 
+/// The first random scene with the given baseline whose candidate promotes
+/// with a parallax of at least min_alpha rad.
+void promotedScene(sim::Random& rng, const CameraModel<double>& cam, double baseline_m,
+                   double min_alpha, Scene<double>& sc, Promotion<double>& pr) {
+  while (!makeScene(rng, cam, baseline_m, sc) ||
+         promoteCandidate<double>(cam, sc.pose1, sc.uv1, sc.pose2, sc.uv2, pr) != Status::kOk ||
+         pr.parallax.alpha < min_alpha) {
+  }
+}
+
 }  // namespace
 
 TEST_CASE_TEMPLATE("the promoted feature is the triangulated point", S, float, double) {
@@ -168,9 +178,7 @@ TEST_CASE("Monte-Carlo: the promoted covariance matches the sampled spread") {
   sim::Random rng(13);
   Scene<S> sc;
   Promotion<S> pr;
-  while (!makeScene(rng, cam, 0.25, sc) ||
-         promoteCandidate<S>(cam, sc.pose1, sc.uv1, sc.pose2, sc.uv2, pr) != Status::kOk) {
-  }
+  promotedScene(rng, cam, 0.25, 0.0, sc, pr);
   // Input uncertainty: positions 3 mm, orientation errors 2 mrad per axis
   // (a rotation vector applied on the right, so the 4x4 quaternion covariance
   // is its image, rank 3), pixels 1 px. Pose 1 (stored with the candidate)
@@ -249,10 +257,7 @@ TEST_CASE("at a fixed angle, the measured inverse depth's sigma grows with the p
   sim::Random rng(17);
   Scene<S> sc;
   Promotion<S> pr;
-  while (!makeScene(rng, cam, 0.3, sc) ||
-         promoteCandidate<S>(cam, sc.pose1, sc.uv1, sc.pose2, sc.uv2, pr) != Status::kOk ||
-         pr.parallax.alpha < 0.14) {
-  }
+  promotedScene(rng, cam, 0.3, 0.14, sc, pr);
   auto sigmaRho = [&](double sr, double sq) {
     Mat<S, 7, 7> P = Mat<S, 7, 7>::Zero();
     P.block<3, 3>(0, 0) = Mat3<S>::Identity() * sr * sr;
