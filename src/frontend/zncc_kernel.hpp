@@ -11,6 +11,11 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__ARM_FEATURE_SIMD32)
+#include <arm_acle.h>
+
+#include <cstring>
+#endif
 
 namespace didslam::frontend::detail {
 
@@ -69,9 +74,8 @@ struct BlockSums {
   std::int32_t sab[kZnccBlock];
 };
 
-/// The portable kernel: the three sums of each window, directly. It runs
-/// where SSE2 does not (ARM; a NEON version is not written yet) and is the
-/// reference the SSE2 kernel is tested against on x86.
+/// The portable kernel: the three sums of each window, directly. The
+/// reference the two fast kernels below are tested against.
 inline void znccBlockSumsPortable(const Patch& patch, const std::uint8_t* topLeft, int stride,
                                   BlockSums& out) {
   constexpr int P = Patch::kSize;
@@ -94,6 +98,74 @@ inline void znccBlockSumsPortable(const Patch& patch, const std::uint8_t* topLef
         out.sab[k] += av * bv;
       }
     }
+  }
+}
+
+/// The kernel where SSE2 is not (ARM). As in the SSE2 kernel, Σb and Σb²
+/// do not depend on the patch (SPEC §4): the P + kZnccBlock − 1 columns
+/// under the block are summed over the P rows once, and each window's two
+/// sums then slide along those column sums (add the column entering, drop
+/// the one leaving). Only Σab is formed per patch pixel and window, two
+/// pixels at a time: with the DSP extension (Cortex-M4/M7, ARMv7-A) one
+/// SMLAD adds a_c b_c + a_c+1 b_c+1 to the sum, reading the pair (b_c,
+/// b_c+1) as one word of the row widened to 16 bits. Every product and sum
+/// is exact in 32 bits (Patch's static_assert), so the sums are those of
+/// the portable kernel bit for bit (a test checks it on every target).
+inline void znccBlockSumsColumns(const Patch& patch, const std::uint8_t* topLeft, int stride,
+                                 BlockSums& out) {
+  constexpr int P = Patch::kSize;
+  constexpr int N = kZnccBlock;
+  constexpr int kCols = P + N - 1;     // columns under the block
+  constexpr int kPairs = (P + 1) / 2;  // patch columns (c, c + 1) per row; a_P = 0
+  static_assert(255 <= 32767, "a widened pixel must fit a signed 16-bit lane");
+  const std::uint8_t* a = patch.pixels();
+  std::int32_t colB[kCols] = {};
+  std::int32_t colBB[kCols] = {};
+  std::int32_t sab[N] = {};
+  // The widened row and one zero past it, read only against the weight
+  // a_P = 0 of an odd patch width.
+  std::int16_t bw[kCols + 1];
+  bw[kCols] = 0;
+  for (int r = 0; r < P; ++r) {
+    const std::uint8_t* row = topLeft + r * stride;
+    for (int c = 0; c < kCols; ++c) {
+      const std::int32_t bv = row[c];
+      bw[c] = std::int16_t(bv);
+      colB[c] += bv;
+      colBB[c] += bv * bv;
+    }
+    const std::uint8_t* ar = a + r * P;
+    for (int p = 0; p < kPairs; ++p) {
+      const int c = 2 * p;
+      const std::int32_t a0 = ar[c];
+      const std::int32_t a1 = c + 1 < P ? std::int32_t(ar[c + 1]) : 0;
+#if defined(__ARM_FEATURE_SIMD32)
+      // Halfword 0 of a word is the lower address (little-endian).
+      const int16x2_t w = int16x2_t(std::uint32_t(a0) | (std::uint32_t(a1) << 16));
+      for (int k = 0; k < N; ++k) {
+        int16x2_t b;
+        std::memcpy(&b, bw + c + k, sizeof b);
+        sab[k] = __smlad(b, w, sab[k]);
+      }
+#else
+      for (int k = 0; k < N; ++k) sab[k] += a0 * bw[c + k] + a1 * bw[c + k + 1];
+#endif
+    }
+  }
+  std::int32_t sb = 0;
+  std::int32_t sbb = 0;
+  for (int c = 0; c < P; ++c) {
+    sb += colB[c];
+    sbb += colBB[c];
+  }
+  for (int k = 0; k < N; ++k) {
+    if (k > 0) {
+      sb += colB[k + P - 1] - colB[k - 1];
+      sbb += colBB[k + P - 1] - colBB[k - 1];
+    }
+    out.sb[k] = sb;
+    out.sbb[k] = sbb;
+    out.sab[k] = sab[k];
   }
 }
 
@@ -265,13 +337,13 @@ inline void znccBlockSumsSse2(const Patch& patch, const std::uint8_t* topLeft, i
 
 /// On SSE2 (every x86-64) the kernel above, about a third of the
 /// instructions of the three sums accumulated together per pixel; elsewhere
-/// the portable kernel.
+/// the column-sum kernel.
 inline void znccBlockSums(const Patch& patch, const std::uint8_t* topLeft, int stride,
                           BlockSums& out) {
 #if defined(__SSE2__)
   znccBlockSumsSse2(patch, topLeft, stride, out);
 #else
-  znccBlockSumsPortable(patch, topLeft, stride, out);
+  znccBlockSumsColumns(patch, topLeft, stride, out);
 #endif
 }
 

@@ -252,7 +252,7 @@ std::uint8_t gTight[kTightBytes];
 
 }  // namespace
 
-TEST_CASE("both block kernels give the direct window sums, at the image border too") {
+TEST_CASE("every block kernel gives the direct window sums, at the image border too") {
   using frontend::detail::BlockSums;
   using frontend::detail::kZnccBlock;
   constexpr int P = Patch::kSize;
@@ -288,8 +288,12 @@ TEST_CASE("both block kernels give the direct window sums, at the image border t
           for (int y = H; y < h - H; ++y) {
             for (int xs = H; xs + kZnccBlock - 1 <= w - 1 - H; ++xs) {
               const std::uint8_t* topLeft = v.row(y - H) + (xs - H);
-              BlockSums fast, portable;
+              // The dispatched kernel (SSE2 on x86, the column sums
+              // elsewhere), the column sums themselves (with SMLAD where
+              // the target has it) and the direct portable one.
+              BlockSums fast, columns, portable;
               frontend::detail::znccBlockSums(p, topLeft, v.stride, fast);
+              frontend::detail::znccBlockSumsColumns(p, topLeft, v.stride, columns);
               frontend::detail::znccBlockSumsPortable(p, topLeft, v.stride, portable);
               for (int k = 0; k < kZnccBlock; ++k) {
                 std::int32_t sb, sbb, sab;
@@ -297,6 +301,9 @@ TEST_CASE("both block kernels give the direct window sums, at the image border t
                 CHECK(fast.sb[k] == sb);
                 CHECK(fast.sbb[k] == sbb);
                 CHECK(fast.sab[k] == sab);
+                CHECK(columns.sb[k] == sb);
+                CHECK(columns.sbb[k] == sbb);
+                CHECK(columns.sab[k] == sab);
                 CHECK(portable.sb[k] == sb);
                 CHECK(portable.sbb[k] == sbb);
                 CHECK(portable.sab[k] == sab);
