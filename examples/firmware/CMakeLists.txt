@@ -5,7 +5,8 @@
 #   firmware_<core>_run              runs the image in qemu: exit status 0 AND the pass line
 #   firmware_<core>_instructions     the same run under qemu -icount shift=0: instructions per
 #                                    frame, checked against a known loop (M7; M4 on request)
-#   firmware_<core>_footprint        sizes from the ELF against the 256 KiB RAM / flash budget
+#   firmware_<core>_footprint        sizes from the ELF against the RAM / flash budget: 160 KiB
+#                                    each in MinSizeRel (CI's build), 256 KiB otherwise
 #   firmware_<core>_heap_stub_negative_control  a program that allocates must fail to link
 #   firmware_<core>_no_soft_double   (Cortex-M4 only) engine code calls no __aeabi_d* helper
 
@@ -135,9 +136,17 @@ else()
   endif()
 endif()
 
+# The budget: issue 15's 160 KiB of RAM and of flash for the image built for
+# size (MinSizeRel, -Os: how CI builds it), the board's 256 KiB for a build
+# optimised for speed (Release, -O3: some 45 KB more code on the same engine).
+if(CMAKE_BUILD_TYPE STREQUAL "MinSizeRel")
+  set(_fw_budget 163840)
+else()
+  set(_fw_budget 262144)
+endif()
 add_test(NAME ${_fw_test}_footprint
   COMMAND ${CMAKE_COMMAND} -DSIZE=${DIDSLAM_SIZE} -DNM=${DIDSLAM_FW_NM}
-          -DELF=$<TARGET_FILE:didslam_firmware> -DRAM_BUDGET=262144 -DFLASH_BUDGET=262144
+          -DELF=$<TARGET_FILE:didslam_firmware> -DRAM_BUDGET=${_fw_budget} -DFLASH_BUDGET=${_fw_budget}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_footprint.cmake)
 
 # Negative control of the heap stub: not part of `all`; the test builds it

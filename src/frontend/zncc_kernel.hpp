@@ -126,8 +126,13 @@ inline void znccBlockSumsColumns(const Patch& patch, const std::uint8_t* topLeft
   // a_P = 0 of an odd patch width.
   std::int16_t bw[kCols + 1];
   bw[kCols] = 0;
+  // The loops over columns, pairs and windows have fixed trip counts and
+  // are unrolled whole even where the build optimises for size (-O2, the
+  // microcontroller configuration): the accumulators then stay in
+  // registers, which is most of this kernel's speed.
   for (int r = 0; r < P; ++r) {
     const std::uint8_t* row = topLeft + r * stride;
+#pragma GCC unroll 32
     for (int c = 0; c < kCols; ++c) {
       const std::int32_t bv = row[c];
       bw[c] = std::int16_t(bv);
@@ -135,6 +140,7 @@ inline void znccBlockSumsColumns(const Patch& patch, const std::uint8_t* topLeft
       colBB[c] += bv * bv;
     }
     const std::uint8_t* ar = a + r * P;
+#pragma GCC unroll 16
     for (int p = 0; p < kPairs; ++p) {
       const int c = 2 * p;
       const std::int32_t a0 = ar[c];
@@ -142,12 +148,14 @@ inline void znccBlockSumsColumns(const Patch& patch, const std::uint8_t* topLeft
 #if defined(__ARM_FEATURE_SIMD32)
       // Halfword 0 of a word is the lower address (little-endian).
       const int16x2_t w = int16x2_t(std::uint32_t(a0) | (std::uint32_t(a1) << 16));
+#pragma GCC unroll 8
       for (int k = 0; k < N; ++k) {
         int16x2_t b;
         std::memcpy(&b, bw + c + k, sizeof b);
         sab[k] = __smlad(b, w, sab[k]);
       }
 #else
+#pragma GCC unroll 8
       for (int k = 0; k < N; ++k) sab[k] += a0 * bw[c + k] + a1 * bw[c + k + 1];
 #endif
     }
