@@ -14,6 +14,7 @@
 #include <cstdint>
 
 #include "frontend/coarse_zncc.hpp"
+#include "frontend/region_scan.hpp"
 #include "frontend/scan_result.hpp"
 
 namespace didslam {
@@ -135,15 +136,14 @@ Status coarseToFine(const Patch& patch, const GreyImageView& image, const Search
     const int reach = stride / 2;
     const int ya = std::max(kept[k].y - reach, region.y_min);
     const int yb = std::min(kept[k].y + reach, region.y_max);
-    for (int y = ya; y <= yb; ++y) {
-      int x0, x1;
+    const int xa = std::max(region.x_min, kept[k].x - reach);
+    const int xb = std::min(region.x_max, kept[k].x + reach);
+    const auto cellSpan = [&region, xa, xb](int y, int& x0, int& x1) {
       region.span(y, x0, x1);
-      x0 = std::max(x0, kept[k].x - reach);
-      x1 = std::min(x1, kept[k].x + reach);
-      if (x1 < x0) continue;
-      frontend::detail::scanRow(patch, image, y, x0, x1, best);
-      evaluated += x1 - x0 + 1;
-    }
+      x0 = std::max(x0, xa);
+      x1 = std::min(x1, xb);
+    };
+    evaluated += frontend::detail::scanRegion(patch, image, ya, yb, xa, xb, cellSpan, best);
   }
   return frontend::detail::concludeScan<S>(patch, image, best, evaluated, params.tau_ncc,
                                           params.subpixel, result);
@@ -212,6 +212,8 @@ Status activeSearch(const Patch& patch, const GreyImageView& image, const Vec2<S
   std::int16_t cachedX0[kCachedRows];
   std::int16_t cachedX1[kCachedRows];
   int count = 0;
+  int xa = region.x_max + 1;  // the columns the spans reach
+  int xb = region.x_min - 1;
   for (int y = y0; y <= y1; ++y) {
     int x0, x1;
     region.span(y, x0, x1);
@@ -219,7 +221,11 @@ Status activeSearch(const Patch& patch, const GreyImageView& image, const Vec2<S
       cachedX0[y - y0] = std::int16_t(x0);
       cachedX1[y - y0] = std::int16_t(x1);
     }
-    if (x1 >= x0) count += x1 - x0 + 1;
+    if (x1 >= x0) {
+      count += x1 - x0 + 1;
+      xa = std::min(xa, x0);
+      xb = std::max(xb, x1);
+    }
   }
   result.region_pixels = count;
   if (S(count) > params.max_search_area_px) {
@@ -240,19 +246,16 @@ Status activeSearch(const Patch& patch, const GreyImageView& image, const Vec2<S
   // Algorithm 5: keep the best ZNCC over the region (first in raster order
   // on ties, so the result is deterministic).
   frontend::detail::ScanBest best;
-  int evaluated = 0;
-  for (int y = y0; y <= y1; ++y) {
-    int x0, x1;
+  const auto ellipseSpan = [&](int y, int& x0, int& x1) {
     if (y - y0 < cachedRows) {
       x0 = cachedX0[y - y0];
       x1 = cachedX1[y - y0];
     } else {
       region.span(y, x0, x1);
     }
-    if (x1 < x0) continue;
-    frontend::detail::scanRow(patch, image, y, x0, x1, best);
-    evaluated += x1 - x0 + 1;
-  }
+  };
+  const int evaluated =
+      frontend::detail::scanRegion(patch, image, y0, y1, xa, xb, ellipseSpan, best);
   return frontend::detail::concludeScan<S>(patch, image, best, evaluated, params.tau_ncc,
                                           params.subpixel, result);
 }

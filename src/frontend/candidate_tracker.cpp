@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "frontend/region_scan.hpp"
 #include "frontend/scan_result.hpp"
 
 namespace didslam {
@@ -89,13 +90,11 @@ Status trackPatch(const Patch& patch, const GreyImageView& image, const Vec2<S>&
   const int y1 = clampToInt(S(cy + w), yMin - 1, yMax);
 
   frontend::detail::ScanBest best;
-  int evaluated = 0;
-  if (x0 <= x1) {
-    for (int y = y0; y <= y1; ++y) {
-      frontend::detail::scanRow(patch, image, y, x0, x1, best);
-      evaluated += x1 - x0 + 1;
-    }
-  }
+  const auto wholeRow = [x0, x1](int, int& row_x0, int& row_x1) {
+    row_x0 = x0;
+    row_x1 = x1;
+  };
+  const int evaluated = frontend::detail::scanRegion(patch, image, y0, y1, x0, x1, wholeRow, best);
   result.region_pixels = evaluated;
   return frontend::detail::concludeScan<S>(patch, image, best, evaluated, params.tau_ncc,
                                           params.subpixel, result);

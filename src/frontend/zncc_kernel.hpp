@@ -101,6 +101,47 @@ inline void znccBlockSumsPortable(const Patch& patch, const std::uint8_t* topLef
   }
 }
 
+namespace columns {
+
+inline constexpr int kCols = Patch::kSize + kZnccBlock - 1;  // columns under a block
+inline constexpr int kPairs = (Patch::kSize + 1) / 2;  // patch columns (c, c + 1); a_P = 0
+
+// Σab of one patch row `ar` against one widened image row `bw` (kCols + 1
+// values, the last 0), for the kZnccBlock windows. The loops have fixed
+// trip counts and are unrolled whole even where the build optimises for
+// size (MinSizeRel, the microcontroller configuration): the accumulators
+// then stay in registers, which is most of this kernel's speed.
+inline void crossRow(const std::uint8_t* ar, const std::int16_t* bw, std::int32_t* sab) {
+  constexpr int P = Patch::kSize;
+#pragma GCC unroll 16
+  for (int p = 0; p < kPairs; ++p) {
+    const int c = 2 * p;
+    const std::int32_t a0 = ar[c];
+    const std::int32_t a1 = c + 1 < P ? std::int32_t(ar[c + 1]) : 0;
+#if defined(__ARM_FEATURE_SIMD32)
+    // Halfword 0 of a word is the lower address (little-endian).
+    const int16x2_t w = int16x2_t(std::uint32_t(a0) | (std::uint32_t(a1) << 16));
+#pragma GCC unroll 8
+    for (int k = 0; k < kZnccBlock; ++k) {
+      int16x2_t b;
+      std::memcpy(&b, bw + c + k, sizeof b);
+      sab[k] = __smlad(b, w, sab[k]);
+    }
+#else
+#pragma GCC unroll 8
+    for (int k = 0; k < kZnccBlock; ++k) sab[k] += a0 * bw[c + k] + a1 * bw[c + k + 1];
+#endif
+  }
+}
+
+// Image row `row`'s kCols pixels widened into bw.
+inline void widenRow(const std::uint8_t* row, std::int16_t* bw) {
+#pragma GCC unroll 32
+  for (int c = 0; c < kCols; ++c) bw[c] = std::int16_t(row[c]);
+}
+
+}  // namespace columns
+
 /// The kernel where SSE2 is not (ARM). As in the SSE2 kernel, Σb and Σb²
 /// do not depend on the patch (SPEC §4): the P + kZnccBlock − 1 columns
 /// under the block are summed over the P rows once, and each window's two
@@ -113,10 +154,9 @@ inline void znccBlockSumsPortable(const Patch& patch, const std::uint8_t* topLef
 /// the portable kernel bit for bit (a test checks it on every target).
 inline void znccBlockSumsColumns(const Patch& patch, const std::uint8_t* topLeft, int stride,
                                  BlockSums& out) {
+  using namespace columns;
   constexpr int P = Patch::kSize;
   constexpr int N = kZnccBlock;
-  constexpr int kCols = P + N - 1;     // columns under the block
-  constexpr int kPairs = (P + 1) / 2;  // patch columns (c, c + 1) per row; a_P = 0
   static_assert(255 <= 32767, "a widened pixel must fit a signed 16-bit lane");
   const std::uint8_t* a = patch.pixels();
   std::int32_t colB[kCols] = {};
@@ -126,39 +166,16 @@ inline void znccBlockSumsColumns(const Patch& patch, const std::uint8_t* topLeft
   // a_P = 0 of an odd patch width.
   std::int16_t bw[kCols + 1];
   bw[kCols] = 0;
-  // The loops over columns, pairs and windows have fixed trip counts and
-  // are unrolled whole even where the build optimises for size (-O2, the
-  // microcontroller configuration): the accumulators then stay in
-  // registers, which is most of this kernel's speed.
   for (int r = 0; r < P; ++r) {
     const std::uint8_t* row = topLeft + r * stride;
+    widenRow(row, bw);
 #pragma GCC unroll 32
     for (int c = 0; c < kCols; ++c) {
-      const std::int32_t bv = row[c];
-      bw[c] = std::int16_t(bv);
+      const std::int32_t bv = bw[c];
       colB[c] += bv;
       colBB[c] += bv * bv;
     }
-    const std::uint8_t* ar = a + r * P;
-#pragma GCC unroll 16
-    for (int p = 0; p < kPairs; ++p) {
-      const int c = 2 * p;
-      const std::int32_t a0 = ar[c];
-      const std::int32_t a1 = c + 1 < P ? std::int32_t(ar[c + 1]) : 0;
-#if defined(__ARM_FEATURE_SIMD32)
-      // Halfword 0 of a word is the lower address (little-endian).
-      const int16x2_t w = int16x2_t(std::uint32_t(a0) | (std::uint32_t(a1) << 16));
-#pragma GCC unroll 8
-      for (int k = 0; k < N; ++k) {
-        int16x2_t b;
-        std::memcpy(&b, bw + c + k, sizeof b);
-        sab[k] = __smlad(b, w, sab[k]);
-      }
-#else
-#pragma GCC unroll 8
-      for (int k = 0; k < N; ++k) sab[k] += a0 * bw[c + k] + a1 * bw[c + k + 1];
-#endif
-    }
+    crossRow(a + r * P, bw, sab);
   }
   std::int32_t sb = 0;
   std::int32_t sbb = 0;
@@ -174,6 +191,22 @@ inline void znccBlockSumsColumns(const Patch& patch, const std::uint8_t* topLeft
     out.sb[k] = sb;
     out.sbb[k] = sbb;
     out.sab[k] = sab[k];
+  }
+}
+
+/// Σab alone of the kZnccBlock windows from `topLeft` (the same as
+/// znccBlockSumsColumns' sab), for a scan that keeps Σb and Σb² as column
+/// sums of its own (region_scan.hpp).
+inline void znccBlockCrossColumns(const Patch& patch, const std::uint8_t* topLeft, int stride,
+                                  std::int32_t* sab) {
+  using namespace columns;
+  constexpr int P = Patch::kSize;
+  for (int k = 0; k < kZnccBlock; ++k) sab[k] = 0;
+  std::int16_t bw[kCols + 1];
+  bw[kCols] = 0;
+  for (int r = 0; r < P; ++r) {
+    widenRow(topLeft + r * stride, bw);
+    crossRow(patch.pixels() + r * P, bw, sab);
   }
 }
 
@@ -341,7 +374,42 @@ inline void znccBlockSumsSse2(const Patch& patch, const std::uint8_t* topLeft, i
     }
   }
 }
+
+/// Σab alone of the 8 windows from `topLeft`, as znccBlockSumsSse2 forms it
+/// (the same rows widened, the same crossRow), for a scan that keeps Σb and
+/// Σb² as column sums of its own (region_scan.hpp).
+inline void znccBlockCrossSse2(const Patch& patch, const std::uint8_t* topLeft, int stride,
+                               std::int32_t* sab) {
+  using namespace sse2;
+  constexpr int P = Patch::kSize;
+  const __m128i zero = _mm_setzero_si128();
+  __m128i sabEven = zero;
+  __m128i sabOdd = zero;
+  // Zero past the kCols pixels, read only against a zero weight.
+  alignas(16) std::int16_t bw[kRowBuffer];
+  for (int i = 0; i < kRowBuffer; i += 8) _mm_store_si128(reinterpret_cast<__m128i*>(&bw[i]), zero);
+  for (int r = 0; r < P; ++r) {
+    const std::uint8_t* row = topLeft + r * stride;
+    for (int j = 0; j < kChunks; ++j) {
+      const int c = chunkStart(j);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(&bw[c]), _mm_unpacklo_epi8(load8(row + c), zero));
+    }
+    crossRow(patch.pixels() + r * P, bw, sabEven, sabOdd);
+  }
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(sab), _mm_unpacklo_epi32(sabEven, sabOdd));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(sab + 4), _mm_unpackhi_epi32(sabEven, sabOdd));
+}
 #endif
+
+/// Σab of a block by the target's kernel.
+inline void znccBlockCross(const Patch& patch, const std::uint8_t* topLeft, int stride,
+                           std::int32_t* sab) {
+#if defined(__SSE2__)
+  znccBlockCrossSse2(patch, topLeft, stride, sab);
+#else
+  znccBlockCrossColumns(patch, topLeft, stride, sab);
+#endif
+}
 
 /// On SSE2 (every x86-64) the kernel above, about a third of the
 /// instructions of the three sums accumulated together per pixel; elsewhere

@@ -10,6 +10,7 @@
 
 #include "frontend/frontend_images.hpp"
 #include "frontend/coarse_zncc.hpp"
+#include "frontend/region_scan.hpp"
 #include "frontend/zncc_kernel.hpp"
 
 using namespace didslam;
@@ -329,6 +330,88 @@ TEST_CASE("every block kernel gives the direct window sums, at the image border 
   }
   CHECK(blocks > 500);
   CHECK(runs > 500);
+}
+
+namespace {
+
+// Wider than a region scan keeps column sums for (its fallback), the image
+// again at the very end of the buffer.
+constexpr int kWideW = 180;
+constexpr int kWideH = 40;
+std::uint8_t gWide[kWideW * kWideH];
+
+}  // namespace
+
+TEST_CASE("a region scan finds what a raster scan of single windows finds") {
+  using frontend::detail::ScanBest;
+  const GreyImageView v{gWide, kWideW, kWideH, kWideW};
+  // Regions: a rectangle, a slanted ellipse-like band with empty rows, one
+  // against the right edge (blocks shifted left), one against the left,
+  // and one too wide for the column sums (row by row).
+  struct Region {
+    int y0, y1, xa, xb;
+    int slant;  // 0: every row [xa, xb]; else rows narrowed and shifted with y
+  };
+  const Region regions[] = {{10, 30, 40, 100, 0},       {8, 31, 20, 110, 3},
+                            {6, 33, kWideW - 1 - H - 40, kWideW - 1 - H, 0},
+                            {H, kWideH - 1 - H, H, H + 20, 2},
+                            {12, 20, H, kWideW - 1 - H, 0}};
+  int ties = 0;
+  for (int pattern = 0; pattern < 5; ++pattern) {
+    for (int y = 0; y < kWideH; ++y)
+      for (int x = 0; x < kWideW; ++x) gWide[y * kWideW + x] = pixelOf(pattern, x, y);
+    // Patches: one cut from the image (a clear peak), and the checkerboard
+    // (on pattern 4 every other window has the same best score: the first
+    // in raster order must win).
+    for (int patchKind = 0; patchKind < 2; ++patchKind) {
+      Patch p;
+      if (patchKind == 0) {
+        REQUIRE(p.extract(v, 67, 19) == Status::kOk);
+      } else {
+        std::uint8_t pix[Patch::kPixels];
+        for (int i = 0; i < Patch::kPixels; ++i)
+          pix[i] = std::uint8_t((((i % Patch::kSize) + (i / Patch::kSize)) & 1) ? 255 : 0);
+        REQUIRE(p.assign(pix) == Status::kOk);
+      }
+      for (const Region& g : regions) {
+        const auto span = [&g](int y, int& x0, int& x1) {
+          x0 = g.xa;
+          x1 = g.xb;
+          if (g.slant == 0) return;
+          const int d = (y - g.y0) * g.slant;
+          x0 = g.xa + d / 2;
+          x1 = g.xb - (g.y1 - y) * g.slant / 3;
+          if ((y % 7) == 3) x1 = x0 - 1;  // an empty row
+        };
+        ScanBest want;
+        int wantEvaluated = 0;
+        int atBest = 0;  // windows with the winning score
+        for (int y = g.y0; y <= g.y1; ++y) {
+          int x0, x1;
+          span(y, x0, x1);
+          for (int x = x0; x <= x1; ++x) {
+            const float score = frontend::detail::znccAt(p, v.row(y - H) + (x - H), v.stride);
+            ++wantEvaluated;
+            if (score > want.score) {
+              want = ScanBest{score, x, y};
+              atBest = 1;
+            } else if (score == want.score) {
+              ++atBest;
+            }
+          }
+        }
+        if (atBest > 1 && want.score > 0.9f) ++ties;
+        ScanBest got;
+        const int evaluated =
+            frontend::detail::scanRegion(p, v, g.y0, g.y1, g.xa, g.xb, span, got);
+        CHECK(evaluated == wantEvaluated);
+        CHECK(got.score == want.score);
+        CHECK(got.x == want.x);
+        CHECK(got.y == want.y);
+      }
+    }
+  }
+  CHECK(ties > 0);  // the tie rule was exercised
 }
 
 TEST_CASE("the half-resolution score is ZNCC over 2x2 block sums") {
