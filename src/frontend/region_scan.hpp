@@ -69,6 +69,7 @@ inline int scanRegion(const Patch& patch, const GreyImageView& image, int y0, in
       colBB[c] += b * b;
     }
   }
+  const PatchPairs pairs(patch);
   for (int y = y0; y <= y1; ++y) {
     if (y > y0) {
       const std::uint8_t* enters = image.row(y + H) + cA;
@@ -89,7 +90,7 @@ inline int scanRegion(const Patch& patch, const GreyImageView& image, int y0, in
       const int xe = std::min(x + N - 1, x1);
       const int start = x + N - 1 > xMax ? xMax - N + 1 : x;
       BlockSums sums;
-      znccBlockCross(patch, top + (start - H), image.stride, sums.sab);
+      znccBlockCross(pairs, top + (start - H), image.stride, sums.sab);
       // Window k covers columns start − H + k .. start + H + k.
       const int base = start - H - cA;
       std::int32_t sb = 0;

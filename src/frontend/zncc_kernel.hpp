@@ -111,27 +111,42 @@ inline constexpr int kPairs = (Patch::kSize + 1) / 2;  // patch columns (c, c + 
 // trip counts and are unrolled whole even where the build optimises for
 // size (MinSizeRel, the microcontroller configuration): the accumulators
 // then stay in registers, which is most of this kernel's speed.
-inline void crossRow(const std::uint8_t* ar, const std::int16_t* bw, std::int32_t* sab) {
-  constexpr int P = Patch::kSize;
+inline std::int32_t pairWeight(const std::uint8_t* ar, int p) {
+  const int c = 2 * p;
+  const std::uint32_t a0 = ar[c];
+  const std::uint32_t a1 = c + 1 < Patch::kSize ? std::uint32_t(ar[c + 1]) : 0u;
+  // Halfword 0 of a word is the lower address (little-endian), as SMLAD
+  // reads the pair (b_c, b_c+1) below.
+  return std::int32_t(a0 | (a1 << 16));
+}
+
+// The same with the row's pair weights formed (pairWeight, one per pair).
+inline void crossRowWeights(const std::int32_t* w, const std::int16_t* bw, std::int32_t* sab) {
 #pragma GCC unroll 16
   for (int p = 0; p < kPairs; ++p) {
     const int c = 2 * p;
-    const std::int32_t a0 = ar[c];
-    const std::int32_t a1 = c + 1 < P ? std::int32_t(ar[c + 1]) : 0;
 #if defined(__ARM_FEATURE_SIMD32)
-    // Halfword 0 of a word is the lower address (little-endian).
-    const int16x2_t w = int16x2_t(std::uint32_t(a0) | (std::uint32_t(a1) << 16));
+    const int16x2_t wp = w[p];
 #pragma GCC unroll 8
     for (int k = 0; k < kZnccBlock; ++k) {
       int16x2_t b;
       std::memcpy(&b, bw + c + k, sizeof b);
-      sab[k] = __smlad(b, w, sab[k]);
+      sab[k] = __smlad(b, wp, sab[k]);
     }
 #else
+    const std::int32_t a0 = w[p] & 0xffff;
+    const std::int32_t a1 = w[p] >> 16;
 #pragma GCC unroll 8
     for (int k = 0; k < kZnccBlock; ++k) sab[k] += a0 * bw[c + k] + a1 * bw[c + k + 1];
 #endif
   }
+}
+
+inline void crossRow(const std::uint8_t* ar, const std::int16_t* bw, std::int32_t* sab) {
+  std::int32_t w[kPairs];
+#pragma GCC unroll 16
+  for (int p = 0; p < kPairs; ++p) w[p] = pairWeight(ar, p);
+  crossRowWeights(w, bw, sab);
 }
 
 // Image row `row`'s kCols pixels widened into bw.
@@ -191,22 +206,6 @@ inline void znccBlockSumsColumns(const Patch& patch, const std::uint8_t* topLeft
     out.sb[k] = sb;
     out.sbb[k] = sbb;
     out.sab[k] = sab[k];
-  }
-}
-
-/// Σab alone of the kZnccBlock windows from `topLeft` (the same as
-/// znccBlockSumsColumns' sab), for a scan that keeps Σb and Σb² as column
-/// sums of its own (region_scan.hpp).
-inline void znccBlockCrossColumns(const Patch& patch, const std::uint8_t* topLeft, int stride,
-                                  std::int32_t* sab) {
-  using namespace columns;
-  constexpr int P = Patch::kSize;
-  for (int k = 0; k < kZnccBlock; ++k) sab[k] = 0;
-  std::int16_t bw[kCols + 1];
-  bw[kCols] = 0;
-  for (int r = 0; r < P; ++r) {
-    widenRow(topLeft + r * stride, bw);
-    crossRow(patch.pixels() + r * P, bw, sab);
   }
 }
 
@@ -278,18 +277,25 @@ inline __m128i pairWeight(const std::uint8_t* ar, const __m128i* rowPairs, int p
 // read at 16-bit offset c, lanes (2j, 2j + 1) are the pixels in columns
 // c, c + 1 of window 2j; read at c + 1, those of window 2j + 1. One pmaddwd
 // per four windows forms a_c b_c + a_c+1 b_c+1 exactly in 32 bits.
+// The same with the row's pair weights formed (pairWeight, one per pair).
+inline void crossRowWeights(const __m128i* w, const std::int16_t* bw, __m128i& sabEven,
+                            __m128i& sabOdd) {
+  for (int p = 0; p < kPairs; ++p) {
+    const int c = 2 * p;
+    sabEven = _mm_add_epi32(
+        sabEven, _mm_madd_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(bw + c)), w[p]));
+    sabOdd = _mm_add_epi32(
+        sabOdd, _mm_madd_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(bw + c + 1)), w[p]));
+  }
+}
+
 inline void crossRow(const std::uint8_t* ar, const std::int16_t* bw, __m128i& sabEven,
                      __m128i& sabOdd) {
   __m128i rowPairs[kRowChunks];
   patchRowPairs(ar, rowPairs);
-  for (int p = 0; p < kPairs; ++p) {
-    const __m128i w = pairWeight(ar, rowPairs, p);
-    const int c = 2 * p;
-    sabEven = _mm_add_epi32(
-        sabEven, _mm_madd_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(bw + c)), w));
-    sabOdd = _mm_add_epi32(
-        sabOdd, _mm_madd_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(bw + c + 1)), w));
-  }
+  __m128i w[kPairs];
+  for (int p = 0; p < kPairs; ++p) w[p] = pairWeight(ar, rowPairs, p);
+  crossRowWeights(w, bw, sabEven, sabOdd);
 }
 
 }  // namespace sse2
@@ -374,14 +380,43 @@ inline void znccBlockSumsSse2(const Patch& patch, const std::uint8_t* topLeft, i
     }
   }
 }
+#endif
 
-/// Σab alone of the 8 windows from `topLeft`, as znccBlockSumsSse2 forms it
-/// (the same rows widened, the same crossRow), for a scan that keeps Σb and
-/// Σb² as column sums of its own (region_scan.hpp).
-inline void znccBlockCrossSse2(const Patch& patch, const std::uint8_t* topLeft, int stride,
-                               std::int32_t* sab) {
-  using namespace sse2;
+/// The patch's pixel pairs (a_c, a_c+1) of every row as the target's Σab
+/// kernel multiplies them, formed once for a whole scan rather than once
+/// per block: broadcast into four 16-bit pairs on SSE2 (1 KB), packed into
+/// one word elsewhere (264 B).
+struct PatchPairs {
+  static constexpr int kPairs = (Patch::kSize + 1) / 2;
+#if defined(__SSE2__)
+  __m128i w[Patch::kSize][kPairs];
+#else
+  std::int32_t w[Patch::kSize][kPairs];
+#endif
+  explicit PatchPairs(const Patch& patch) {
+    constexpr int P = Patch::kSize;
+    for (int r = 0; r < P; ++r) {
+      const std::uint8_t* ar = patch.pixels() + r * P;
+#if defined(__SSE2__)
+      __m128i rowPairs[sse2::kRowChunks];
+      sse2::patchRowPairs(ar, rowPairs);
+      for (int p = 0; p < kPairs; ++p) w[r][p] = sse2::pairWeight(ar, rowPairs, p);
+#else
+      for (int p = 0; p < kPairs; ++p) w[r][p] = columns::pairWeight(ar, p);
+#endif
+    }
+  }
+};
+
+/// Σab alone of the kZnccBlock windows from `topLeft` — the same rows
+/// widened and multiplied as in the target's block kernel
+/// (znccBlockSums), so the same sums — for a scan that keeps Σb and Σb² as
+/// column sums of its own (region_scan.hpp).
+inline void znccBlockCross(const PatchPairs& pairs, const std::uint8_t* topLeft, int stride,
+                           std::int32_t* sab) {
   constexpr int P = Patch::kSize;
+#if defined(__SSE2__)
+  using namespace sse2;
   const __m128i zero = _mm_setzero_si128();
   __m128i sabEven = zero;
   __m128i sabOdd = zero;
@@ -394,20 +429,19 @@ inline void znccBlockCrossSse2(const Patch& patch, const std::uint8_t* topLeft, 
       const int c = chunkStart(j);
       _mm_storeu_si128(reinterpret_cast<__m128i*>(&bw[c]), _mm_unpacklo_epi8(load8(row + c), zero));
     }
-    crossRow(patch.pixels() + r * P, bw, sabEven, sabOdd);
+    crossRowWeights(pairs.w[r], bw, sabEven, sabOdd);
   }
   _mm_storeu_si128(reinterpret_cast<__m128i*>(sab), _mm_unpacklo_epi32(sabEven, sabOdd));
   _mm_storeu_si128(reinterpret_cast<__m128i*>(sab + 4), _mm_unpackhi_epi32(sabEven, sabOdd));
-}
-#endif
-
-/// Σab of a block by the target's kernel.
-inline void znccBlockCross(const Patch& patch, const std::uint8_t* topLeft, int stride,
-                           std::int32_t* sab) {
-#if defined(__SSE2__)
-  znccBlockCrossSse2(patch, topLeft, stride, sab);
 #else
-  znccBlockCrossColumns(patch, topLeft, stride, sab);
+  using namespace columns;
+  for (int k = 0; k < kZnccBlock; ++k) sab[k] = 0;
+  std::int16_t bw[kCols + 1];
+  bw[kCols] = 0;
+  for (int r = 0; r < P; ++r) {
+    widenRow(topLeft + r * stride, bw);
+    crossRowWeights(pairs.w[r], bw, sab);
+  }
 #endif
 }
 

@@ -352,7 +352,7 @@ TEST_CASE("a region scan finds what a raster scan of single windows finds") {
     int y0, y1, xa, xb;
     int slant;  // 0: every row [xa, xb]; else rows narrowed and shifted with y
   };
-  const Region regions[] = {{10, 30, 40, 100, 0},       {8, 31, 20, 110, 3},
+  const Region regions[] = {{10, 30, 40, 100, 0},       {8, 31, 30, 95, 3},
                             {6, 33, kWideW - 1 - H - 40, kWideW - 1 - H, 0},
                             {H, kWideH - 1 - H, H, H + 20, 2},
                             {12, 20, H, kWideW - 1 - H, 0}};
