@@ -4,6 +4,7 @@ target_sources(didslam_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/patch.cpp
   ${CMAKE_CURRENT_LIST_DIR}/patch_source.cpp
   ${CMAKE_CURRENT_LIST_DIR}/zncc.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/region_scan.cpp
   ${CMAKE_CURRENT_LIST_DIR}/peak_refinement.cpp
   ${CMAKE_CURRENT_LIST_DIR}/active_search.cpp
   ${CMAKE_CURRENT_LIST_DIR}/candidate_tracker.cpp

@@ -539,24 +539,6 @@ struct ScanBest {
   int y = 0;
 };
 
-/// Scores the windows centred on (x, y), x in [x0, x1] (every one must fit
-/// in the image), in increasing x, into `best`.
-inline void scanRow(const Patch& patch, const GreyImageView& image, int y, int x0, int x1,
-                    ScanBest& best) {
-  for (int x = x0; x <= x1; x += kZnccBlock) {
-    const int xe = x + kZnccBlock - 1 < x1 ? x + kZnccBlock - 1 : x1;
-    float scores[kZnccBlock];
-    scoreRun(patch, image, y, x, xe, scores);
-    for (int k = 0; k <= xe - x; ++k) {
-      if (scores[k] > best.score) {
-        best.score = scores[k];
-        best.x = x + k;
-        best.y = y;
-      }
-    }
-  }
-}
-
 /// ZNCC with the window centred on (x, y); the window must fit.
 inline float znccCentred(const Patch& patch, const GreyImageView& image, int x, int y) {
   return znccAt(patch, image.row(y - Patch::kHalf) + (x - Patch::kHalf), image.stride);

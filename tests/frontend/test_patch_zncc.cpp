@@ -412,6 +412,26 @@ TEST_CASE("a region scan finds what a raster scan of single windows finds") {
     }
   }
   CHECK(ties > 0);  // the tie rule was exercised
+  // An image narrower than a block of windows (5 positions a row).
+  const GreyImageView narrow{gWide + kWideW * kWideH - 15 * 20, 15, 20, 15};
+  Patch p;
+  REQUIRE(p.extract(narrow, 7, 9) == Status::kOk);
+  ScanBest want;
+  for (int y = H; y <= 20 - 1 - H; ++y)
+    for (int x = H; x <= 15 - 1 - H; ++x) {
+      const float score = frontend::detail::znccAt(p, narrow.row(y - H) + (x - H), narrow.stride);
+      if (score > want.score) want = ScanBest{score, x, y};
+    }
+  ScanBest got;
+  const auto all = [](int, int& x0, int& x1) {
+    x0 = H;
+    x1 = 15 - 1 - H;
+  };
+  CHECK(frontend::detail::scanRegion(p, narrow, H, 20 - 1 - H, H, 15 - 1 - H, all, got) ==
+        5 * (20 - 2 * H));
+  CHECK(got.score == want.score);
+  CHECK(got.x == want.x);
+  CHECK(got.y == want.y);
 }
 
 TEST_CASE("the half-resolution score is ZNCC over 2x2 block sums") {
