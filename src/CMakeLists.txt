@@ -40,6 +40,13 @@ target_compile_options(didslam_core PRIVATE
   -Wall -Wextra -Wpedantic -Wshadow -Wdouble-promotion
   -fno-exceptions -fno-rtti
   $<$<CXX_COMPILER_ID:GNU>:-fstack-usage>)
+# Bare metal: every function and object in a section of its own, so that a
+# firmware linked with --gc-sections keeps only what it calls of the core
+# (not, say, the double-precision instantiations a float engine never
+# reaches: 4 KB of a Cortex-M4 image).
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  target_compile_options(didslam_core PRIVATE -ffunction-sections -fdata-sections)
+endif()
 # Eigen must never reach for the heap on its own; the core also must not pull
 # in Eigen's iostream support.
 target_compile_definitions(didslam_core PRIVATE EIGEN_NO_IO)

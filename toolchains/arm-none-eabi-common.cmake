@@ -11,11 +11,8 @@ set(CMAKE_CXX_COMPILER ${DIDSLAM_TRIPLE}-g++)
 # Compiler checks cannot link a program without a board's startup code.
 set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 
-# Every function and object in a section of its own, so that a firmware
-# linked with --gc-sections keeps only what it calls of the core (not, say,
-# the double-precision instantiations a float engine never reaches).
-set(CMAKE_C_FLAGS_INIT "${DIDSLAM_CPU_FLAGS} -mthumb -ffunction-sections -fdata-sections")
-set(CMAKE_CXX_FLAGS_INIT "${DIDSLAM_CPU_FLAGS} -mthumb -ffunction-sections -fdata-sections")
+set(CMAKE_C_FLAGS_INIT "${DIDSLAM_CPU_FLAGS} -mthumb")
+set(CMAKE_CXX_FLAGS_INIT "${DIDSLAM_CPU_FLAGS} -mthumb")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "--specs=nano.specs")
 
 set(CMAKE_FIND_ROOT_PATH /usr/lib/${DIDSLAM_TRIPLE})

@@ -11,10 +11,15 @@
 namespace didslam::frontend::detail {
 
 /// Image columns a region scan can keep column sums for: a region up to
-/// kMaxScanColumns − (P − 1) − 2 (kZnccBlock − 1) windows wide (103 with the
+/// kMaxScanColumns − (P − 1) − 2 (kZnccBlock − 1) windows wide (104 with the
 /// 11-pixel patch; candidate tracking's widest window is 65). A wider one is
 /// scanned a row at a time in pieces that fit, with the same result.
 inline constexpr int kMaxScanColumns = 128;
+// The scan's stack (the column sums and PatchPairs: 8 P (P + 1) B on SSE2)
+// and the pieces of a wide row are sized for patches up to 31 pixels.
+static_assert(Patch::kSize <= 31, "the region scan is sized for patches of at most 31 pixels");
+static_assert(kMaxScanColumns - (Patch::kSize - 1) - 2 * (kZnccBlock - 1) >= kZnccBlock,
+              "a wide row's pieces must hold a block of windows");
 
 /// A row's span for scanRegion(): [x0, x1] of row y (empty when x0 > x1).
 using RowSpanFn = void (*)(const void* context, int y, int& x0, int& x1);

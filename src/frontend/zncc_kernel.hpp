@@ -11,7 +11,10 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
-#if defined(__ARM_FEATURE_SIMD32)
+// SMLAD where the DSP extension has it, on a little-endian core (the
+// kernel reads a pixel pair as one word, the first pixel the low halfword).
+#if defined(__ARM_FEATURE_SIMD32) && !defined(__ARM_BIG_ENDIAN)
+#define DIDSLAM_ZNCC_SMLAD 1
 #include <arm_acle.h>
 
 #include <cstring>
@@ -125,7 +128,7 @@ inline void crossRowWeights(const std::int32_t* w, const std::int16_t* bw, std::
 #pragma GCC unroll 16
   for (int p = 0; p < kPairs; ++p) {
     const int c = 2 * p;
-#if defined(__ARM_FEATURE_SIMD32)
+#if defined(DIDSLAM_ZNCC_SMLAD)
     const int16x2_t wp = w[p];
 #pragma GCC unroll 8
     for (int k = 0; k < kZnccBlock; ++k) {

@@ -346,16 +346,19 @@ TEST_CASE("a region scan finds what a raster scan of single windows finds") {
   using frontend::detail::ScanBest;
   const GreyImageView v{gWide, kWideW, kWideH, kWideW};
   // Regions: a rectangle, a slanted ellipse-like band with empty rows, one
-  // against the right edge (blocks shifted left), one against the left,
-  // and one too wide for the column sums (row by row).
+  // against the right edge down to the last row (blocks shifted left; the
+  // image ends the buffer, so a read past it leaves it), one against the
+  // left, and one too wide for the column sums (row pieces), slanted too.
   struct Region {
     int y0, y1, xa, xb;
     int slant;  // 0: every row [xa, xb]; else rows narrowed and shifted with y
   };
-  const Region regions[] = {{10, 30, 40, 100, 0},       {8, 31, 30, 95, 3},
-                            {6, 33, kWideW - 1 - H - 40, kWideW - 1 - H, 0},
-                            {H, kWideH - 1 - H, H, H + 20, 2},
-                            {12, 20, H, kWideW - 1 - H, 0}};
+  constexpr int yLo = H;
+  constexpr int yHi = kWideH - 1 - H;
+  constexpr int xHi = kWideW - 1 - H;
+  const Region regions[] = {{yLo, yHi, 40, 100, 0},     {yLo + 1, yHi - 1, 30, 95, 3},
+                            {yLo, yHi, xHi - 40, xHi, 0}, {yLo, yHi, H, H + 20, 2},
+                            {yLo + 2, yHi, H, xHi, 2},    {yLo + 3, yLo + 6, H, xHi, 0}};
   int ties = 0;
   for (int pattern = 0; pattern < 5; ++pattern) {
     for (int y = 0; y < kWideH; ++y)
@@ -413,22 +416,25 @@ TEST_CASE("a region scan finds what a raster scan of single windows finds") {
   }
   CHECK(ties > 0);  // the tie rule was exercised
   // An image narrower than a block of windows (5 positions a row).
-  const GreyImageView narrow{gWide + kWideW * kWideH - 15 * 20, 15, 20, 15};
+  constexpr int kNarrowW = Patch::kSize + 4;
+  constexpr int kNarrowH = Patch::kSize + 9;
+  const GreyImageView narrow{gWide + kWideW * kWideH - kNarrowW * kNarrowH, kNarrowW, kNarrowH,
+                             kNarrowW};
   Patch p;
-  REQUIRE(p.extract(narrow, 7, 9) == Status::kOk);
+  REQUIRE(p.extract(narrow, H + 2, H + 4) == Status::kOk);
   ScanBest want;
-  for (int y = H; y <= 20 - 1 - H; ++y)
-    for (int x = H; x <= 15 - 1 - H; ++x) {
+  for (int y = H; y <= kNarrowH - 1 - H; ++y)
+    for (int x = H; x <= kNarrowW - 1 - H; ++x) {
       const float score = frontend::detail::znccAt(p, narrow.row(y - H) + (x - H), narrow.stride);
       if (score > want.score) want = ScanBest{score, x, y};
     }
   ScanBest got;
   const auto all = [](int, int& x0, int& x1) {
     x0 = H;
-    x1 = 15 - 1 - H;
+    x1 = kNarrowW - 1 - H;
   };
-  CHECK(frontend::detail::scanRegion(p, narrow, H, 20 - 1 - H, H, 15 - 1 - H, all, got) ==
-        5 * (20 - 2 * H));
+  CHECK(frontend::detail::scanRegion(p, narrow, H, kNarrowH - 1 - H, H, kNarrowW - 1 - H, all,
+                                     got) == 5 * 10);
   CHECK(got.score == want.score);
   CHECK(got.x == want.x);
   CHECK(got.y == want.y);
