@@ -214,6 +214,64 @@ Mat<typename C::Scalar, 7, 7> Filter<C>::poseCovariance() const {
 }
 
 template <typename C>
+void Filter<C>::formPHtColumns(const FeatureJacobian<S>& J, int slot, S* col0, S* col1) const {
+  // Columns 2j, 2j + 1 of P H^T, dim x 2m: H_j is non-zero only in the pose columns and in y_j's,
+  // so column 2j+a is P_:,pose J_pose^T + P_:,y_j J_y^T — O(dim · 13) each.
+  // Each element gets exactly the sums subtractCombination over the 7 full
+  // pose columns, then over y_j's 6, would give it; only the reading of the
+  // columns from the stored lower triangle is split: the rows below a block
+  // straight down its stored columns, the small diagonal block copied out,
+  // and, for y_j, the rows above its block across the stored triangle,
+  // where the 6 values of each row are adjacent.
+  const int d = dim();
+  constexpr int kP = L::kPoseDim;
+  constexpr int kF = L::kFeatureDim;
+  static_assert(L::kR == 0, "the pose block is the first");
+  S Ppp[kP * kP];  // P_pose,pose, column-major
+  for (int c = 0; c < kP; ++c)
+    for (int r = c; r < kP; ++r) Ppp[r + kP * c] = Ppp[c + kP * r] = Pcol(c)[r];
+  const S* pose_cols[kP];
+  for (int p = 0; p < kP; ++p) pose_cols[p] = Pcol(L::kR + p);
+  const int off = L::feature(slot);
+  // The weights negated (exactly) so the shared subtracting kernel adds.
+  S neg_pose[2 * kP];
+  S neg_y[2 * kF];
+  for (int p = 0; p < kP; ++p)
+    for (int a = 0; a < 2; ++a) neg_pose[a + 2 * p] = -J.J_h_pose(a, p);
+  for (int f = 0; f < kF; ++f)
+    for (int a = 0; a < 2; ++a) neg_y[a + 2 * f] = -J.J_h_yi(a, f);
+  S Pyy[kF * kF];  // P_yj,yj, column-major
+  for (int c = 0; c < kF; ++c)
+    for (int r = c; r < kF; ++r) Pyy[r + kF * c] = Pyy[c + kF * r] = Pcol(off + c)[off + r];
+  const S* y_cols[kF];
+  for (int f = 0; f < kF; ++f) y_cols[f] = Pcol(off + f);
+  // Both columns at once, each P value loaded once for the two (the same
+  // sums, in the same order, as one column at a time).
+  for (int r = 0; r < d; ++r) col0[r] = col1[r] = S(0);
+  dense::subtractCombination2<S>(col0, col1, Ppp, kP, neg_pose, neg_pose + 1, 2, kP, 0, kP);
+  dense::subtractCombinationColumns2<S>(col0, col1, pose_cols, neg_pose, neg_pose + 1, 2, kP, kP,
+                                        d);
+  dense::subtractCombination2<S>(col0 + off, col1 + off, Pyy, kF, neg_y, neg_y + 1, 2, kF, 0,
+                                 kF);
+  dense::subtractCombinationColumns2<S>(col0, col1, y_cols, neg_y, neg_y + 1, 2, kF, off + kF, d);
+  // Rows above y_j's block: P(r, off + f) = P(off + f, r), adjacent in f
+  // in stored column r. Copied, a block of rows at a time, into contiguous
+  // columns, so the shared kernel sums them as it sums a stored column.
+  constexpr int kBlock = 32;
+  S rows_above[kF * kBlock];
+  const S* v = P_ + off;  // Pcol(r) + off, stepping by the column length
+  for (int r0 = 0; r0 < off; r0 += kBlock) {
+    const int nb = off - r0 < kBlock ? off - r0 : kBlock;
+    for (int i = 0; i < nb; ++i) {
+      for (int f = 0; f < kF; ++f) rows_above[f * kBlock + i] = v[f];
+      v += kMaxDim - 1 - (r0 + i);
+    }
+    dense::subtractCombination2<S>(col0 + r0, col1 + r0, rows_above, kBlock, neg_y, neg_y + 1,
+                                   2, kF, 0, nb);
+  }
+}
+
+template <typename C>
 Status Filter<C>::computeInnovation(const Measurement<S>* meas, int m) {
   if (!initialised_ || meas == nullptr || m < 1 || m > kMaxMeasurements)
     return Status::kInvalidArgument;
@@ -227,67 +285,17 @@ Status Filter<C>::computeInnovation(const Measurement<S>* meas, int m) {
       return Status::kNonFinite;
     if (!(mj.sigma_px(0) > S(0)) || !(mj.sigma_px(1) > S(0))) return Status::kInvalidArgument;
   }
-  const int d = dim();
   const int k = 2 * m;
-
-  // P H^T, dim x 2m: H_j is non-zero only in the pose columns and in y_j's,
-  // so column 2j+a is P_:,pose J_pose^T + P_:,y_j J_y^T — O(dim · 13) each.
-  // Each element gets exactly the sums subtractCombination over the 7 full
-  // pose columns, then over y_j's 6, would give it; only the reading of the
-  // columns from the stored lower triangle is split: the rows below a block
-  // straight down its stored columns, the small diagonal block copied out,
-  // and, for y_j, the rows above its block across the stored triangle,
-  // where the 6 values of each row are adjacent.
-  constexpr int kP = L::kPoseDim;
-  constexpr int kF = L::kFeatureDim;
-  static_assert(L::kR == 0, "the pose block is the first");
-  S Ppp[kP * kP];  // P_pose,pose, column-major
-  for (int c = 0; c < kP; ++c)
-    for (int r = c; r < kP; ++r) Ppp[r + kP * c] = Ppp[c + kP * r] = Pcol(c)[r];
-  const S* pose_cols[kP];
-  for (int p = 0; p < kP; ++p) pose_cols[p] = Pcol(L::kR + p);
+  // The Jacobians are kept so that update() can form P H^T's columns again
+  // where the scratch was lent (lendScratchDuringInnovation).
   for (int j = 0; j < m; ++j) {
-    const Measurement<S>& mj = meas[j];
-    const int off = L::feature(mj.feature);
-    // The weights negated (exactly) so the shared subtracting kernel adds.
-    S neg_pose[2 * kP];
-    S neg_y[2 * kF];
-    for (int p = 0; p < kP; ++p)
-      for (int a = 0; a < 2; ++a) neg_pose[a + 2 * p] = -mj.J.J_h_pose(a, p);
-    for (int f = 0; f < kF; ++f)
-      for (int a = 0; a < 2; ++a) neg_y[a + 2 * f] = -mj.J.J_h_yi(a, f);
-    S Pyy[kF * kF];  // P_yj,yj, column-major
-    for (int c = 0; c < kF; ++c)
-      for (int r = c; r < kF; ++r) Pyy[r + kF * c] = Pyy[c + kF * r] = Pcol(off + c)[off + r];
-    const S* y_cols[kF];
-    for (int f = 0; f < kF; ++f) y_cols[f] = Pcol(off + f);
-    S* col0 = &PHt_[(2 * j) * kMaxDim];
-    S* col1 = &PHt_[(2 * j + 1) * kMaxDim];
-    // Both columns at once, each P value loaded once for the two (the same
-    // sums, in the same order, as one column at a time).
-    for (int r = 0; r < d; ++r) col0[r] = col1[r] = S(0);
-    dense::subtractCombination2<S>(col0, col1, Ppp, kP, neg_pose, neg_pose + 1, 2, kP, 0, kP);
-    dense::subtractCombinationColumns2<S>(col0, col1, pose_cols, neg_pose, neg_pose + 1, 2, kP, kP,
-                                          d);
-    dense::subtractCombination2<S>(col0 + off, col1 + off, Pyy, kF, neg_y, neg_y + 1, 2, kF, 0,
-                                   kF);
-    dense::subtractCombinationColumns2<S>(col0, col1, y_cols, neg_y, neg_y + 1, 2, kF, off + kF, d);
-    // Rows above y_j's block: P(r, off + f) = P(off + f, r), adjacent in f
-    // in stored column r. Copied, a block of rows at a time, into contiguous
-    // columns, so the shared kernel sums them as it sums a stored column.
-    constexpr int kBlock = 32;
-    S rows_above[kF * kBlock];
-    const S* v = P_ + off;  // Pcol(r) + off, stepping by the column length
-    for (int r0 = 0; r0 < off; r0 += kBlock) {
-      const int nb = off - r0 < kBlock ? off - r0 : kBlock;
-      for (int i = 0; i < nb; ++i) {
-        for (int f = 0; f < kF; ++f) rows_above[f * kBlock + i] = v[f];
-        v += kMaxDim - 1 - (r0 + i);
-      }
-      dense::subtractCombination2<S>(col0 + r0, col1 + r0, rows_above, kBlock, neg_y, neg_y + 1,
-                                     2, kF, 0, nb);
-    }
+    innovation_J_[j] = meas[j].J;
+    innovation_slot_[j] = meas[j].feature;
   }
+  first_lent_column_ = kMaxRows;
+  for (int j = 0; j < m; ++j)
+    formPHtColumns(innovation_J_[j], innovation_slot_[j], &PHt_[(2 * j) * kMaxDim],
+                   &PHt_[(2 * j + 1) * kMaxDim]);
   // S = H (P H^T) + R (Eq. 10): row block i of H picks the pose rows and
   // y_i's rows of P H^T. Lower triangle, then mirrored.
   for (int i = 0; i < m; ++i) {
@@ -350,11 +358,22 @@ Status Filter<C>::update(const std::uint8_t* accepted) {
   for (int r = 0; r < ka; ++r) w_[r] = g_[idx[r]];
   dense::solveLowerInPlace<S>(Lv, w_);  // w = L^-1 g_A
 
-  // Compact the accepted columns of P H^T to the front (columns only move
-  // left, so in order this is safe), then X = P H_A^T L^-T. Then
-  // W S_AA W^T = X X^T and W g_A = X w, so no inverse is ever formed.
-  for (int c = 0; c < ka; ++c)
-    if (idx[c] != c) std::memcpy(&PHt_[c * kMaxDim], &PHt_[idx[c] * kMaxDim], sizeof(S) * d);
+  // The accepted columns of P H^T to the front: compacted (columns only
+  // move left, so in order this is safe), or formed again from the kept
+  // Jacobians, with the same sums, where the scratch was lent meanwhile (a
+  // column written at c < idx[c] is never a later source). Then
+  // X = P H_A^T L^-T; W S_AA W^T = X X^T and W g_A = X w, so no inverse is
+  // ever formed.
+  for (int c = 0; c < ka; c += 2) {
+    if (idx[c] + 1 >= first_lent_column_) {
+      const int j = idx[c] / 2;
+      formPHtColumns(innovation_J_[j], innovation_slot_[j], &PHt_[c * kMaxDim],
+                     &PHt_[(c + 1) * kMaxDim]);
+    } else if (idx[c] != c) {
+      std::memcpy(&PHt_[c * kMaxDim], &PHt_[idx[c] * kMaxDim], sizeof(S) * d);
+      std::memcpy(&PHt_[(c + 1) * kMaxDim], &PHt_[(idx[c] + 1) * kMaxDim], sizeof(S) * d);
+    }
+  }
   MatrixView<S> X{PHt_, d, ka, kMaxDim};
   dense::solveRightLowerTransposeInPlace<S>(Lv, X);
   rows_ = 0;  // the innovation is consumed (P H^T was overwritten)

@@ -97,8 +97,9 @@ void printEngineParts(const char* name) {
     std::size_t bytes;
   };
   const Part parts[] = {
-      {"Filter (x, packed lower P, P H^T, S factored in place)", sizeof(Filter<Cfg>)},
-      {"BatchValidator (workspace of every method, N_max pairs)",
+      {"Filter (x, packed lower P, P H^T, S factored in place, the innovation's Jacobians)",
+       sizeof(Filter<Cfg>)},
+      {"BatchValidator (workspace of every method, N_max pairs; its matrix in P H^T)",
        sizeof(typename Engine<Cfg>::Validator)},
       {"CandidateStore (candidates, corners, detection grid)", sizeof(CandidateStore<Cfg>)},
       {"FeatureMap (per-feature records and patches)", sizeof(FeatureMap<Cfg>)},
@@ -124,9 +125,14 @@ void printEngineParts(const char* name) {
   const std::size_t validator_rows = std::size_t(Engine<Cfg>::Validator::kRows);
   const Part inside[] = {
       {"Filter: P, lower triangle packed (dim (dim + 1) / 2)", sizeof(S) * dim * (dim + 1) / 2},
-      {"Filter: P H^T (dim x 2 N_max), also the corner detector's workspace", F::kScratchBytes},
+      {"Filter: P H^T (dim x 2 N_max), also the corner detector's workspace and the "
+       "validator's matrix",
+       F::kScratchBytes},
       {"Filter: S (2 N_max square), factored in place", sizeof(S) * rows * rows},
-      {"BatchValidator: its matrix (2 N_max square)", sizeof(S) * validator_rows * validator_rows},
+      {"Filter: the pending innovation's Jacobians (N_max)",
+       sizeof(FeatureJacobian<S>) * std::size_t(Cfg::kMaxMeasurements)},
+      {"BatchValidator: its matrix (2 N_max square), lent from P H^T",
+       sizeof(S) * validator_rows * validator_rows},
       {"CandidateStore: candidates (patch, pixels, pose, packed pose covariance)",
        sizeof(typename Store::Candidate) * std::size_t(Store::kCapacity)},
       {"CornerDetector workspace (in P H^T when it fits)", CornerDetector::kWorkspaceBytes},

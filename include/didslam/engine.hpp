@@ -53,10 +53,15 @@ class Engine {
   static constexpr int kMaxReferencePoints = kPnPMaxPoints;
   using ProblemSink = void (*)(void* context, const AssociationProblemView<S>& problem);
   /// The validator, sized for the pairs a frame can hand it: one per feature
-  /// (Config::kMaxMeasurements = N_max), not the standalone M_max.
-  using Validator = BatchValidator<Config, Config::kMaxMeasurements>;
+  /// (Config::kMaxMeasurements = N_max), not the standalone M_max; without a
+  /// matrix of its own (16 KiB at N_max 32): it works in the end of the
+  /// filter's P H^T scratch (Filter::lendScratchDuringInnovation).
+  using Validator = BatchValidator<Config, Config::kMaxMeasurements, false>;
   static_assert(Validator::kRows == Filter<Config>::kMaxRows,
                 "the validator takes every row of the filter's joint innovation");
+  static_assert(sizeof(typename Config::Scalar) * Validator::matrixScalars(Validator::kMaxPairs) <=
+                    Filter<Config>::kScratchBytes,
+                "the filter's scratch holds the validator's matrix");
 
   Engine() = default;
   Engine(const Engine&) = delete;

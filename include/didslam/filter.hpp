@@ -133,6 +133,21 @@ class Filter {
     return PHt_;
   }
 
+  /// Lends the end of the P H^T scratch, `scalars` of it, while an
+  /// innovation is pending — between computeInnovation() and update() — as
+  /// the engine's validator matrix ((2m)² scalars for m pairs). The
+  /// innovation (g, S) stays. P H^T's columns are kept where the lent part
+  /// does not reach (all of them up to m ≈ 0.8 N_max); update() forms those
+  /// it reaches again from the Jacobians computeInnovation() kept, with the
+  /// same sums, so the update is the same bit for bit. Null when no
+  /// innovation is pending or `scalars` is outside 0..kScratchBytes / sizeof(S).
+  S* lendScratchDuringInnovation(int scalars) {
+    constexpr int kTotal = kMaxDim * kMaxRows;
+    if (rows_ == 0 || scalars < 0 || scalars > kTotal) return nullptr;
+    first_lent_column_ = (kTotal - scalars) / kMaxDim;
+    return PHt_ + (kTotal - scalars);
+  }
+
   /// Append y_new with its full covariance: P_new,x = J P_v,: and
   /// P_new,new = J P_vv J^T + P_extra, where J = dy_new/dx_v (6x13; the new
   /// feature depends on the state only through the camera) and P_extra is
@@ -161,6 +176,9 @@ class Filter {
   S& Pat(int r, int c) { return r >= c ? Pcol(c)[r] : Pcol(r)[c]; }
   S Pat(int r, int c) const { return r >= c ? Pcol(c)[r] : Pcol(r)[c]; }
   void normaliseQuaternion();
+  /// Columns 2j, 2j + 1 of P H^T (col0, col1: dim() values each) for the
+  /// measurement of feature `slot` with Jacobian J.
+  void formPHtColumns(const FeatureJacobian<S>& J, int slot, S* col0, S* col1) const;
 
   static constexpr int kPackedSize = kMaxDim * (kMaxDim + 1) / 2;
 
@@ -173,6 +191,11 @@ class Filter {
   alignas(16) S PHt_[kMaxDim * kMaxRows] = {};
   alignas(16) S S_[kMaxRows * kMaxRows] = {};
   S g_[kMaxRows] = {};
+  // The Jacobians and slots of the pending innovation's measurements, and
+  // the first column of P H^T lent since it was formed (kMaxRows: none).
+  FeatureJacobian<S> innovation_J_[kMaxMeasurements] = {};
+  int innovation_slot_[kMaxMeasurements] = {};
+  int first_lent_column_ = kMaxRows;
   S w_[kMaxRows] = {};
   S dx_[kMaxDim] = {};
   int n_ = 0;

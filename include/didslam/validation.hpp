@@ -188,12 +188,20 @@ template <typename S>
 /// in double, 73 KiB in float at 64 pairs, as didslam_bench_validation
 /// prints): own it statically or as a member of the engine, never on the
 /// stack. It allocates nothing.
-template <typename ConfigT, int MaxPairs = ConfigT::kMaxPairs>
+///
+/// OwnsMatrix = false leaves the (2 MaxPairs)² matrix — the largest part —
+/// out of the object: each validate() call is then lent one (the engine
+/// lends its filter's P H^T scratch, Filter::lendScratchDuringInnovation).
+template <typename ConfigT, int MaxPairs = ConfigT::kMaxPairs, bool OwnsMatrix = true>
 class BatchValidator {
  public:
   using Scalar = typename ConfigT::Scalar;
   static constexpr int kMaxPairs = MaxPairs;
   static constexpr int kRows = 2 * kMaxPairs;
+  static constexpr bool kOwnsMatrix = OwnsMatrix;
+  /// Scalars of the matrix a validator without its own must be lent for m
+  /// pairs: (2m)², every method's largest.
+  static constexpr int matrixScalars(int m) { return 4 * m * m; }
   static_assert(kMaxPairs >= 1 && kMaxPairs <= 128, "pair capacity in 1..128");
 
   /// Default options (tau = 0.95, r_max = 3).
@@ -210,16 +218,24 @@ class BatchValidator {
 
   /// Validate m pairs: S_joint is 2m x 2m (lower triangle read), g has 2m
   /// values, accepted receives m flags. Errors as validation::validateHohct.
+  /// kInvalidArgument from a validator without its own matrix (use the
+  /// overload below).
   [[nodiscard]] Status validate(ValidationMethod method, ConstMatrixView<Scalar> S_joint,
                                 const Scalar* g, std::uint8_t* accepted,
                                 ValidationResult<Scalar>* result);
+  /// The same in a lent matrix of matrixScalars(m) scalars for the m =
+  /// S_joint.rows / 2 pairs (its contents are overwritten); kInvalidArgument
+  /// for a null one.
+  [[nodiscard]] Status validate(ValidationMethod method, ConstMatrixView<Scalar> S_joint,
+                                const Scalar* g, std::uint8_t* accepted,
+                                ValidationResult<Scalar>* result, Scalar* matrix);
 
  private:
-  validation::Workspace<Scalar> workspace();
+  validation::Workspace<Scalar> workspace(Scalar* matrix);
 
   ValidationOptions options_;
   Scalar thresholds_[kRows + 1] = {};  // zero until configure() fills them
-  Scalar matrix_[kRows * kRows];
+  Scalar matrix_[OwnsMatrix ? kRows * kRows : 1];
   Scalar vec_a_[kRows];
   Scalar vec_b_[kRows];
   Scalar vec_c_[kRows];
@@ -243,5 +259,7 @@ extern template class BatchValidator<ConfigD>;
 extern template class BatchValidator<ConfigF, ConfigF::kMaxMeasurements>;
 extern template class BatchValidator<ConfigD, ConfigD::kMaxMeasurements>;
 #endif
+extern template class BatchValidator<ConfigF, ConfigF::kMaxMeasurements, false>;
+extern template class BatchValidator<ConfigD, ConfigD::kMaxMeasurements, false>;
 
 }  // namespace didslam

@@ -199,7 +199,8 @@ void Engine<C>::validateAndUpdate(FrameResult<S>& out) {
   ValidationResult<S> vr;
   if (st == Status::kOk)
     st = validator_.validate(params_.validator, filter_.innovationCovariance(),
-                             filter_.innovation(), accepted_, &vr);
+                             filter_.innovation(), accepted_, &vr,
+                             filter_.lendScratchDuringInnovation(Validator::matrixScalars(m)));
   const std::int64_t t1 = now();
   out.times.validation_us = stageMicroseconds(t0, t1);
   if (st != Status::kOk) {

@@ -41,14 +41,14 @@ template Status fillThresholds<double>(double, int, double*);
 
 }  // namespace validation
 
-template <typename ConfigT, int MaxPairs>
-BatchValidator<ConfigT, MaxPairs>::BatchValidator() {
+template <typename ConfigT, int MaxPairs, bool OwnsMatrix>
+BatchValidator<ConfigT, MaxPairs, OwnsMatrix>::BatchValidator() {
   const Status s = configure(ValidationOptions{});
   DIDSLAM_ASSERT(ok(s));  // the defaults are valid
 }
 
-template <typename ConfigT, int MaxPairs>
-Status BatchValidator<ConfigT, MaxPairs>::configure(const ValidationOptions& options) {
+template <typename ConfigT, int MaxPairs, bool OwnsMatrix>
+Status BatchValidator<ConfigT, MaxPairs, OwnsMatrix>::configure(const ValidationOptions& options) {
   if (!(options.confidence > 0.0) || !(options.confidence < 1.0) || options.max_rejected < 0 ||
       options.max_rejected > kMaxRejectDepth || options.hypothesis_budget < 1 ||
       options.node_budget < 1 || !(options.one_point_threshold_px > 0.0f) ||
@@ -66,12 +66,12 @@ Status BatchValidator<ConfigT, MaxPairs>::configure(const ValidationOptions& opt
   return Status::kOk;
 }
 
-template <typename ConfigT, int MaxPairs>
-validation::Workspace<typename BatchValidator<ConfigT, MaxPairs>::Scalar>
-BatchValidator<ConfigT, MaxPairs>::workspace() {
+template <typename ConfigT, int MaxPairs, bool OwnsMatrix>
+validation::Workspace<typename BatchValidator<ConfigT, MaxPairs, OwnsMatrix>::Scalar>
+BatchValidator<ConfigT, MaxPairs, OwnsMatrix>::workspace(Scalar* matrix) {
   validation::Workspace<Scalar> ws;
   ws.capacity = kMaxPairs;
-  ws.matrix = matrix_;
+  ws.matrix = matrix;
   ws.vec_a = vec_a_;
   ws.vec_b = vec_b_;
   ws.vec_c = vec_c_;
@@ -88,17 +88,29 @@ BatchValidator<ConfigT, MaxPairs>::workspace() {
   return ws;
 }
 
-template <typename ConfigT, int MaxPairs>
-Status BatchValidator<ConfigT, MaxPairs>::validate(ValidationMethod method, ConstMatrixView<Scalar> S_joint,
-                                         const Scalar* g, std::uint8_t* accepted,
-                                         ValidationResult<Scalar>* result) {
-  if (accepted == nullptr || result == nullptr) return Status::kInvalidArgument;
+template <typename ConfigT, int MaxPairs, bool OwnsMatrix>
+Status BatchValidator<ConfigT, MaxPairs, OwnsMatrix>::validate(ValidationMethod method,
+                                                           ConstMatrixView<Scalar> S_joint,
+                                                           const Scalar* g, std::uint8_t* accepted,
+                                                           ValidationResult<Scalar>* result) {
+  if (!OwnsMatrix) return Status::kInvalidArgument;
+  return validate(method, S_joint, g, accepted, result, matrix_);
+}
+
+template <typename ConfigT, int MaxPairs, bool OwnsMatrix>
+Status BatchValidator<ConfigT, MaxPairs, OwnsMatrix>::validate(ValidationMethod method,
+                                                           ConstMatrixView<Scalar> S_joint,
+                                                           const Scalar* g, std::uint8_t* accepted,
+                                                           ValidationResult<Scalar>* result,
+                                                           Scalar* matrix) {
+  if (accepted == nullptr || result == nullptr || matrix == nullptr)
+    return Status::kInvalidArgument;
   validation::Problem<Scalar> problem;
   problem.m = S_joint.rows / 2;
   problem.g = g;
   problem.S_joint = S_joint;
   if (S_joint.rows % 2 != 0) return Status::kInvalidArgument;
-  const validation::Workspace<Scalar> ws = workspace();
+  const validation::Workspace<Scalar> ws = workspace(matrix);
   switch (method) {
     case ValidationMethod::kNone:
       return validation::validateNone(problem, thresholds_, ws, accepted, result);
@@ -121,5 +133,7 @@ template class BatchValidator<ConfigD>;
 template class BatchValidator<ConfigF, ConfigF::kMaxMeasurements>;
 template class BatchValidator<ConfigD, ConfigD::kMaxMeasurements>;
 #endif
+template class BatchValidator<ConfigF, ConfigF::kMaxMeasurements, false>;
+template class BatchValidator<ConfigD, ConfigD::kMaxMeasurements, false>;
 
 }  // namespace didslam

@@ -484,3 +484,53 @@ TEST_CASE("borrowing the scratch drops a pending innovation; the filter is other
   REQUIRE(ref.filter->update(nullptr) == Status::kOk);
   CHECK(Snapshot<F>(f) == Snapshot<F>(*ref.filter));
 }
+
+TEST_CASE("lending the scratch's end during an innovation leaves the update the same bit for bit") {
+  using F = Filter<ConfigD>;
+  constexpr int kTotal = F::kMaxDim * F::kMaxRows;
+  // One frame's update after a lend of `lent` scalars, written over with
+  // NaN as a validator's matrix may be, and the accepted set `pattern`
+  // (0: all; 1: every other pair; 2: the last pair only).
+  const auto updated = [](int lent, int pattern, int* pairs) {
+    auto run = std::make_unique<Running<F>>(6);
+    F& f = *run->filter;
+    REQUIRE(f.predict(1.0 / 15, run->sim->motionNoise<double>()) == Status::kOk);
+    run->sim->step();
+    const int m = run->measure();
+    REQUIRE(m >= 4);
+    *pairs = m;
+    REQUIRE(f.computeInnovation(run->meas.data(), m) == Status::kOk);
+    if (lent > 0) {
+      double* lentPart = f.lendScratchDuringInnovation(lent);
+      REQUIRE(lentPart != nullptr);
+      std::memset(lentPart, 0xff, sizeof(double) * std::size_t(lent));
+      CHECK(f.innovationRows() == 2 * m);  // the innovation stays
+    }
+    std::uint8_t accepted[F::kMaxMeasurements];
+    for (int j = 0; j < m; ++j)
+      accepted[j] = pattern == 0 ? 1 : pattern == 1 ? std::uint8_t(j % 2) : std::uint8_t(j == m - 1);
+    REQUIRE(f.update(accepted) == Status::kOk);
+    return std::make_unique<Snapshot<F>>(f);
+  };
+  int m = 0;
+  for (int pattern = 0; pattern < 3; ++pattern) {
+    const auto reference = updated(0, pattern, &m);
+    // A validator's (2m)², a lend that reaches into the columns P H^T uses,
+    // and the whole scratch.
+    for (const int lent : {4 * m * m, kTotal - 2 * F::kMaxDim, kTotal}) {
+      int pairs = 0;
+      CHECK(*updated(lent, pattern, &pairs) == *reference);
+      CHECK(pairs == m);
+    }
+  }
+  // Nothing to lend without a pending innovation, or beyond the scratch.
+  Running<F> run(2);
+  CHECK(run.filter->lendScratchDuringInnovation(16) == nullptr);
+  REQUIRE(run.filter->predict(1.0 / 15, run.sim->motionNoise<double>()) == Status::kOk);
+  run.sim->step();
+  const int k = run.measure();
+  REQUIRE(run.filter->computeInnovation(run.meas.data(), k) == Status::kOk);
+  CHECK(run.filter->lendScratchDuringInnovation(kTotal + 1) == nullptr);
+  CHECK(run.filter->lendScratchDuringInnovation(-1) == nullptr);
+  CHECK(run.filter->lendScratchDuringInnovation(kTotal) != nullptr);
+}

@@ -164,3 +164,37 @@ TEST_CASE("bad input and bad options are reported, never crash") {
   CHECK(v.threshold(2) == doctest::Approx(-2.0 * std::log(0.01)).epsilon(1e-12));
   CHECK(v.threshold(0) == 0.0);
 }
+
+TEST_CASE("a validator without its own matrix answers the same in a lent one") {
+  using Owning = BatchValidator<ConfigD, ConfigD::kMaxMeasurements>;
+  using Lent = BatchValidator<ConfigD, ConfigD::kMaxMeasurements, false>;
+  static Owning owning;
+  static Lent lent;
+  CHECK(sizeof(Lent) + sizeof(double) * std::size_t(Lent::kRows) * Lent::kRows <=
+        sizeof(Owning) + sizeof(double));  // the matrix is what it leaves out
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const GeneratedProblem p = fourOutliers(seed);
+    std::vector<double> matrix(std::size_t(Lent::matrixScalars(p.m)),
+                               std::numeric_limits<double>::quiet_NaN());
+    for (const ValidationMethod method :
+         {ValidationMethod::kNone, ValidationMethod::kIndividual, ValidationMethod::kHohct,
+          ValidationMethod::kJcbb, ValidationMethod::kOnePointRansac}) {
+      std::uint8_t want[ConfigD::kMaxMeasurements];
+      std::uint8_t got[ConfigD::kMaxMeasurements];
+      ValidationResult<double> wantRes, gotRes;
+      REQUIRE(ok(owning.validate(method, viewOf(p.S), p.g.data(), want, &wantRes)));
+      REQUIRE(ok(lent.validate(method, viewOf(p.S), p.g.data(), got, &gotRes, matrix.data())));
+      for (int j = 0; j < p.m; ++j) CHECK(got[j] == want[j]);
+      CHECK(gotRes.r == wantRes.r);
+      CHECK(gotRes.d2 == wantRes.d2);
+      CHECK(gotRes.evaluated == wantRes.evaluated);
+    }
+    // Without a lent matrix it refuses rather than work nowhere.
+    std::uint8_t acc[ConfigD::kMaxMeasurements];
+    ValidationResult<double> res;
+    CHECK(lent.validate(ValidationMethod::kHohct, viewOf(p.S), p.g.data(), acc, &res) ==
+          Status::kInvalidArgument);
+    CHECK(lent.validate(ValidationMethod::kHohct, viewOf(p.S), p.g.data(), acc, &res, nullptr) ==
+          Status::kInvalidArgument);
+  }
+}
