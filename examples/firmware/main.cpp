@@ -63,19 +63,16 @@ constexpr std::uint32_t kCalibrationIterations = 2'500'000u;
 // ---- The bounds ----
 /// Frames the engine must process besides the init frame.
 constexpr int kMinProcessedFrames = 100;
-/// Position error RMS and maximum as fractions of the ground-truth path.
-/// Measured first, then set with margin. The host's rail run (424x240,
-/// N_max 32, 300 frames) keeps 17.8 mm RMS; this configuration does not:
-/// for the first ~20 frames only the marker's four corners are in the state
-/// (no candidate has the 5 degree parallax of DI-D yet) and the error grows
-/// to ~140 mm there, and 16 features on a 320 px image hold it near 0.1 m
-/// after. Measured on the Cortex-M7 with the synthetic camera's parameters
-/// (sim/engine_params.hpp): RMS 114.0 mm (5.7 % of the 2.0 m path), max
-/// 166.4 mm (8.3 %); with the paper's sigma_px 1 and no promotion cap it was
-/// 98.8 / 194 mm. The bounds are 1.3 and 1.8 times that: a diverging or lost
-/// filter is off by metres.
-constexpr double kRmsFractionOfPath = 0.075;
-constexpr double kMaxFractionOfPath = 0.15;
+/// Position error RMS and maximum as fractions of the ground-truth path:
+/// issue 15's 2 % RMS, and twice that at worst. Measured on the Cortex-M7
+/// and M4 alike: RMS 24.3 mm (1.2 % of the 2.0 m path), max 55.7 mm
+/// (2.8 %). It was 114.0 / 166.4 mm (5.7 / 8.3 %) while DI-D promoted
+/// nothing for the first ~20 frames (the marker's four corners alone, the
+/// candidates lost before they reached their parallax); the motion-predicted
+/// candidate tracking and the inverse-depth prior of the real-video work
+/// fixed that cause. A diverging or lost filter is off by metres.
+constexpr double kRmsFractionOfPath = 0.02;
+constexpr double kMaxFractionOfPath = 0.04;
 /// Frames after the black frame by which tracking must have recovered
 /// (a frame with accepted matches).
 constexpr std::uint32_t kRecoveryFrames = 5;
