@@ -109,11 +109,8 @@ namespace columns {
 inline constexpr int kCols = Patch::kSize + kZnccBlock - 1;  // columns under a block
 inline constexpr int kPairs = (Patch::kSize + 1) / 2;  // patch columns (c, c + 1); a_P = 0
 
-// Σab of one patch row `ar` against one widened image row `bw` (kCols + 1
-// values, the last 0), for the kZnccBlock windows. The loops have fixed
-// trip counts and are unrolled whole even where the build optimises for
-// size (MinSizeRel, the microcontroller configuration): the accumulators
-// then stay in registers, which is most of this kernel's speed.
+// The patch pixels (a_c, a_c+1), c = 2p, of row `ar` packed in one word
+// (a_P = 0 past an odd row).
 inline std::int32_t pairWeight(const std::uint8_t* ar, int p) {
   const int c = 2 * p;
   const std::uint32_t a0 = ar[c];
@@ -123,7 +120,12 @@ inline std::int32_t pairWeight(const std::uint8_t* ar, int p) {
   return std::int32_t(a0 | (a1 << 16));
 }
 
-// The same with the row's pair weights formed (pairWeight, one per pair).
+// Σab of one patch row, its pair weights w (pairWeight), against one
+// widened image row `bw` (kCols + 1 values, the last 0), for the
+// kZnccBlock windows. The loops have fixed trip counts and are unrolled
+// whole even where the build optimises for size (MinSizeRel, the
+// microcontroller configuration): the accumulators then stay in registers,
+// which is most of this kernel's speed.
 inline void crossRowWeights(const std::int32_t* w, const std::int16_t* bw, std::int32_t* sab) {
 #pragma GCC unroll 16
   for (int p = 0; p < kPairs; ++p) {
@@ -145,6 +147,7 @@ inline void crossRowWeights(const std::int32_t* w, const std::int16_t* bw, std::
   }
 }
 
+// crossRowWeights with patch row `ar`'s weights formed here.
 inline void crossRow(const std::uint8_t* ar, const std::int16_t* bw, std::int32_t* sab) {
   std::int32_t w[kPairs];
 #pragma GCC unroll 16
