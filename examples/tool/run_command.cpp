@@ -23,6 +23,7 @@
 #include "association_problem.hpp"
 #include "commands.hpp"
 #include "engine_config.hpp"
+#include "marker_start.hpp"
 #include "option_parser.hpp"
 #include "option_values.hpp"
 #include "run_outputs.hpp"
@@ -52,8 +53,8 @@ std::int64_t steadyNs() {
 void runHelp(std::FILE* out) {
   std::fprintf(
       out,
-      "usage: didslam run [--dataset DIR | --camera /dev/videoN] [--calib FILE] [--refs FILE]\n"
-      "                   [--readout-s S]\n"
+      "usage: didslam run [--dataset DIR | --camera /dev/videoN] [--calib FILE]\n"
+      "                   [--refs FILE | --marker SIZE_M [--marker-at X,Y,Z]] [--readout-s S]\n"
       "                   [--validator hohct|jcbb|onepoint|ic|none] [--config FILE] [--max-frames N]\n"
       "                   [--fps F] [--out DIR] [--dump-problems FILE] [--quiet]\n"
       "       synthetic sequence only: [--trajectory rail|handheld] [--moving-object]\n"
@@ -66,13 +67,19 @@ void runHelp(std::FILE* out) {
       "Without --dataset or --camera: the built-in synthetic sequence (424x240 at 15 fps,\n"
       "a textured room along a rail, started from a marker's four corners).\n"
       "  --dataset DIR   TUM (rgb.txt), EuRoC (mav0/cam0) or a folder of numbered frames\n"
-      "  --camera DEV    a live V4L2 camera (needs --calib and --refs)\n"
+      "  --camera DEV    a live V4L2 camera (needs --calib, and --refs or --marker)\n"
       "  --calib FILE    'width height fx fy cx cy k1 k2 p1 p2 k3 [readout_s]' (else the\n"
       "                  dataset's)\n"
       "  --readout-s S   the camera's rolling-shutter readout, seconds from the first row\n"
       "                  to the last (0: global shutter; else the calibration's)\n"
       "  --refs FILE     reference points 'X Y Z u v' in the first frame (SPEC §9; else\n"
       "                  DIR/reference_points.txt)\n"
+      "  --marker SIZE_M start when the square marker (docs/marker.svg) is seen, its\n"
+      "                  black square SIZE_M metres wide, and start again from it when\n"
+      "                  lost; W is the marker's frame (centre at the origin, x right, y\n"
+      "                  down as its code reads, z into it), on the synthetic sequence\n"
+      "                  the room's (its marker is 0.5 m)\n"
+      "  --marker-at X,Y,Z  the marker's centre in W, metres (its axes stay W's)\n"
       "  --config FILE   engine parameters as 'key = value' lines\n"
       "  --fps F         frame rate: times of a plain folder without time stamps; the\n"
       "                  rate asked of a camera\n"
@@ -93,6 +100,9 @@ struct RunOptions {
   long max_frames = -1;
   double fps = 0;
   double readout_s = -1;  // < 0: the calibration's
+  double marker_m = 0;    // > 0: --marker, the black square's side
+  bool marker_at_given = false;
+  Vec3<double> marker_at = Vec3<double>::Zero();  // --marker-at
   bool quiet = false;
   bool help_config = false;
   sim::SyntheticCameraConfig synthetic;
@@ -112,6 +122,15 @@ void addSourceOptions(OptionParser& p, RunOptions* o) {
   p.value("--camera", "--camera needs a path", path(&o->camera));
   p.value("--calib", "--calib needs a path", path(&o->calib));
   p.value("--refs", "--refs needs a path", path(&o->refs));
+  p.value("--marker", "--marker takes the marker's side in metres, from 0.01 to 100",
+          [o](const char* v) { return parseRealNumber(v, 0.01, 100.0, &o->marker_m); });
+  p.value("--marker-at", "--marker-at takes X,Y,Z in metres, each within 1e6", [o](const char* v) {
+    std::string f[3];
+    if (splitFields(v, ',', f, 3) != 3) return false;
+    for (int i = 0; i < 3; ++i)
+      if (!parseRealNumber(f[i].c_str(), -1e6, 1e6, &o->marker_at(i))) return false;
+    return o->marker_at_given = true;
+  });
   p.value("--config", "--config needs a path", path(&o->config));
   p.value("--out", "--out needs a path", path(&o->out));
   p.value("--dump-problems", "--dump-problems needs a path", path(&o->dump_problems));
@@ -182,6 +201,8 @@ OptionParser::Parsed parseRunOptions(int argc, char** argv, RunOptions* o) {
   else if (!o->dataset.empty() && !o->camera.empty()) conflict = "--dataset and --camera exclude each other";
   else if (real && o->synthetic_switch)
     conflict = "--trajectory, --seed, --noise, --moving-object(-start), --repeated-pattern and --flicker are for the synthetic sequence";
+  else if (!o->refs.empty() && o->marker_m > 0) conflict = "--refs and --marker exclude each other";
+  else if (o->marker_at_given && o->marker_m <= 0) conflict = "--marker-at needs --marker";
   else if (!real && (!o->calib.empty() || !o->refs.empty() || o->readout_s >= 0))
     conflict = "--calib, --refs and --readout-s need --dataset or --camera";
   if (conflict == nullptr) return parsed;
@@ -250,6 +271,8 @@ struct RunTally {
   std::map<std::uint32_t, Eigen::Vector3d> map_points;  // last estimate per feature id
   bool interrupted = false;
   std::string stop_reason;  // non-empty: the source failed
+  long marker_wait = 0;      ///< --marker: frames looked at before the start
+  long marker_restarts = 0;  ///< --marker: lost engines started again from it
 };
 
 void recordMapPoints(const Engine<Cfg>& engine, RunTally* tally) {
@@ -356,6 +379,9 @@ std::string summarise(const RunOptions& o, const RunSource& src, const EnginePar
       percent(t.r_hist[0], with_m).c_str(), percent(t.r_hist[1], with_m).c_str(),
       percent(t.r_hist[2], with_m).c_str(), percent(t.r_hist[3], with_m).c_str());
   add("map points  %zu features over the run\n", t.map_points.size());
+  if (o.marker_m > 0)
+    add("marker      %.3f m: started after %ld frames without it, started again %ld times when lost\n",
+        o.marker_m, t.marker_wait, t.marker_restarts);
   add("tracked     %s of processed frames (%ld lost, their poses left out of trajectory.tum)\n",
       percent(t.processed - t.lost, t.processed).c_str(), t.lost);
   constexpr std::size_t kEventsListed = 20;  // a long run's summary stays readable
@@ -392,8 +418,10 @@ std::string summarise(const RunOptions& o, const RunSource& src, const EnginePar
 class RunSink {
  public:
   RunSink(const RunOptions& o, const RunSource& src, const EngineParams<S>& params,
-          Engine<Cfg>& engine, RunOutputs& out, ProblemDump& dump, RunTally* tally)
-      : o_(o), src_(src), params_(params), engine_(engine), out_(out), dump_(dump), tally_(*tally) {
+          Engine<Cfg>& engine, RunOutputs& out, ProblemDump& dump, RunTally* tally,
+          MarkerStart<S>* marker)
+      : o_(o), src_(src), params_(params), engine_(engine), out_(out), dump_(dump), tally_(*tally),
+        marker_(marker) {
     for (const ReferencePoint<double>& r : src.references) {
       ReferencePoint<S> p;
       p.X_W = r.X_W.cast<S>();
@@ -406,18 +434,39 @@ class RunSink {
   }
   bool progress() const { return progress_; }
 
-  // The metric start (Algorithm 2) and the first rows of the files.
+  // The metric start (Algorithm 2) and the first rows of the files. With
+  // --marker, kNotFound until the marker is seen (and a PnP that fails on
+  // its corners waits too: one bad view is no reason to stop); each frame
+  // looked at is a row "waiting" of frames.csv, with no pose.
   Status init(const Frame& frame) {
     ++tally_.acquired;
-    const Status st = engine_.init(castIntrinsics<S>(src_.calibration), params_, frame, refs_.data(),
-                                   int(refs_.size()));
-    if (st != Status::kOk) return st;
+    Status st;
+    if (marker_ != nullptr) {
+      ReferencePoint<S> corners[4];
+      st = marker_->find(frame.image, corners)
+               ? engine_.init(castIntrinsics<S>(src_.calibration), params_, frame, corners, 4)
+               : Status::kNotFound;
+      if (st != Status::kOk) {
+        ++tally_.marker_wait;
+        FrameRow row;
+        row.index = tally_.acquired - 1;
+        row.t = double(frame.timestamp_ns) * 1e-9;
+        row.status = toString(marker_->lastStatus() == Status::kOk ? st : marker_->lastStatus());
+        row.state = "waiting";
+        out_.writeFrame(row);
+        return Status::kNotFound;
+      }
+    } else {
+      st = engine_.init(castIntrinsics<S>(src_.calibration), params_, frame, refs_.data(), int(refs_.size()));
+      if (st != Status::kOk) return st;
+    }
     const double t0 = double(frame.timestamp_ns) * 1e-9;
     if (dump_.file) engine_.setProblemSink(&ProblemDump::sink, &dump_);
     tally_.estimate.push_back(stampedPose<S>(t0, engine_.filter().pose().r_WC,
                                              engine_.filter().pose().q_WC));
     out_.writePose(tally_.estimate.back());
     FrameRow init_row;
+    init_row.index = tally_.acquired - 1;
     init_row.t = t0;
     init_row.status = toString(Status::kOk);
     init_row.state = "init";
@@ -539,10 +588,48 @@ class RunSink {
   ProblemDump& dump_;
   RunTally& tally_;
   std::vector<ReferencePoint<S>> refs_;
+  MarkerStart<S>* marker_;  // null without --marker
   bool progress_ = false;
   bool lost_ = false;  // the previous frame was lost
   long total_ = -1;
   bool started_ = false;  // the metric start is done
+};
+
+// The engine as runFrameLoop sees it, with --marker: a frame on which the
+// engine is lost and the marker is in view starts it again from the
+// marker's corners (Engine::init: a fresh map, in the marker's world frame,
+// the one of the first start). That frame is reported "relocalised", with
+// the four corners as its inliers. Engine::init resets everything, the
+// relocalisation map too: the marker, not the old map, is what it trusts.
+struct MarkerRestartingEngine {
+  Engine<Cfg>& engine;
+  MarkerStart<S>* marker;  // null: the engine alone
+  const RunSource& src;
+  const EngineParams<S>& params;
+  RunTally& tally;
+
+  FrameResult<S> processFrame(const Frame& frame) {
+    // A restart that failed (PnP on a poor view of the marker) leaves the
+    // engine uninitialised: the frames after it are lost until one starts.
+    FrameResult<S> r;
+    if (engine.initialised() || marker == nullptr) {
+      r = engine.processFrame(frame);
+    } else {
+      r.state = TrackingState::kLost;
+    }
+    if (marker == nullptr || r.status != Status::kOk || r.state != TrackingState::kLost) return r;
+    ReferencePoint<S> corners[4];
+    if (!marker->find(frame.image, corners) ||
+        engine.init(castIntrinsics<S>(src.calibration), params, frame, corners, 4) != Status::kOk)
+      return r;
+    ++tally.marker_restarts;
+    r.state = TrackingState::kRelocalised;
+    r.pose = engine.filter().pose();
+    r.features = engine.filter().featureCount();
+    r.candidates = engine.candidateCount();
+    r.reloc_pairs = r.reloc_inliers = 4;
+    return r;
+  }
 };
 
 std::string syntheticDescription(const sim::SyntheticCameraConfig& c) {
@@ -560,11 +647,12 @@ bool openRunSource(const RunOptions& o, RunSource* src, std::string* error) {
   if (!o.dataset.empty() || !o.camera.empty()) {
     bool opened;
     if (!o.dataset.empty()) {
-      opened = openDatasetSource(o.dataset, o.calib, o.refs, o.fps > 0 ? o.fps : 30.0, src, error);
+      opened = openDatasetSource(o.dataset, o.calib, o.refs, o.fps > 0 ? o.fps : 30.0, o.marker_m <= 0,
+                                 src, error);
     } else {
       CameraRequest req;
       req.fps = o.fps;
-      opened = openCameraSource(o.camera, o.calib, o.refs, req, src, error);
+      opened = openCameraSource(o.camera, o.calib, o.refs, req, o.marker_m <= 0, src, error);
     }
     if (opened && o.readout_s >= 0) src->calibration.readout_s = o.readout_s;
     return opened;
@@ -587,12 +675,31 @@ bool openRunFiles(const RunOptions& o, const RunSource& src, RunOutputs* out, Pr
   return false;
 }
 
+// Where --marker puts the marker in W: --marker-at, else the origin, or on
+// the synthetic sequence where the room has it (so that its ground truth
+// applies).
+Vec3<double> markerCentre(const RunOptions& o) {
+  if (o.marker_at_given) return o.marker_at;
+  if (!o.dataset.empty() || !o.camera.empty()) return Vec3<double>::Zero();
+  Vec3<double> corners_W[4];
+  sim::Scene::markerCorners(corners_W);
+  return 0.25 * (corners_W[0] + corners_W[1] + corners_W[2] + corners_W[3]);
+}
+
 // The frames, from the metric start to the end of the source, Ctrl-C or
 // --max-frames. 0, or 1 when the run could not start (reason printed).
 int runFrames(RunOptions& o, RunSource& src, const EngineParams<S>& params, RunOutputs& out,
               ProblemDump& dump, RunTally* tally) {
   static Engine<Cfg> engine;  // about a megabyte: not on the stack
-  RunSink sink(o, src, params, engine, out, dump, tally);
+  static MarkerStart<S> marker;  // 12 KiB
+  std::string error;
+  if (o.marker_m > 0 && !marker.init(src.calibration, o.marker_m, markerCentre(o), &error)) {
+    std::fprintf(stderr, "didslam run: %s\n", error.c_str());
+    return 1;
+  }
+  MarkerStart<S>* marker_start = o.marker_m > 0 ? &marker : nullptr;
+  RunSink sink(o, src, params, engine, out, dump, tally, marker_start);
+  MarkerRestartingEngine restarting{engine, marker_start, src, params, *tally};
   // The scenarios' frame buffer, once, from the source's size.
   FrameDisturbance& disturbance = o.scenarios.frames;  // counts what it applied
   std::vector<std::uint8_t> disturbed(disturbance.bufferBytes(src.calibration.width, src.calibration.height));
@@ -605,7 +712,7 @@ int runFrames(RunOptions& o, RunSource& src, const EngineParams<S>& params, RunO
   std::signal(SIGTERM, onSignal);
   std::printf("didslam run: %s; validator %s; output %s/\n", src.description.c_str(),
               toString(params.validator), out.dir().c_str());
-  const FrameLoopOutcome end = runFrameLoop(source, engine, sink, 1000);
+  const FrameLoopOutcome end = runFrameLoop(source, restarting, sink, 1000);
   tally->interrupted = g_interrupted != 0;
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
@@ -614,9 +721,19 @@ int runFrames(RunOptions& o, RunSource& src, const EngineParams<S>& params, RunO
                  src.last_error().empty() ? "" : ": ", src.last_error().c_str());
     return 1;
   }
+  if (end.end == FrameLoopEnd::kInitFailed && marker_start != nullptr) {
+    std::fprintf(stderr, "didslam run: the marker was never seen well enough to start (%ld frames "
+                         "looked at; check --marker and --calib)\n", tally->marker_wait);
+    return 1;
+  }
   if (end.end == FrameLoopEnd::kInitFailed) {
     std::fprintf(stderr, "didslam run: metric start failed on the first frame: %s "
                          "(check --refs and --calib)\n", toString(end.status));
+    return 1;
+  }
+  if (end.end == FrameLoopEnd::kStopped && tally->processed == 0 && marker_start != nullptr) {
+    std::fprintf(stderr, "didslam run: stopped before the marker was seen (%ld frames looked at)\n",
+                 tally->marker_wait);
     return 1;
   }
   if (sink.progress()) std::fprintf(stderr, "\n");

@@ -97,10 +97,11 @@ bool haveCameraSource() { return false; }
 namespace {
 
 bool readCalibrationAndReferences(const std::string& calib_path, const std::string& refs_path,
-                                  RunSource* out, std::string* error) {
+                                  bool need_references, RunSource* out, std::string* error) {
   if (!calib_path.empty() &&
       file::readCalibrationFile(calib_path, &out->calibration, error) != Status::kOk)
     return false;
+  if (!need_references) return true;  // a marker start: its corners are the points
   if (refs_path.empty()) {
     *error = "no reference points: pass --refs FILE (SPEC §9: one 'X Y Z u v' a line)";
     return false;
@@ -112,8 +113,8 @@ bool readCalibrationAndReferences(const std::string& calib_path, const std::stri
 #endif
 
 bool openDatasetSource(const std::string& dir, const std::string& calib_path,
-                       const std::string& refs_path, double fps, RunSource* out,
-                       std::string* error) {
+                       const std::string& refs_path, double fps, bool need_references,
+                       RunSource* out, std::string* error) {
 #if DIDSLAM_TOOL_HAS_FILE
   auto index = std::make_shared<file::DatasetIndex>();
   if (file::openDataset(dir, fps, index.get(), error) != Status::kOk) return false;
@@ -126,7 +127,7 @@ bool openDatasetSource(const std::string& dir, const std::string& calib_path,
   }
   std::string refs = refs_path;
   if (refs.empty() && fileExists(dir + "/reference_points.txt")) refs = dir + "/reference_points.txt";
-  if (!readCalibrationAndReferences(calib_path, refs, out, error)) return false;
+  if (!readCalibrationAndReferences(calib_path, refs, need_references, out, error)) return false;
   for (const file::TimedPose& p : index->ground_truth)
     out->ground_truth.push_back(stamped(p.t, p.T_WC));
   struct Owned {
@@ -148,7 +149,7 @@ bool openDatasetSource(const std::string& dir, const std::string& calib_path,
   out->keep_alive = owned;
   return true;
 #else
-  (void)dir, (void)calib_path, (void)refs_path, (void)fps, (void)out;
+  (void)dir, (void)calib_path, (void)refs_path, (void)fps, (void)need_references, (void)out;
   *error = "this build has no file port (libpng/libjpeg were not found): --dataset is unavailable";
   return false;
 #endif
@@ -156,13 +157,13 @@ bool openDatasetSource(const std::string& dir, const std::string& calib_path,
 
 bool openCameraSource(const std::string& device, const std::string& calib_path,
                       const std::string& refs_path, const CameraRequest& request,
-                      RunSource* out, std::string* error) {
+                      bool need_references, RunSource* out, std::string* error) {
 #if DIDSLAM_TOOL_HAS_V4L2 && DIDSLAM_TOOL_HAS_FILE
   if (calib_path.empty()) {
     *error = "--camera needs --calib FILE (width height fx fy cx cy k1 k2 p1 p2 k3)";
     return false;
   }
-  if (!readCalibrationAndReferences(calib_path, refs_path, out, error)) return false;
+  if (!readCalibrationAndReferences(calib_path, refs_path, need_references, out, error)) return false;
   v4l2::V4l2Options options;
   options.device = device;
   auto camera = std::make_shared<v4l2::V4l2Camera>(options);
@@ -183,7 +184,7 @@ bool openCameraSource(const std::string& device, const std::string& calib_path,
   out->keep_alive = camera;
   return true;
 #else
-  (void)device, (void)calib_path, (void)refs_path, (void)request, (void)out;
+  (void)device, (void)calib_path, (void)refs_path, (void)request, (void)need_references, (void)out;
   *error = "this build has no V4L2 port (libv4l2 was not found): --camera is unavailable";
   return false;
 #endif

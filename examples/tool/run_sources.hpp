@@ -44,15 +44,17 @@ bool haveCameraSource();
 
 /// A dataset folder (TUM, EuRoC or plain; port_file). The calibration comes
 /// from calib_path when given, else from the dataset; the reference points
-/// from refs_path, else from <dir>/reference_points.txt. fps gives the times
-/// of a plain folder without time stamps.
+/// from refs_path, else from <dir>/reference_points.txt, unless
+/// need_references is false (a marker start), when none are read. fps gives
+/// the times of a plain folder without time stamps.
 bool openDatasetSource(const std::string& dir, const std::string& calib_path,
-                       const std::string& refs_path, double fps, RunSource* out,
-                       std::string* error);
+                       const std::string& refs_path, double fps, bool need_references,
+                       RunSource* out, std::string* error);
 
-/// A V4L2 camera (port_v4l2); calib_path and refs_path are required.
+/// A V4L2 camera (port_v4l2); calib_path is required, and refs_path unless
+/// need_references is false.
 bool openCameraSource(const std::string& device, const std::string& calib_path,
                       const std::string& refs_path, const CameraRequest& request,
-                      RunSource* out, std::string* error);
+                      bool need_references, RunSource* out, std::string* error);
 
 }  // namespace didslam::tool

@@ -41,7 +41,11 @@ struct FrameLoopOutcome {
 /// Sink, the caller's policy and outputs:
 ///   Status init(const Frame&)  the metric start (Engine::init with the
 ///       caller's calibration and points) on the first frame acquired kOk;
-///       the frame is released after it, whatever it returns.
+///       the frame is released after it, whatever it returns. kNotFound
+///       means "not on this frame" (a start waiting for its marker to be
+///       seen): the loop asks wantFrame() and tries init() on the next
+///       frame; the source ending first ends the loop with kInitFailed and
+///       kNotFound.
 ///   bool acquireFailed(Status) an acquire returned neither kOk nor
 ///       kEndOfStream, before or after the metric start: true skips the
 ///       frame and acquires again (kBadData: the port's contract says the
@@ -54,15 +58,23 @@ template <typename Source, typename EngineT, typename Sink>
 FrameLoopOutcome runFrameLoop(Source& source, EngineT& engine, Sink& sink, int timeout_ms) {
   Frame frame;
   Status st = Status::kOk;
+  bool acquired_one = false;  // a frame came kOk (and init() said "not on this one")
   for (;;) {
     st = source.acquire(timeout_ms, &frame);
-    if (st == Status::kOk) break;
+    if (st == Status::kOk) {
+      st = sink.init(frame);
+      static_cast<void>(source.release());
+      if (st == Status::kOk) break;
+      if (st != Status::kNotFound) return FrameLoopOutcome{FrameLoopEnd::kInitFailed, st};
+      acquired_one = true;
+      if (!sink.wantFrame()) return FrameLoopOutcome{FrameLoopEnd::kStopped, Status::kOk};
+      continue;
+    }
+    if (st == Status::kEndOfStream && acquired_one)
+      return FrameLoopOutcome{FrameLoopEnd::kInitFailed, Status::kNotFound};
     if (st == Status::kEndOfStream || !sink.acquireFailed(st))
       return FrameLoopOutcome{FrameLoopEnd::kNoFirstFrame, st};
   }
-  st = sink.init(frame);
-  static_cast<void>(source.release());
-  if (st != Status::kOk) return FrameLoopOutcome{FrameLoopEnd::kInitFailed, st};
 
   while (sink.wantFrame()) {
     st = source.acquire(timeout_ms, &frame);

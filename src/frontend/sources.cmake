@@ -1,5 +1,6 @@
 # Image front end (SPEC §4, §7): patches, ZNCC, active search, candidate
-# tracking, Shi–Tomasi corners over a grid. Included by src/CMakeLists.txt.
+# tracking, Shi–Tomasi corners over a grid, the start marker. Included by
+# src/CMakeLists.txt.
 target_sources(didslam_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/patch.cpp
   ${CMAKE_CURRENT_LIST_DIR}/patch_source.cpp
@@ -9,4 +10,5 @@ target_sources(didslam_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/active_search.cpp
   ${CMAKE_CURRENT_LIST_DIR}/candidate_tracker.cpp
   ${CMAKE_CURRENT_LIST_DIR}/corner_detector.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/square_marker.cpp
 )

@@ -43,11 +43,14 @@ struct CountingEngine {
 // Skips bad data, stops on anything else; a budget of frames after init.
 struct Sink {
   Status init_status = Status::kOk;
+  int wait_frames = 0;  ///< init() says kNotFound this many times first
+  int init_calls = 0;
   int budget = 1000;
   std::uint32_t init_sequence = 0;
   int skipped = 0, seen = 0;
   Status init(const Frame& f) {
     init_sequence = f.sequence;
+    if (init_calls++ < wait_frames) return Status::kNotFound;
     return init_status;
   }
   bool acquireFailed(Status st) {
@@ -126,5 +129,53 @@ TEST_CASE("frame loop: the failures, each with its status") {
     CHECK(end.end == FrameLoopEnd::kStopped);
     CHECK(engine.processed == 2);
     CHECK(src.next == 3);  // no acquire beyond the budget
+  }
+}
+
+// The script of the waiting cases, and one run of it.
+struct WaitingRun {
+  ScriptedSource src;
+  CountingEngine engine;
+  Sink sink;
+  FrameLoopOutcome end;
+  WaitingRun(int wait_frames, Status init_status, int budget) : src{kWaitScript, 6} {
+    sink.wait_frames = wait_frames;
+    sink.init_status = init_status;
+    sink.budget = budget;
+    end = runFrameLoop(src, engine, sink, 0);
+  }
+  static constexpr Status kWaitScript[] = {kOk, kBad, kOk, kOk, kOk, kOk};
+};
+
+TEST_CASE("frame loop: a start that waits (kNotFound) is tried on each good frame until it succeeds") {
+  SUBCASE("it starts on the third good frame and processes the rest") {
+    const WaitingRun run(2, kOk, 1000);
+    CHECK(run.end.end == FrameLoopEnd::kEndOfStream);
+    CHECK(run.sink.init_calls == 3);
+    CHECK(run.sink.init_sequence == 3);
+    CHECK(run.sink.skipped == 1);
+    CHECK(run.engine.processed == 2);
+    CHECK(run.src.released == 5);
+    CHECK(run.src.held == 0);
+  }
+  SUBCASE("the source ends first: kInitFailed with kNotFound, every frame released") {
+    const WaitingRun run(100, kOk, 1000);
+    CHECK(run.end.end == FrameLoopEnd::kInitFailed);
+    CHECK(run.end.status == Status::kNotFound);
+    CHECK(run.sink.init_calls == 5);
+    CHECK(run.engine.processed == 0);
+    CHECK(run.src.released == 5);
+  }
+  SUBCASE("the sink stops it while waiting") {
+    const WaitingRun run(100, kOk, 0);
+    CHECK(run.end.end == FrameLoopEnd::kStopped);
+    CHECK(run.sink.init_calls == 1);
+    CHECK(run.src.released == 1);
+  }
+  SUBCASE("a failure after waiting ends it with that failure") {
+    const WaitingRun run(1, Status::kDegenerate, 1000);
+    CHECK(run.end.end == FrameLoopEnd::kInitFailed);
+    CHECK(run.end.status == Status::kDegenerate);
+    CHECK(run.sink.init_calls == 2);
   }
 }

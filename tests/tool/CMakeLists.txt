@@ -101,6 +101,16 @@ if(DIDSLAM_BUILD_EXAMPLES AND TARGET didslam_port_file)
   didslam_mark_long(test_run_dataset)
 endif()
 
+# The marker start (`didslam run --marker`, issue 13) on the synthetic rail
+# and a dataset of its frames: the host builds only (a few 300-frame runs;
+# the detector itself is tested on every target by test_port_sim).
+if(DIDSLAM_BUILD_EXAMPLES AND TARGET make_synthetic_dataset AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME test_run_marker
+    COMMAND ${DIDSLAM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_marker_test.sh
+      $<TARGET_FILE:didslam> $<TARGET_FILE:make_synthetic_dataset> ${DIDSLAM_DATA_DIR})
+  set_tests_properties(test_run_marker PROPERTIES TIMEOUT 900)
+endif()
+
 # Scenarios that break tracking (--cover, --freeze, --blank, --shake), on the
 # synthetic rail and, with the file port, --cover on a dataset.
 if(DIDSLAM_BUILD_EXAMPLES)

@@ -1,6 +1,7 @@
 // The room, its textures, the marker and the switches (paper Fig. 7).
 #include <didslam/sim/random.hpp>
 #include <didslam/sim/scene.hpp>
+#include <didslam/square_marker.hpp>
 
 #include <cmath>
 
@@ -19,11 +20,15 @@ constexpr float kWhite = 235.0f;  // …and light: high contrast, short of satur
 // strong; the rare tails clip at 0 and 255.
 constexpr float kNoiseGain = 450.0f;
 
-// 3x3 inner code of the marker, row-major from the top-left, 1 = black. Not
-// symmetric under any rotation or flip, so the marker has one orientation.
-constexpr std::uint8_t kMarkerCode[9] = {1, 0, 1,
-                                         1, 1, 0,
-                                         0, 1, 0};
+// The marker's 3x3 inner code is the core's start marker's
+// (kSquareMarkerCode, square_marker.hpp): not symmetric under any rotation
+// or flip, so the marker has one orientation, and the detector reads it.
+// Its border and margin are the start marker's too.
+constexpr double kRoomBorder = double(L::kMarkerHalf_m - L::kMarkerCodeHalf_m) / double(2.0f * L::kMarkerHalf_m);
+constexpr double kRoomMargin = double(L::kMarkerMarginHalf_m - L::kMarkerHalf_m) / double(2.0f * L::kMarkerHalf_m);
+static_assert((kRoomBorder - kSquareMarkerBorder) * (kRoomBorder - kSquareMarkerBorder) < 1e-12 &&
+                  (kRoomMargin - kSquareMarkerMargin) * (kRoomMargin - kSquareMarkerMargin) < 1e-12,
+              "the room's marker is the start marker (square_marker.hpp)");
 
 // Marker texel (i, j), 0 <= i, j < kMarkerTexels, counted from the margin's
 // top-left corner; texels outside are white (the margin continues).
@@ -42,7 +47,7 @@ float markerTexel(int i, int j) {
   if (i < code_lo || i >= code_hi || j < code_lo || j >= code_hi) return kBlack;
   const int cell = (code_hi - code_lo) / 3;  // 10 texels
   const int ci = (i - code_lo) / cell, cj = (j - code_lo) / cell;
-  return kMarkerCode[cj * 3 + ci] ? kBlack : kWhite;
+  return kSquareMarkerCode[cj * 3 + ci] ? kBlack : kWhite;
 }
 
 // Checker texels of 2 cm, 4 per cell: bilinear sampling then gives edges a

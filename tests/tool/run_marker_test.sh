@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# `didslam run --marker` (issue 13): a start from the square marker alone,
+# no reference points given.
+#  1. Usage: --marker with --refs, --marker-at without --marker, bad sizes.
+#  2. The synthetic rail started by the marker tracks to the end, within
+#     2 % of the path (the run from the exact reference points: 0.51 %; the
+#     marker's: 1.20 %, docs/results.md "The marker start").
+#  3. A dataset whose first 10 frames are a grey wall: 10 rows "waiting",
+#     no pose for them, the start on frame 10, then tracked, within 7 % of
+#     its path (measured 4.74 %: the start assumes the camera at rest, and
+#     on frame 10 the rail is moving).
+#  4. Relocalisation made impossible (min_inliers 30) and the lens covered
+#     for 15 frames: the marker starts the lost engine again on the first
+#     frame the image is back, "started again 1 times".
+#  5. A sequence without the marker (the dataset all grey; the real
+#     checkerboard when its data is here): exit 1, "never seen".
+#   run_marker_test.sh <didslam> <make_synthetic_dataset> [<data dir>]
+set -u
+tool="$1" maker="$2" data="${3:-}"
+work="$(mktemp -d)"
+trap 'rm -rf "${work}"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+ate_percent() { sed -n 's/^ATE raw .*(\([0-9.]*\) % of path.*/\1/p' "$1"; }
+
+# 1. Usage errors: exit 2.
+for args in "--marker 0.5 --refs x" "--marker-at 0,0,0" "--marker 0" "--marker 200" "--marker 0.5 --marker-at 1,2"; do
+  # shellcheck disable=SC2086
+  "${tool}" run ${args} --out "${work}/usage" > /dev/null 2> "${work}/err"
+  st=$?
+  [ "${st}" = 2 ] || fail "run ${args}: exit ${st}, want 2 ($(cat "${work}/err"))"
+done
+"${tool}" run --help | grep -q -- '--marker SIZE_M' || fail "run --help does not list --marker"
+
+# 2. The rail from the marker.
+"${tool}" run --marker 0.5 --noise 2 --out "${work}/rail" --quiet > "${work}/rail.stdout" 2>&1 ||
+  fail "rail from the marker: exit $?: $(tail -n 1 "${work}/rail.stdout")"
+grep -q '^marker      0.500 m: started after 0 frames without it, started again 0 times' "${work}/rail/summary.txt" ||
+  fail "rail: summary: $(grep '^marker' "${work}/rail/summary.txt")"
+grep -q '^tracked     100.00 %' "${work}/rail/summary.txt" || fail "rail: $(grep '^tracked' "${work}/rail/summary.txt")"
+ate="$(ate_percent "${work}/rail/summary.txt")"
+echo "rail from the marker: ATE raw ${ate} % of path"
+awk -v a="${ate:-99}" 'BEGIN { exit !(a < 2.0) }' || fail "rail from the marker: ATE raw ${ate} %, bound 2 %"
+
+# 3. A dataset that shows a grey wall for its first 10 frames.
+frames=120
+"${maker}" "${work}/seq" "${frames}" > /dev/null || { echo "FAIL: make_synthetic_dataset"; exit 1; }
+grey_pgm() {  # <path>: a 424x240 frame of grey 128
+  { printf 'P5\n424 240\n255\n'; head -c $((424 * 240)) /dev/zero | tr '\0' '\200'; } > "$1"
+}
+first_images="$(awk '!/^#/ {print $2}' "${work}/seq/rgb.txt" | head -n 10)"
+for f in ${first_images}; do grey_pgm "${work}/seq/${f}"; done
+printf 'b_min = 0.05\nsigma_px = 0.5\nmax_promotions_per_frame = 2\nsigma_alpha = 2\ntrack.tau_ncc = 0.9\n' > "${work}/b.conf"
+"${tool}" run --dataset "${work}/seq" --config "${work}/b.conf" --marker 0.5 --marker-at 0,-0.1,2.8 \
+  --out "${work}/wait" --quiet > "${work}/wait.stdout" 2>&1 || fail "waiting run: exit $?: $(tail -n 1 "${work}/wait.stdout")"
+waiting="$(awk -F, 'NR > 1 && $4 == "waiting"' "${work}/wait/frames.csv" | wc -l)"
+[ "${waiting}" = 10 ] || fail "waiting run: ${waiting} rows 'waiting', want 10"
+awk -F, 'NR > 1 && $1 == 10 {print $4}' "${work}/wait/frames.csv" | grep -qx init ||
+  fail "waiting run: frame 10 is not the start: $(awk -F, 'NR > 1 && $1 == 10' "${work}/wait/frames.csv")"
+poses="$(grep -cv '^#' "${work}/wait/trajectory.tum")"
+[ "${poses}" = $((frames - 10)) ] || fail "waiting run: ${poses} poses in trajectory.tum, want $((frames - 10))"
+grep -q '^marker      0.500 m: started after 10 frames without it' "${work}/wait/summary.txt" ||
+  fail "waiting run: summary: $(grep '^marker' "${work}/wait/summary.txt")"
+ate="$(ate_percent "${work}/wait/summary.txt")"
+echo "dataset started on frame 10 by the marker: ATE raw ${ate} % of path"
+awk -v a="${ate:-99}" 'BEGIN { exit !(a < 7.0) }' || fail "waiting run: ATE raw ${ate} %, bound 7 %"
+
+# 4. Lost with no relocalisation possible: the marker brings it back.
+printf 'relocalisation.min_inliers = 30\n' > "${work}/noreloc.conf"
+"${tool}" run --marker 0.5 --noise 2 --config "${work}/noreloc.conf" --cover 100:15 --max-frames 200 \
+  --out "${work}/cover" --quiet > "${work}/cover.stdout" 2>&1 || fail "covered run: exit $?: $(tail -n 1 "${work}/cover.stdout")"
+grep -q 'started again 1 times when lost' "${work}/cover/summary.txt" ||
+  fail "covered run: summary: $(grep '^marker' "${work}/cover/summary.txt")"
+grep -q '^relocalised frame 115 ' "${work}/cover/summary.txt" ||
+  fail "covered run: not back on frame 115: $(grep -E '^(lost|relocalised)' "${work}/cover/summary.txt" | tr '\n' ' ')"
+"${tool}" run --noise 2 --config "${work}/noreloc.conf" --cover 100:15 --max-frames 200 \
+  --out "${work}/cover0" --quiet > /dev/null 2>&1
+grep -q '^relocalised' "${work}/cover0/summary.txt" && fail "without --marker the covered run came back: the check above tests nothing"
+
+# 5. No marker: exit 1, said so.
+for f in $(awk '!/^#/ {print $2}' "${work}/seq/rgb.txt"); do grey_pgm "${work}/seq/${f}"; done
+"${tool}" run --dataset "${work}/seq" --marker 0.5 --out "${work}/none" --quiet > /dev/null 2> "${work}/none.err"
+st=$?
+[ "${st}" = 1 ] || fail "grey dataset: exit ${st}, want 1"
+grep -q 'the marker was never seen' "${work}/none.err" || fail "grey dataset: stderr '$(cat "${work}/none.err")'"
+if [ -n "${data}" ] && [ -d "${data}/vamr_checkerboard" ]; then
+  "${tool}" run --dataset "${data}/vamr_checkerboard" --marker 0.04 --max-frames 40 --out "${work}/board" --quiet \
+    > /dev/null 2> "${work}/board.err"
+  st=$?
+  [ "${st}" = 1 ] || fail "checkerboard (no marker): exit ${st}, want 1"
+  grep -q 'before the marker was seen (40 frames looked at)' "${work}/board.err" ||
+    fail "checkerboard: stderr '$(cat "${work}/board.err")'"
+else
+  echo "the real checkerboard sequence is not here: its no-marker check skipped"
+fi
+
+[ "${failures}" = 0 ] && echo "run --marker: all checks passed"
+[ "${failures}" = 0 ]
