@@ -8,6 +8,10 @@
 #include <string>
 
 #include <didslam/camera_model.hpp>
+#include <didslam/engine_params.hpp>
+#include <didslam/frame_result.hpp>
+#include <didslam/image.hpp>
+#include <didslam/pnp.hpp>
 #include <didslam/pose.hpp>
 #include <didslam/square_marker.hpp>
 
@@ -17,25 +21,75 @@ template <typename S>
 class MarkerStart {
  public:
   /// side_m: the black square's side; centre_W: its centre in W (the
-  /// marker's x and y along W's). False with a message for a calibration
-  /// the detector cannot use.
+  /// marker's x and y along W's); sigma_px: the engine's match noise, which
+  /// bounds the PnP residual as the metric start does (SPEC §9). False with
+  /// a message for a calibration the detector cannot use.
   bool init(const CameraIntrinsics<double>& calibration, double side_m, const Vec3<double>& centre_W,
-            std::string* error);
+            S sigma_px, std::string* error);
 
-  /// The four reference points when the marker is in `image`.
-  bool find(const GreyImageView& image, ReferencePoint<S> refs[4]);
+  /// kOk with the four reference points when the marker is in `image` and
+  /// its corners give a pose; the detector's kNotFound or kBudgetExhausted
+  /// when it is not seen; PnP's kDegenerate, kOutsideImage or kNotConverged
+  /// when its corners give no pose (checked here, so that Engine::init is
+  /// called only with corners it can start from); kBadData for a frame of
+  /// the wrong size.
+  Status find(const GreyImageView& image, ReferencePoint<S> refs[4]);
 
-  long attempts() const { return attempts_; }
-  long found() const { return found_; }
-  /// The status of the last find(): kOk, kNotFound, kBudgetExhausted, …
-  Status lastStatus() const { return last_; }
+  /// Whether a start that failed with `st` should wait for the next frame
+  /// (the marker not seen, or not well enough) rather than stop.
+  static bool worthWaiting(Status st) {
+    return st == Status::kNotFound || st == Status::kBudgetExhausted || st == Status::kDegenerate ||
+           st == Status::kOutsideImage || st == Status::kNotConverged;
+  }
+
+  const CameraIntrinsics<S>& calibration() const { return calibration_; }
 
  private:
   SquareMarkerDetector<S> detector_;
+  CameraModel<S> camera_;
+  CameraIntrinsics<S> calibration_{};
+  PnPParams<S> pnp_{};
   S side_m_ = S(0);
   Vec3<S> centre_W_ = Vec3<S>::Zero();
-  long attempts_ = 0, found_ = 0;
-  Status last_ = Status::kNotFound;
+};
+
+/// The engine as runFrameLoop sees it, with --marker: a frame on which the
+/// engine is lost (or reset, without relocalisation) and the marker is in
+/// view starts it again from the marker's corners (Engine::init: a fresh
+/// map and relocalisation map, in the marker's world frame, the one of the
+/// first start). That frame is reported "relocalised", with the four
+/// corners as its inliers. An init that fails after the corners' PnP held
+/// (not seen in any run) leaves the engine uninitialised; the frames after
+/// it are then lost until the marker starts it.
+template <typename EngineT>
+struct MarkerRestartingEngine {
+  using S = typename EngineT::Scalar;
+  EngineT& engine;
+  MarkerStart<S>* marker;  ///< null: the engine alone
+  const EngineParams<S>& params;
+  long* restarts;  ///< counts the restarts
+
+  FrameResult<S> processFrame(const Frame& frame) {
+    FrameResult<S> r;
+    if (engine.initialised() || marker == nullptr) {
+      r = engine.processFrame(frame);
+    } else {
+      r.state = TrackingState::kLost;
+    }
+    const bool lost = r.state == TrackingState::kLost || r.state == TrackingState::kReset;
+    if (marker == nullptr || r.status != Status::kOk || !lost) return r;
+    ReferencePoint<S> corners[4];
+    if (marker->find(frame.image, corners) != Status::kOk ||
+        engine.init(marker->calibration(), params, frame, corners, 4) != Status::kOk)
+      return r;
+    ++*restarts;
+    r.state = TrackingState::kRelocalised;
+    r.pose = engine.filter().pose();
+    r.features = engine.filter().featureCount();
+    r.candidates = engine.candidateCount();
+    r.reloc_pairs = r.reloc_inliers = 4;
+    return r;
+  }
 };
 
 extern template class MarkerStart<float>;

@@ -268,7 +268,9 @@ struct RunTally {
     int inliers;
   };
   std::vector<Event> events;
-  std::map<std::uint32_t, Eigen::Vector3d> map_points;  // last estimate per feature id
+  /// The last estimate of each feature, by (start, id): a --marker restart
+  /// is a new map whose ids count from 0 again.
+  std::map<std::uint64_t, Eigen::Vector3d> map_points;
   bool interrupted = false;
   std::string stop_reason;  // non-empty: the source failed
   long marker_wait = 0;      ///< --marker: frames looked at before the start
@@ -280,7 +282,7 @@ void recordMapPoints(const Engine<Cfg>& engine, RunTally* tally) {
   for (int i = 0; i < f.featureCount(); ++i) {
     Vec3<S> p;
     if (inverseDepthToEuclidean<S>(f.feature(i), p, nullptr) == Status::kOk)
-      tally->map_points[engine.featureId(i)] = p.cast<double>();
+      tally->map_points[(std::uint64_t(tally->marker_restarts) << 32) | engine.featureId(i)] = p.cast<double>();
   }
 }
 
@@ -435,23 +437,24 @@ class RunSink {
   bool progress() const { return progress_; }
 
   // The metric start (Algorithm 2) and the first rows of the files. With
-  // --marker, kNotFound until the marker is seen (and a PnP that fails on
-  // its corners waits too: one bad view is no reason to stop); each frame
-  // looked at is a row "waiting" of frames.csv, with no pose.
+  // --marker, kNotFound until the marker is seen well enough to give a pose
+  // (one poor view is no reason to stop); each frame looked at is a row
+  // "waiting" of frames.csv with the reason, and no pose. Anything else
+  // that fails (a frame of the wrong size) stops the run, as without it.
   Status init(const Frame& frame) {
     ++tally_.acquired;
     Status st;
     if (marker_ != nullptr) {
       ReferencePoint<S> corners[4];
-      st = marker_->find(frame.image, corners)
-               ? engine_.init(castIntrinsics<S>(src_.calibration), params_, frame, corners, 4)
-               : Status::kNotFound;
+      st = marker_->find(frame.image, corners);
+      if (st == Status::kOk) st = engine_.init(castIntrinsics<S>(src_.calibration), params_, frame, corners, 4);
       if (st != Status::kOk) {
+        if (!MarkerStart<S>::worthWaiting(st)) return st;
         ++tally_.marker_wait;
         FrameRow row;
         row.index = tally_.acquired - 1;
         row.t = double(frame.timestamp_ns) * 1e-9;
-        row.status = toString(marker_->lastStatus() == Status::kOk ? st : marker_->lastStatus());
+        row.status = toString(st);
         row.state = "waiting";
         out_.writeFrame(row);
         return Status::kNotFound;
@@ -479,6 +482,7 @@ class RunSink {
   }
 
   bool wantFrame() const { return !g_interrupted && (o_.max_frames < 0 || tally_.acquired < o_.max_frames); }
+  bool started() const { return started_; }
 
   // A corrupt frame is skipped and counted; anything else stops the run.
   bool acquireFailed(Status st) {
@@ -595,43 +599,6 @@ class RunSink {
   bool started_ = false;  // the metric start is done
 };
 
-// The engine as runFrameLoop sees it, with --marker: a frame on which the
-// engine is lost and the marker is in view starts it again from the
-// marker's corners (Engine::init: a fresh map, in the marker's world frame,
-// the one of the first start). That frame is reported "relocalised", with
-// the four corners as its inliers. Engine::init resets everything, the
-// relocalisation map too: the marker, not the old map, is what it trusts.
-struct MarkerRestartingEngine {
-  Engine<Cfg>& engine;
-  MarkerStart<S>* marker;  // null: the engine alone
-  const RunSource& src;
-  const EngineParams<S>& params;
-  RunTally& tally;
-
-  FrameResult<S> processFrame(const Frame& frame) {
-    // A restart that failed (PnP on a poor view of the marker) leaves the
-    // engine uninitialised: the frames after it are lost until one starts.
-    FrameResult<S> r;
-    if (engine.initialised() || marker == nullptr) {
-      r = engine.processFrame(frame);
-    } else {
-      r.state = TrackingState::kLost;
-    }
-    if (marker == nullptr || r.status != Status::kOk || r.state != TrackingState::kLost) return r;
-    ReferencePoint<S> corners[4];
-    if (!marker->find(frame.image, corners) ||
-        engine.init(castIntrinsics<S>(src.calibration), params, frame, corners, 4) != Status::kOk)
-      return r;
-    ++tally.marker_restarts;
-    r.state = TrackingState::kRelocalised;
-    r.pose = engine.filter().pose();
-    r.features = engine.filter().featureCount();
-    r.candidates = engine.candidateCount();
-    r.reloc_pairs = r.reloc_inliers = 4;
-    return r;
-  }
-};
-
 std::string syntheticDescription(const sim::SyntheticCameraConfig& c) {
   return std::string("built-in synthetic sequence, ") +
          (c.trajectory == sim::TrajectoryKind::kRail ? "rail" : "hand-held") + ", " +
@@ -693,13 +660,13 @@ int runFrames(RunOptions& o, RunSource& src, const EngineParams<S>& params, RunO
   static Engine<Cfg> engine;  // about a megabyte: not on the stack
   static MarkerStart<S> marker;  // 12 KiB
   std::string error;
-  if (o.marker_m > 0 && !marker.init(src.calibration, o.marker_m, markerCentre(o), &error)) {
+  if (o.marker_m > 0 && !marker.init(src.calibration, o.marker_m, markerCentre(o), params.sigma_px, &error)) {
     std::fprintf(stderr, "didslam run: %s\n", error.c_str());
     return 1;
   }
   MarkerStart<S>* marker_start = o.marker_m > 0 ? &marker : nullptr;
   RunSink sink(o, src, params, engine, out, dump, tally, marker_start);
-  MarkerRestartingEngine restarting{engine, marker_start, src, params, *tally};
+  MarkerRestartingEngine<Engine<Cfg>> restarting{engine, marker_start, params, &tally->marker_restarts};
   // The scenarios' frame buffer, once, from the source's size.
   FrameDisturbance& disturbance = o.scenarios.frames;  // counts what it applied
   std::vector<std::uint8_t> disturbed(disturbance.bufferBytes(src.calibration.width, src.calibration.height));
@@ -721,17 +688,17 @@ int runFrames(RunOptions& o, RunSource& src, const EngineParams<S>& params, RunO
                  src.last_error().empty() ? "" : ": ", src.last_error().c_str());
     return 1;
   }
-  if (end.end == FrameLoopEnd::kInitFailed && marker_start != nullptr) {
+  if (end.end == FrameLoopEnd::kInitFailed && marker_start != nullptr && end.status == Status::kNotFound) {
     std::fprintf(stderr, "didslam run: the marker was never seen well enough to start (%ld frames "
                          "looked at; check --marker and --calib)\n", tally->marker_wait);
     return 1;
   }
   if (end.end == FrameLoopEnd::kInitFailed) {
-    std::fprintf(stderr, "didslam run: metric start failed on the first frame: %s "
-                         "(check --refs and --calib)\n", toString(end.status));
+    std::fprintf(stderr, "didslam run: metric start failed: %s (check %s and --calib)\n",
+                 toString(end.status), marker_start != nullptr ? "--marker" : "--refs");
     return 1;
   }
-  if (end.end == FrameLoopEnd::kStopped && tally->processed == 0 && marker_start != nullptr) {
+  if (end.end == FrameLoopEnd::kStopped && !sink.started()) {
     std::fprintf(stderr, "didslam run: stopped before the marker was seen (%ld frames looked at)\n",
                  tally->marker_wait);
     return 1;

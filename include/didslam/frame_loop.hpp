@@ -19,7 +19,7 @@ enum class FrameLoopEnd {
   kEndOfStream,  ///< the source said kEndOfStream after the metric start
   kStopped,      ///< the sink's wantFrame() said no more
   kNoFirstFrame, ///< the source failed (or ended) before a good first frame
-  kInitFailed,   ///< the sink's init() failed on the first good frame
+  kInitFailed,   ///< the sink's init() failed on a good frame (or said kNotFound until the source ended)
   kSourceFailed, ///< an acquire failed after the metric start and the sink stopped
 };
 
@@ -51,7 +51,8 @@ struct FrameLoopOutcome {
 ///       frame and acquires again (kBadData: the port's contract says the
 ///       next acquire continues), false stops the loop.
 ///   bool wantFrame()           asked before each acquire after the metric
-///       start (frame budgets, an interrupt).
+///       start, and after each frame init() said kNotFound (frame budgets,
+///       an interrupt).
 ///   void processed(const Frame&, const Result&)  each processed frame, after
 ///       release: the frame's pixels may be gone, its fields are valid.
 template <typename Source, typename EngineT, typename Sink>

@@ -16,9 +16,11 @@
 // bare square cannot. A checkerboard needs its grid assembled from many
 // squares to tell its corners apart.
 //
-// Bounded work: one pass classifies each pixel, contours are traced from at
-// most `max_trace_steps` steps in all, each at most kMaxContourPoints long.
-// The detector never allocates; its storage is its own (about 12 KiB).
+// Bounded work: a pass over the image for each tile's threshold, a pass
+// testing each pixel as the top of a dark region, and contour tracing of at
+// most `max_trace_steps` steps in all, each contour at most
+// kMaxContourPoints long. The detector never allocates; its storage is its
+// own (12.5 KiB). Measured: `didslam_bench_marker` under callgrind.
 #pragma once
 
 #include <cstdint>
@@ -43,8 +45,9 @@ inline constexpr double kSquareMarkerMargin = 0.14;
 
 /// Parameters of the detector, checked by SquareMarkerDetector::init().
 struct SquareMarkerParams {
-  /// The shortest side of the marker's black square accepted, pixels, >= 20
-  /// (a code cell of 4 px).
+  /// The shortest side of the marker's black square accepted, pixels, in
+  /// [20, the build's largest image width]. The edge search needs 34 px or
+  /// more; below that nothing is found.
   int min_side_px = 40;
   /// The least difference between the marker's white and its black, grey
   /// levels, in [10, 255].
@@ -91,9 +94,10 @@ class SquareMarkerDetector {
   Status init(const CameraModel<S>& camera, const SquareMarkerParams& params);
 
   /// Finds the marker in `image` (the camera's size). kOk with the largest
-  /// marker whose edges are straight and whose code reads right; kNotFound
-  /// when there is none; kBudgetExhausted when the tracing budget ran out
-  /// first (nothing is returned: a half-searched frame is not evidence);
+  /// marker whose edges are straight and whose code reads right (of those
+  /// found before the tracing budget ran out); kNotFound when there is
+  /// none; kBudgetExhausted when the budget ran out before any was found
+  /// (a half-searched frame is no evidence that there is none);
   /// kBadState before init(); kBadData for an image not of the camera's
   /// size or larger than the build's maximum.
   Status detect(const GreyImageView& image, SquareMarkerDetection<S>* out);
@@ -106,6 +110,7 @@ class SquareMarkerDetector {
   };
   void computeThresholds(const GreyImageView& image);
   bool dark(const GreyImageView& image, int x, int y) const;
+  bool deepBelow(const GreyImageView& image, int x, int y) const;
   int trace(const GreyImageView& image, int x0, int y0, int* budget);
   bool fitQuad(int n, int corner_index[4]) const;
   bool refine(const GreyImageView& image, const int corner_index[4], SquareMarkerDetection<S>* d) const;

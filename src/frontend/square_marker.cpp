@@ -16,9 +16,10 @@ constexpr int kDy[8] = {0, 1, 1, 1, 0, -1, -1, -1};
 
 // Bilinear grey level at (x, y); false when the 2x2 neighbourhood leaves the image.
 bool bilinear(const GreyImageView& image, float x, float y, float* value) {
-  if (!(x >= 0.0f && y >= 0.0f)) return false;  // also refuses NaN
+  // Compared in float first (also refuses NaN): a far point must not reach
+  // the int conversion.
+  if (!(x >= 0.0f && y >= 0.0f && x < float(image.width - 1) && y < float(image.height - 1))) return false;
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-  if (x0 + 1 >= image.width || y0 + 1 >= image.height) return false;
   const float ax = x - float(x0), ay = y - float(y0);
   const std::uint8_t* r0 = image.row(y0) + x0;
   const std::uint8_t* r1 = r0 + image.stride;
@@ -35,14 +36,16 @@ bool bilinear(const GreyImageView& image, float x, float y, float* value) {
 template <typename S>
 struct UnitToQuad {
   S a, b, c, d, e, f, g, h;
+  bool valid;  ///< false for corners three of which are in line
   explicit UnitToQuad(const Vec2<S> X[4]) {
     const S sx = X[0].x() - X[1].x() + X[2].x() - X[3].x();
     const S sy = X[0].y() - X[1].y() + X[2].y() - X[3].y();
     const S dx1 = X[1].x() - X[2].x(), dx2 = X[3].x() - X[2].x();
     const S dy1 = X[1].y() - X[2].y(), dy2 = X[3].y() - X[2].y();
     const S den = dx1 * dy2 - dx2 * dy1;
-    g = den != S(0) ? (sx * dy2 - dx2 * sy) / den : S(0);
-    h = den != S(0) ? (dx1 * sy - sx * dy1) / den : S(0);
+    valid = den != S(0);
+    g = valid ? (sx * dy2 - dx2 * sy) / den : S(0);
+    h = valid ? (dx1 * sy - sx * dy1) / den : S(0);
     a = X[1].x() - X[0].x() + g * X[1].x();
     b = X[3].x() - X[0].x() + h * X[3].x();
     c = X[0].x();
@@ -60,7 +63,8 @@ struct UnitToQuad {
 
 template <typename S>
 Status SquareMarkerDetector<S>::init(const CameraModel<S>& camera, const SquareMarkerParams& params) {
-  if (!camera.valid() || params.min_side_px < 20 || params.min_contrast < 10 ||
+  if (!camera.valid() || params.min_side_px < 20 || params.min_side_px > BasicConfig<S>::kMaxImageWidth ||
+      params.min_contrast < 10 ||
       params.min_contrast > 255 || !(params.max_edge_rms_px > 0.0f) ||
       !std::isfinite(params.max_edge_rms_px) || params.max_trace_steps < 1000)
     return Status::kInvalidArgument;
@@ -125,8 +129,24 @@ void SquareMarkerDetector<S>::computeThresholds(const GreyImageView& image) {
 
 template <typename S>
 bool SquareMarkerDetector<S>::dark(const GreyImageView& image, int x, int y) const {
-  if (x < 0 || y < 0 || x >= image.width || y >= image.height) return false;
-  return image.at(x, y) < threshold_[(y / kTile_px) * tiles_x_ + x / kTile_px];
+  // One unsigned comparison per axis also refuses negative coordinates.
+  if (unsigned(x) >= unsigned(image.width) || unsigned(y) >= unsigned(image.height)) return false;
+  return image.data[y * image.stride + x] < threshold_[(unsigned(y) / kTile_px) * tiles_x_ + unsigned(x) / kTile_px];
+}
+
+template <typename S>
+bool SquareMarkerDetector<S>::deepBelow(const GreyImageView& image, int x, int y) const {
+  // From the top of a region, a square reaches at least a border's width
+  // (a fifth of its side) straight down or along one of the diagonals below
+  // (its corner's angle, under any view, spans one of them); the small blobs
+  // of a texture do not, and are not traced.
+  const int depth = params_.min_side_px / 5;
+  for (int dx = -1; dx <= 1; ++dx) {
+    int k = 1;
+    while (k <= depth && dark(image, x + dx * k, y + k)) ++k;
+    if (k > depth) return true;
+  }
+  return false;
 }
 
 // Moore-neighbour tracing of the outer contour of the dark region whose
@@ -143,6 +163,7 @@ int SquareMarkerDetector<S>::trace(const GreyImageView& image, int x0, int y0, i
   int x = x0, y = y0;
   int back = 4;  // the light neighbour searched from: west
   int first_dir = -1;
+  int x_min = x0, x_max = x0, y_max = y0;  // the points' bounding box (y0 is its top)
   for (;;) {
     if (--*budget < 0) return -1;
     ++stats_.trace_steps;
@@ -170,6 +191,13 @@ int SquareMarkerDetector<S>::trace(const GreyImageView& image, int x0, int y0, i
     back = (dir & 1) ? (dir + 5) & 7 : (dir + 6) & 7;
     if (x == x0 && y == y0) continue;
     if (n == kMaxContourPoints) return 0;
+    // A convex outline takes at most max(|dx|, |dy|) steps per side, so
+    // fewer than its bounding box's perimeter (threshold jags add a few):
+    // a trace far longer meanders (texture) and is not the marker's.
+    x_min = x < x_min ? x : x_min;
+    x_max = x > x_max ? x : x_max;
+    y_max = y > y_max ? y : y_max;
+    if (n > 3 * ((x_max - x_min) + (y_max - y0)) + 32) return 0;
     contour_[n++] = Point16{static_cast<std::int16_t>(x), static_cast<std::int16_t>(y)};
   }
 }
@@ -247,16 +275,16 @@ bool SquareMarkerDetector<S>::fitQuad(int n, int corner_index[4]) const {
 
 // Each side as a line in normalised undistorted coordinates, fitted (total
 // least squares, one refit without the points beyond 3 RMS) to sub-pixel
-// edge points: along the side's normal, the peak of the grey level's
-// derivative, parabola-interpolated. The lens bends straight edges in the
-// image, not in undistorted coordinates, so the corners are the lines'
-// intersections there, distorted back to pixels.
+// edge points: along the side's normal, the step located by the area under
+// the grey-level profile about its steepest rise. The lens bends straight
+// edges in the image, not in undistorted coordinates, so the corners are
+// the lines' intersections there, distorted back to pixels.
 template <typename S>
 bool SquareMarkerDetector<S>::refine(const GreyImageView& image, const int corner_index[4],
                                      SquareMarkerDetection<S>* d) const {
   constexpr int kMaxProfileSteps = 81;  // samples along the normal, 0.25 px apart
   constexpr float kStep_px = 0.25f;
-  constexpr int kWindowSamples = 12;  // the area is taken 3 px each side of the peak
+  constexpr int kWindowSamples = 12;  // the area is taken up to 3 px each side of the peak
   const S f = camera_.intrinsics().fx;
   Vec3<S> line[4];
   double sum_sq = 0.0;
@@ -269,10 +297,15 @@ bool SquareMarkerDetector<S>::refine(const GreyImageView& image, const int corne
     const float len = std::sqrt(ex * ex + ey * ey);
     const float tx = ex / len, ty = ey / len;
     const float nx = ty, ny = -tx;  // outward: the dark region is on the right of the trace
-    // Search half the border's width each way: not as far as the code
-    // inside (0.2 side in) nor past the white margin (0.14 side out).
-    const float reach = 0.09f * len < 10.0f ? 0.09f * len : 10.0f;
+    // Search 0.12 of the side each way: not as far as the code inside (0.2
+    // side in) nor past the white margin (0.14 side out). The area's window
+    // is what the search leaves room for about a peak near its middle: 3 px
+    // each side on a large marker, 2 px at the smallest side accepted.
+    const float reach = 0.12f * len < 10.0f ? 0.12f * len : 10.0f;
     const int steps = 1 + static_cast<int>(2.0f * reach / kStep_px);
+    const int half_room = (steps - 1) / 2 - 2 - 6;  // the guards of 2, and 1.5 px for the peak's place
+    const int half = half_room < kWindowSamples ? half_room : kWindowSamples;
+    if (half < 4) return false;
     const float step = kStep_px;
     Vec2<S> xn[kEdgeSamples];
     int m = 0;
@@ -302,7 +335,6 @@ bool SquareMarkerDetector<S>::refine(const GreyImageView& image, const int corne
       // (the centroid of its derivative): exact for any symmetric blur, and,
       // unlike the peak itself, not pulled towards the pixel grid when the
       // edge is sharper than the sampling.
-      const int half = kWindowSamples;
       const int lo = best - half, hi = best + half;
       if (lo < 2 || hi + 2 >= steps) continue;
       const float dark_level = (profile[lo - 2] + profile[lo - 1] + profile[lo]) / 3.0f;
@@ -345,9 +377,13 @@ bool SquareMarkerDetector<S>::refine(const GreyImageView& image, const int corne
           syy += e.y() * e.y();
         }
       // The smaller eigenvalue's eigenvector of [sxx sxy; sxy syy] is the normal.
+      // lambda_min as det / lambda_max: the difference of two nearly equal
+      // numbers loses float's digits when the points lie close to a line.
       const S half_trace = S(0.5) * (sxx + syy);
       const S root = std::sqrt(S(0.25) * (sxx - syy) * (sxx - syy) + sxy * sxy);
-      const S lambda_min = half_trace - root;
+      const S lambda_max = half_trace + root;
+      if (!(lambda_max > S(0))) return false;
+      const S lambda_min = (sxx * syy - sxy * sxy) / lambda_max;
       Vec2<S> nrm = std::fabs(sxx - lambda_min) > std::fabs(syy - lambda_min)
                         ? Vec2<S>(-sxy, sxx - lambda_min)
                         : Vec2<S>(syy - lambda_min, -sxy);
@@ -411,6 +447,7 @@ bool SquareMarkerDetector<S>::decode(const GreyImageView& image, SquareMarkerDet
   };
   // Black and white levels: the middle of the border and of the margin.
   const UnitToQuad<S> H0(X);
+  if (!H0.valid) return false;
   float black = 0.0f, white = 0.0f;
   int nb = 0, nw = 0;
   const S mid_border = S(0.5 * kSquareMarkerBorder), mid_margin = S(-0.5 * kSquareMarkerMargin);
@@ -440,6 +477,7 @@ bool SquareMarkerDetector<S>::decode(const GreyImageView& image, SquareMarkerDet
     Vec2<S> Xr[4];
     for (int k = 0; k < 4; ++k) Xr[k] = X[(k + r) % 4];
     const UnitToQuad<S> H(Xr);
+    if (!H.valid) return false;
     bool match = true;
     for (int c = 0; c < 9 && match; ++c) {
       const S u0 = S(kSquareMarkerBorder) + cell * S(c % 3), v0 = S(kSquareMarkerBorder) + cell * S(c / 3);
@@ -483,12 +521,28 @@ Status SquareMarkerDetector<S>::detect(const GreyImageView& image, SquareMarkerD
   bool found = false;
   SquareMarkerDetection<S> best;
   for (int y = 0; y < image.height; ++y) {
+    // The row and the one above it with their tiles' thresholds: the start
+    // test runs on every pixel, so it reads them directly.
+    const std::uint8_t* row = image.row(y);
+    const std::uint8_t* above = y > 0 ? image.row(y - 1) : nullptr;
+    const std::uint8_t* t_row = threshold_ + (y / kTile_px) * tiles_x_;
+    const std::uint8_t* t_above = y > 0 ? threshold_ + ((y - 1) / kTile_px) * tiles_x_ : nullptr;
     for (int x = 0; x < image.width; ++x) {
-      if (!dark(image, x, y) || dark(image, x, y - 1) || dark(image, x - 1, y) ||
-          dark(image, x - 1, y - 1) || dark(image, x + 1, y - 1))
-        continue;
+      if (row[x] >= t_row[x / kTile_px]) continue;  // light
+      if (x > 0 && row[x - 1] < t_row[(x - 1) / kTile_px]) continue;  // west dark: not a top
+      if (above != nullptr) {
+        if (above[x] < t_above[x / kTile_px]) continue;
+        if (x > 0 && above[x - 1] < t_above[(x - 1) / kTile_px]) continue;
+        if (x + 1 < image.width && above[x + 1] < t_above[(x + 1) / kTile_px]) continue;
+      }
+      if (!deepBelow(image, x, y)) continue;
       const int n = trace(image, x, y, &budget);
-      if (n < 0) return Status::kBudgetExhausted;
+      if (n < 0) {
+        // A marker found already is one; a search cut short finds nothing.
+        if (!found) return Status::kBudgetExhausted;
+        *out = best;
+        return Status::kOk;
+      }
       if (n == 0) continue;
       ++stats_.contours_traced;
       int corner_index[4];

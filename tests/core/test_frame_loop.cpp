@@ -171,6 +171,7 @@ TEST_CASE("frame loop: a start that waits (kNotFound) is tried on each good fram
     CHECK(run.end.end == FrameLoopEnd::kStopped);
     CHECK(run.sink.init_calls == 1);
     CHECK(run.src.released == 1);
+    CHECK(run.src.held == 0);
   }
   SUBCASE("a failure after waiting ends it with that failure") {
     const WaitingRun run(1, Status::kDegenerate, 1000);

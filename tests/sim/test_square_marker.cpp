@@ -205,7 +205,7 @@ TEST_CASE("an occluder over an edge, a corner or the code gives the corners with
   // middle, and the centre, at three radii.
   const Vec2<double> centre = 0.25 * (truth[0] + truth[1] + truth[2] + truth[3]);
   const double side = (truth[1] - truth[0]).norm();
-  int refused = 0, kept = 0;
+  int refused = 0, kept = 0, kept_small = 0;
   for (int place = 0; place < 9; ++place) {
     const Vec2<double> at = place < 4 ? truth[place]
                                       : (place < 8 ? 0.5 * (truth[place - 4] + truth[(place - 3) % 4]) : centre);
@@ -226,10 +226,13 @@ TEST_CASE("an occluder over an edge, a corner or the code gives the corners with
       } else {
         ++refused;
       }
+      if (radius < 0.07 && st == Status::kOk) ++kept_small;
     }
   }
-  MESSAGE("occluded markers: " << kept << " found within 0.5 px, " << refused << " refused");
-  CHECK(refused > 0);  // a finger over a corner takes the corner away
+  MESSAGE("occluded markers: " << kept << " found within 0.5 px (" << kept_small << " of the 9 smallest discs), "
+                                << refused << " refused");
+  CHECK(refused > 0);      // a larger finger over a corner takes the corner away
+  CHECK(kept_small >= 6);  // a small one leaves most of each edge to fit (measured: 8 of 9)
 }
 
 TEST_CASE("no marker is reported where there is none: the room's walls, the checker pattern") {
@@ -304,7 +307,12 @@ TEST_CASE("a black square whose code is not the marker's is refused, though its 
     const MutableGreyImageView painted = copyOf(image);
     paintSquare(painted, 150, 60, 90, rotated);
     REQUIRE(detector.detect(painted.view(), &d) == Status::kOk);  // turned: found, its corners named turned
-    CHECK(d.corner_uv[0].x() > d.corner_uv[2].x());
+    // Its code turned a quarter clockwise: the marker's top-left corner is
+    // the painted top-right one (pixels 150..239 are black: the edge is at
+    // 239.5), and its corners run on clockwise from there.
+    CHECK((d.corner_uv[0] - Vec2<double>(239.5, 59.5)).norm() < 1.0);
+    CHECK((d.corner_uv[1] - Vec2<double>(239.5, 149.5)).norm() < 1.0);
+    CHECK((d.corner_uv[2] - Vec2<double>(149.5, 149.5)).norm() < 1.0);
   }
   const std::uint8_t* decoys[4] = {mirrored, flipped, blank, full};
   for (int k = 0; k < 4; ++k) {
@@ -372,4 +380,37 @@ TEST_CASE("the marker's reference points place its corners in W as the scene doe
   for (int k = 0; k < 4; ++k) CHECK((refs[k].X_W - X_W[k]).norm() < 1e-6);
   CHECK(squareMarkerReferencePoints(d, 0.0, centre, refs) == Status::kInvalidArgument);
   CHECK(squareMarkerReferencePoints(d, 0.5, Vec3<double>(NAN, 0, 0), refs) == Status::kInvalidArgument);
+}
+
+TEST_CASE("small markers: found with their corners from the smallest side the edge search takes") {
+  // Painted near the image centre, where the lens bends a painted straight
+  // edge least; the painted corners are the pixel boundaries.
+  const SyntheticCameraConfig config = railAt(424, 240);
+  GreyImageView image;
+  REQUIRE(renderFrame(config, 0, &image, 1.5708));
+  SquareMarkerDetector<double> detector;
+  SyntheticCamera cam(config, g_scratch, sizeof g_scratch);
+  REQUIRE(cam.open() == Status::kOk);
+  CameraModel<double> model;
+  REQUIRE(model.init(cam.intrinsics()) == Status::kOk);
+  SquareMarkerParams params;
+  params.min_side_px = 20;
+  REQUIRE(detector.init(model, params) == Status::kOk);
+  for (const int side : {20, 26, 30, 40, 60}) {
+    CAPTURE(side);
+    const MutableGreyImageView painted = copyOf(image);
+    const int x0 = 212 - side / 2, y0 = 120 - side / 2;
+    paintSquare(painted, x0, y0, side, kSquareMarkerCode);
+    SquareMarkerDetection<double> d;
+    const Status st = detector.detect(painted.view(), &d);
+    if (side < 26) {
+      CHECK(st == Status::kNotFound);  // below what the edge search takes: refused, not guessed
+      continue;
+    }
+    REQUIRE(st == Status::kOk);
+    const Vec2<double> truth[4] = {{x0 - 0.5, y0 - 0.5}, {x0 + side - 0.5, y0 - 0.5},
+                                   {x0 + side - 0.5, y0 + side - 0.5}, {x0 - 0.5, y0 + side - 0.5}};
+    CHECK(worstCornerError(d, truth) < 0.5);
+    MESSAGE("painted side " << side << " px: worst corner " << worstCornerError(d, truth) << " px");
+  }
 }

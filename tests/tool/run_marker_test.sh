@@ -4,7 +4,7 @@
 #  1. Usage: --marker with --refs, --marker-at without --marker, bad sizes.
 #  2. The synthetic rail started by the marker tracks to the end, within
 #     2 % of the path (the run from the exact reference points: 0.51 %; the
-#     marker's: 1.20 %, docs/results.md "The marker start").
+#     marker's: 1.17 %, docs/results.md "The marker start").
 #  3. A dataset whose first 10 frames are a grey wall: 10 rows "waiting",
 #     no pose for them, the start on frame 10, then tracked, within 7 % of
 #     its path (measured 4.74 %: the start assumes the camera at rest, and
@@ -12,6 +12,7 @@
 #  4. Relocalisation made impossible (min_inliers 30) and the lens covered
 #     for 15 frames: the marker starts the lost engine again on the first
 #     frame the image is back, "started again 1 times".
+#     A calibration of another size than the frames stops the start at once.
 #  5. A sequence without the marker (the dataset all grey; the real
 #     checkerboard when its data is here): exit 1, "never seen".
 #   run_marker_test.sh <didslam> <make_synthetic_dataset> [<data dir>]
@@ -76,6 +77,16 @@ grep -q '^relocalised frame 115 ' "${work}/cover/summary.txt" ||
 "${tool}" run --noise 2 --config "${work}/noreloc.conf" --cover 100:15 --max-frames 200 \
   --out "${work}/cover0" --quiet > /dev/null 2>&1
 grep -q '^relocalised' "${work}/cover0/summary.txt" && fail "without --marker the covered run came back: the check above tests nothing"
+
+# 4b. A calibration of another size than the frames: the start fails at
+# once (the frames are refused), it does not wait for ever.
+awk '{ $1 = 640; $2 = 480; print }' "${work}/seq/calibration.txt" > "${work}/wrong_size.txt"
+"${tool}" run --dataset "${work}/seq" --calib "${work}/wrong_size.txt" --marker 0.5 --out "${work}/size" --quiet \
+  > /dev/null 2> "${work}/size.err"
+st=$?
+[ "${st}" = 1 ] || fail "wrong-size calibration: exit ${st}, want 1"
+grep -q 'metric start failed: bad data' "${work}/size.err" || fail "wrong-size calibration: stderr '$(cat "${work}/size.err")'"
+[ "$(awk -F, 'NR > 1' "${work}/size/frames.csv" | wc -l)" = 0 ] || fail "wrong-size calibration: it waited"
 
 # 5. No marker: exit 1, said so.
 for f in $(awk '!/^#/ {print $2}' "${work}/seq/rgb.txt"); do grey_pgm "${work}/seq/${f}"; done
