@@ -71,13 +71,19 @@ bool trueCorners(const SyntheticCameraConfig& config, int index, double margin_p
   return true;
 }
 
-SquareMarkerDetector<double>& detectorFor(const SyntheticCameraConfig& config) {
-  static SquareMarkerDetector<double> detector;  // 12 KiB: static, as firmware would own it
+// The camera model of a synthetic configuration.
+CameraModel<double> modelOf(const SyntheticCameraConfig& config) {
   SyntheticCamera cam(config, g_scratch, sizeof g_scratch);
   REQUIRE(cam.open() == Status::kOk);
   CameraModel<double> model;
   REQUIRE(model.init(cam.intrinsics()) == Status::kOk);
-  REQUIRE(detector.init(model, SquareMarkerParams{}) == Status::kOk);
+  return model;
+}
+
+SquareMarkerDetector<double>& detectorFor(const SyntheticCameraConfig& config,
+                                          const SquareMarkerParams& params = SquareMarkerParams{}) {
+  static SquareMarkerDetector<double> detector;  // 12 KiB: static, as firmware would own it
+  REQUIRE(detector.init(modelOf(config), params) == Status::kOk);
   return detector;
 }
 
@@ -333,10 +339,7 @@ TEST_CASE("the detector refuses bad calls and bad frames, and a spent budget is 
   CHECK(fresh.detect(image, &d) == Status::kBadState);
   CameraModel<double> invalid;
   CHECK(fresh.init(invalid, SquareMarkerParams{}) == Status::kInvalidArgument);
-  SyntheticCamera cam(config, g_scratch, sizeof g_scratch);
-  REQUIRE(cam.open() == Status::kOk);
-  CameraModel<double> model;
-  REQUIRE(model.init(cam.intrinsics()) == Status::kOk);
+  const CameraModel<double> model = modelOf(config);
   SquareMarkerParams bad;
   bad.min_side_px = 10;
   CHECK(fresh.init(model, bad) == Status::kInvalidArgument);
@@ -388,14 +391,9 @@ TEST_CASE("small markers: found with their corners from the smallest side the ed
   const SyntheticCameraConfig config = railAt(424, 240);
   GreyImageView image;
   REQUIRE(renderFrame(config, 0, &image, 1.5708));
-  SquareMarkerDetector<double> detector;
-  SyntheticCamera cam(config, g_scratch, sizeof g_scratch);
-  REQUIRE(cam.open() == Status::kOk);
-  CameraModel<double> model;
-  REQUIRE(model.init(cam.intrinsics()) == Status::kOk);
   SquareMarkerParams params;
   params.min_side_px = 20;
-  REQUIRE(detector.init(model, params) == Status::kOk);
+  SquareMarkerDetector<double>& detector = detectorFor(config, params);
   for (const int side : {20, 26, 30, 40, 60}) {
     CAPTURE(side);
     const MutableGreyImageView painted = copyOf(image);
