@@ -16,11 +16,9 @@
 // bare square cannot. A checkerboard needs its grid assembled from many
 // squares to tell its corners apart.
 //
-// Bounded work: a pass over the image for each tile's threshold, a pass
-// testing each pixel as the top of a dark region, and contour tracing of at
-// most `max_trace_steps` steps in all, each contour at most
-// kMaxContourPoints long. The detector never allocates; its storage is its
-// own (12.5 KiB). Measured: `didslam_bench_marker` under callgrind.
+// Bounded work: QuadScan's (quad_scan.hpp), then the code read on each
+// quad. The detector never allocates; its storage is its own (12.6 KiB).
+// Measured: `didslam_bench_marker` under callgrind.
 #pragma once
 
 #include <cstdint>
@@ -29,6 +27,7 @@
 #include <didslam/config.hpp>
 #include <didslam/image.hpp>
 #include <didslam/pose.hpp>
+#include <didslam/quad_scan.hpp>
 #include <didslam/status.hpp>
 #include <didslam/types.hpp>
 
@@ -71,25 +70,12 @@ struct SquareMarkerDetection {
   float edge_rms_px = 0.0f;  ///< RMS of the edge points about their lines
 };
 
-/// What the last detect() call did.
-struct SquareMarkerStats {
-  int contours_traced = 0;    ///< traces that closed
-  int quads = 0;              ///< closed contours with four straight sides
-  int decoded = 0;            ///< quads whose code read as the marker's
-  int trace_steps = 0;        ///< steps spent tracing
-};
-
-/// The marker detector. Constructing cannot fail; init() can.
+/// The marker detector: of the frame's dark quadrilaterals (QuadScan), the
+/// largest whose code reads as kSquareMarkerCode. Constructing cannot fail;
+/// init() can.
 template <typename S>
 class SquareMarkerDetector {
  public:
-  static constexpr int kTile_px = 16;
-  static constexpr int kMaxTilesX = (BasicConfig<S>::kMaxImageWidth + kTile_px - 1) / kTile_px;
-  static constexpr int kMaxTilesY = (BasicConfig<S>::kMaxImageHeight + kTile_px - 1) / kTile_px;
-  static constexpr int kMaxContourPoints = 2048;
-  /// Edge points fitted on each side.
-  static constexpr int kEdgeSamples = 24;
-
   /// kInvalidArgument for an invalid camera or parameters out of range.
   Status init(const CameraModel<S>& camera, const SquareMarkerParams& params);
 
@@ -102,29 +88,18 @@ class SquareMarkerDetector {
   /// size or larger than the build's maximum.
   Status detect(const GreyImageView& image, SquareMarkerDetection<S>* out);
 
-  const SquareMarkerStats& stats() const { return stats_; }
+  /// What the last detect() traced and fitted.
+  const QuadScanStats& stats() const { return scan_.stats(); }
+  /// Quads of the last detect() whose code read as the marker's.
+  int decoded() const { return decoded_; }
 
  private:
-  struct Point16 {
-    std::int16_t x, y;
-  };
-  void computeThresholds(const GreyImageView& image);
-  bool dark(const GreyImageView& image, int x, int y) const;
-  bool deepBelow(const GreyImageView& image, int x, int y) const;
-  int trace(const GreyImageView& image, int x0, int y0, int* budget);
-  bool fitQuad(int n, int corner_index[4]) const;
-  bool refine(const GreyImageView& image, const int corner_index[4], SquareMarkerDetection<S>* d) const;
   bool decode(const GreyImageView& image, SquareMarkerDetection<S>* d) const;
 
+  QuadScan<S> scan_;
   CameraModel<S> camera_;
   SquareMarkerParams params_{};
-  bool initialised_ = false;
-  int tiles_x_ = 0, tiles_y_ = 0;
-  std::uint8_t threshold_[kMaxTilesX * kMaxTilesY] = {};
-  std::uint8_t tile_min_[kMaxTilesX * kMaxTilesY] = {};
-  std::uint8_t tile_max_[kMaxTilesX * kMaxTilesY] = {};
-  Point16 contour_[kMaxContourPoints] = {};
-  SquareMarkerStats stats_{};
+  int decoded_ = 0;
 };
 
 /// The marker's corners as reference points (SPEC §9) for Engine::init: the

@@ -10,5 +10,6 @@ target_sources(didslam_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/active_search.cpp
   ${CMAKE_CURRENT_LIST_DIR}/candidate_tracker.cpp
   ${CMAKE_CURRENT_LIST_DIR}/corner_detector.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/quad_scan.cpp
   ${CMAKE_CURRENT_LIST_DIR}/square_marker.cpp
 )

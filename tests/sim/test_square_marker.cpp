@@ -144,7 +144,7 @@ TEST_CASE("the marker's corners are found within 0.5 px, named in marker order, 
     CHECK(worstCornerError(d, truth) < 0.5);
     CHECK(d.edge_rms_px < 0.2f);
     CHECK(d.contrast > 150.0f);  // the scene's 20 and 235, blurred a little by the lens
-    CHECK(detector.stats().decoded == 1);
+    CHECK(detector.decoded() == 1);
     MESSAGE("frame 0, " << config.width << "x" << config.height << ": worst corner "
                         << worstCornerError(d, truth) << " px, side " << d.side_px << " px, edge RMS "
                         << d.edge_rms_px << " px");
