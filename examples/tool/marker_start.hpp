@@ -1,13 +1,16 @@
-// `didslam run --marker SIZE_M`: the start nobody has to click (issue 13).
-// The square marker (include/didslam/square_marker.hpp) is looked for in
-// each frame until it is seen; its four corners are the metric start's
-// reference points, and a lost engine is started again from them whenever
-// the marker is back in view, in the same world frame.
+// `didslam run --marker SIZE_M` and `--board XxY:SQUARE_M`: the start
+// nobody has to click (issue 13). The square marker
+// (include/didslam/square_marker.hpp) or the whole checkerboard
+// (checkerboard_marker.hpp) is looked for in each frame until it is seen;
+// four of its corners are the metric start's reference points, and a lost
+// engine is started again from them whenever it is back in view, in the
+// same world frame.
 #pragma once
 
 #include <string>
 
 #include <didslam/camera_model.hpp>
+#include <didslam/checkerboard_marker.hpp>
 #include <didslam/engine_params.hpp>
 #include <didslam/frame_result.hpp>
 #include <didslam/image.hpp>
@@ -26,10 +29,14 @@ class MarkerStart {
   /// a message for a calibration the detector cannot use.
   bool init(const CameraIntrinsics<double>& calibration, double side_m, const Vec3<double>& centre_W,
             S sigma_px, std::string* error);
+  /// The checkerboard of squares_x by squares_y squares of side square_m
+  /// instead, in its own frame (checkerboard_marker.hpp).
+  bool initBoard(const CameraIntrinsics<double>& calibration, int squares_x, int squares_y, double square_m,
+                 S sigma_px, std::string* error);
 
-  /// kOk with the four reference points when the marker is in `image` and
-  /// its corners give a pose; the detector's kNotFound or kBudgetExhausted
-  /// when it is not seen; PnP's kDegenerate, kOutsideImage or kNotConverged
+  /// kOk with the four reference points when the marker (or the board) is
+  /// in `image` and its corners give a pose; the detector's kNotFound or
+  /// kBudgetExhausted when it is not seen; PnP's kDegenerate, kOutsideImage or kNotConverged
   /// when its corners give no pose (checked here, so that Engine::init is
   /// called only with corners it can start from); kBadData for a frame of
   /// the wrong size.
@@ -45,7 +52,12 @@ class MarkerStart {
   const CameraIntrinsics<S>& calibration() const { return calibration_; }
 
  private:
+  bool initCamera(const CameraIntrinsics<double>& calibration, S sigma_px);
+
   SquareMarkerDetector<S> detector_;
+  CheckerboardDetector<S> board_detector_;
+  CheckerboardDetection<S> board_;
+  bool board_mode_ = false;
   CameraModel<S> camera_;
   CameraIntrinsics<S> calibration_{};
   PnPParams<S> pnp_{};

@@ -54,7 +54,8 @@ void runHelp(std::FILE* out) {
   std::fprintf(
       out,
       "usage: didslam run [--dataset DIR | --camera /dev/videoN] [--calib FILE]\n"
-      "                   [--refs FILE | --marker SIZE_M [--marker-at X,Y,Z]] [--readout-s S]\n"
+      "                   [--refs FILE | --marker SIZE_M [--marker-at X,Y,Z] | --board XxY:SQUARE_M]\n"
+      "                   [--readout-s S]\n"
       "                   [--validator hohct|jcbb|onepoint|ic|none] [--config FILE] [--max-frames N]\n"
       "                   [--fps F] [--out DIR] [--dump-problems FILE] [--quiet]\n"
       "       synthetic sequence only: [--trajectory rail|handheld] [--moving-object]\n"
@@ -80,6 +81,9 @@ void runHelp(std::FILE* out) {
       "                  down as its code reads, z into it), on the synthetic sequence\n"
       "                  the room's (its marker is 0.5 m)\n"
       "  --marker-at X,Y,Z  the marker's centre in W, metres (its axes stay W's)\n"
+      "  --board XxY:SQUARE_M  as --marker, from a whole checkerboard of X by Y squares\n"
+      "                  of SQUARE_M (one of X, Y even): W is the board's, origin at the\n"
+      "                  inner corner by the black corner square, x along its X squares\n"
       "  --config FILE   engine parameters as 'key = value' lines\n"
       "  --fps F         frame rate: times of a plain folder without time stamps; the\n"
       "                  rate asked of a camera\n"
@@ -101,6 +105,9 @@ struct RunOptions {
   double fps = 0;
   double readout_s = -1;  // < 0: the calibration's
   double marker_m = 0;    // > 0: --marker, the black square's side
+  int board_x = 0, board_y = 0;  // --board: squares
+  double board_m = 0;            // > 0: --board, a square's side
+  bool startsFromMarker() const { return marker_m > 0 || board_m > 0; }
   bool marker_at_given = false;
   Vec3<double> marker_at = Vec3<double>::Zero();  // --marker-at
   bool quiet = false;
@@ -124,6 +131,14 @@ void addSourceOptions(OptionParser& p, RunOptions* o) {
   p.value("--refs", "--refs needs a path", path(&o->refs));
   p.value("--marker", "--marker takes the marker's side in metres, from 0.01 to 100",
           [o](const char* v) { return parseRealNumber(v, 0.01, 100.0, &o->marker_m); });
+  p.value("--board", "--board takes XxY:SQUARE_M, X and Y squares from 3 to 16, the side from 0.001 to 10 m",
+          [o](const char* v) {
+            std::string f[2], xy[2];
+            long x = 0, y = 0;
+            return splitFields(v, ':', f, 2) == 2 && splitFields(f[0].c_str(), 'x', xy, 2) == 2 &&
+                   parseWholeNumber(xy[0].c_str(), 3, 16, &x) && parseWholeNumber(xy[1].c_str(), 3, 16, &y) &&
+                   parseRealNumber(f[1].c_str(), 0.001, 10.0, &o->board_m) && (o->board_x = int(x), o->board_y = int(y), true);
+          });
   p.value("--marker-at", "--marker-at takes X,Y,Z in metres, each within 1e6", [o](const char* v) {
     std::string f[3];
     if (splitFields(v, ',', f, 3) != 3) return false;
@@ -201,7 +216,8 @@ OptionParser::Parsed parseRunOptions(int argc, char** argv, RunOptions* o) {
   else if (!o->dataset.empty() && !o->camera.empty()) conflict = "--dataset and --camera exclude each other";
   else if (real && o->synthetic_switch)
     conflict = "--trajectory, --seed, --noise, --moving-object(-start), --repeated-pattern and --flicker are for the synthetic sequence";
-  else if (!o->refs.empty() && o->marker_m > 0) conflict = "--refs and --marker exclude each other";
+  else if (!o->refs.empty() && o->startsFromMarker()) conflict = "--refs, --marker and --board exclude each other";
+  else if (o->marker_m > 0 && o->board_m > 0) conflict = "--refs, --marker and --board exclude each other";
   else if (o->marker_at_given && o->marker_m <= 0) conflict = "--marker-at needs --marker";
   else if (!real && (!o->calib.empty() || !o->refs.empty() || o->readout_s >= 0))
     conflict = "--calib, --refs and --readout-s need --dataset or --camera";
@@ -381,6 +397,9 @@ std::string summarise(const RunOptions& o, const RunSource& src, const EnginePar
       percent(t.r_hist[0], with_m).c_str(), percent(t.r_hist[1], with_m).c_str(),
       percent(t.r_hist[2], with_m).c_str(), percent(t.r_hist[3], with_m).c_str());
   add("map points  %zu features over the run\n", t.map_points.size());
+  if (o.board_m > 0)
+    add("board       %dx%d squares of %.3f m: started after %ld frames without it, started again %ld times when lost\n",
+        o.board_x, o.board_y, o.board_m, t.marker_wait, t.marker_restarts);
   if (o.marker_m > 0)
     add("marker      %.3f m: started after %ld frames without it, started again %ld times when lost\n",
         o.marker_m, t.marker_wait, t.marker_restarts);
@@ -614,12 +633,12 @@ bool openRunSource(const RunOptions& o, RunSource* src, std::string* error) {
   if (!o.dataset.empty() || !o.camera.empty()) {
     bool opened;
     if (!o.dataset.empty()) {
-      opened = openDatasetSource(o.dataset, o.calib, o.refs, o.fps > 0 ? o.fps : 30.0, o.marker_m <= 0,
+      opened = openDatasetSource(o.dataset, o.calib, o.refs, o.fps > 0 ? o.fps : 30.0, !o.startsFromMarker(),
                                  src, error);
     } else {
       CameraRequest req;
       req.fps = o.fps;
-      opened = openCameraSource(o.camera, o.calib, o.refs, req, o.marker_m <= 0, src, error);
+      opened = openCameraSource(o.camera, o.calib, o.refs, req, !o.startsFromMarker(), src, error);
     }
     if (opened && o.readout_s >= 0) src->calibration.readout_s = o.readout_s;
     return opened;
@@ -660,11 +679,12 @@ int runFrames(RunOptions& o, RunSource& src, const EngineParams<S>& params, RunO
   static Engine<Cfg> engine;  // about a megabyte: not on the stack
   static MarkerStart<S> marker;  // 12 KiB
   std::string error;
-  if (o.marker_m > 0 && !marker.init(src.calibration, o.marker_m, markerCentre(o), params.sigma_px, &error)) {
+  if ((o.marker_m > 0 && !marker.init(src.calibration, o.marker_m, markerCentre(o), params.sigma_px, &error)) ||
+      (o.board_m > 0 && !marker.initBoard(src.calibration, o.board_x, o.board_y, o.board_m, params.sigma_px, &error))) {
     std::fprintf(stderr, "didslam run: %s\n", error.c_str());
     return 1;
   }
-  MarkerStart<S>* marker_start = o.marker_m > 0 ? &marker : nullptr;
+  MarkerStart<S>* marker_start = o.startsFromMarker() ? &marker : nullptr;
   RunSink sink(o, src, params, engine, out, dump, tally, marker_start);
   MarkerRestartingEngine<Engine<Cfg>> restarting{engine, marker_start, params, &tally->marker_restarts};
   // The scenarios' frame buffer, once, from the source's size.
@@ -689,18 +709,19 @@ int runFrames(RunOptions& o, RunSource& src, const EngineParams<S>& params, RunO
     return 1;
   }
   if (end.end == FrameLoopEnd::kInitFailed && marker_start != nullptr && end.status == Status::kNotFound) {
-    std::fprintf(stderr, "didslam run: the marker was never seen well enough to start (%ld frames "
-                         "looked at; check --marker and --calib)\n", tally->marker_wait);
+    std::fprintf(stderr, "didslam run: the %s was never seen well enough to start (%ld frames "
+                         "looked at; check %s and --calib)\n", o.board_m > 0 ? "board" : "marker",
+                 tally->marker_wait, o.board_m > 0 ? "--board" : "--marker");
     return 1;
   }
   if (end.end == FrameLoopEnd::kInitFailed) {
     std::fprintf(stderr, "didslam run: metric start failed: %s (check %s and --calib)\n",
-                 toString(end.status), marker_start != nullptr ? "--marker" : "--refs");
+                 toString(end.status), o.board_m > 0 ? "--board" : (o.marker_m > 0 ? "--marker" : "--refs"));
     return 1;
   }
   if (end.end == FrameLoopEnd::kStopped && !sink.started()) {
-    std::fprintf(stderr, "didslam run: stopped before the marker was seen (%ld frames looked at)\n",
-                 tally->marker_wait);
+    std::fprintf(stderr, "didslam run: stopped before the %s was seen (%ld frames looked at)\n",
+                 o.board_m > 0 ? "board" : "marker", tally->marker_wait);
     return 1;
   }
   if (sink.progress()) std::fprintf(stderr, "\n");

@@ -41,8 +41,14 @@ struct QuadScanParams {
   float max_edge_rms_px = 0.35f;
   /// Contour-tracing steps per frame (all contours), >= 1000.
   int max_trace_steps = 400000;
+  /// How far each side's edge is searched for across it, inward and
+  /// outward, as a fraction of the side, in [0.05, 0.45] (at most 10 px):
+  /// what dark lies inside a quad and light outside it. 0.12 for the coded
+  /// marker (its code begins 0.2 in, its margin ends 0.14 out); a
+  /// checkerboard's squares are dark and light a whole side deep.
+  float edge_reach = 0.12f;
   /// Where between a tile's darkest and brightest a pixel stops being dark,
-  /// percent, in [20, 80]. 50 for a lone square; lower to part the squares
+  /// percent, in [10, 90]. 50 for a lone square; lower to part the squares
   /// of a checkerboard where their corners touch.
   int dark_percent = 50;
 };

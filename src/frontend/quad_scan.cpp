@@ -12,9 +12,9 @@ namespace didslam {
 
 namespace {
 
-// The eight neighbours, clockwise on screen (x right, y down) from east.
-constexpr int kDx[8] = {1, 1, 0, -1, -1, -1, 0, 1};
-constexpr int kDy[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+// The four neighbours, clockwise on screen (x right, y down) from east.
+constexpr int kDx4[4] = {1, 0, -1, 0};
+constexpr int kDy4[4] = {0, 1, 0, -1};
 
 }  // namespace
 
@@ -22,8 +22,9 @@ template <typename S>
 Status QuadScan<S>::init(const CameraModel<S>& camera, const QuadScanParams& params) {
   if (!camera.valid() || params.min_side_px < 20 || params.min_side_px > BasicConfig<S>::kMaxImageWidth ||
       params.min_contrast < 10 || params.min_contrast > 255 || !(params.max_edge_rms_px > 0.0f) ||
-      !std::isfinite(params.max_edge_rms_px) || params.max_trace_steps < 1000 || params.dark_percent < 20 ||
-      params.dark_percent > 80)
+      !(params.edge_reach >= 0.05f && params.edge_reach <= 0.45f) ||
+      !std::isfinite(params.max_edge_rms_px) || params.max_trace_steps < 1000 || params.dark_percent < 10 ||
+      params.dark_percent > 90)
     return Status::kInvalidArgument;
   camera_ = camera;
   params_ = params;
@@ -63,11 +64,7 @@ Status QuadScan<S>::next(Quad<S>* quad) {
     for (int x = y == next_y_ ? next_x_ : 0; x < image.width; ++x) {
       if (row[x] >= t_row[x / kTile_px]) continue;  // light
       if (x > 0 && row[x - 1] < t_row[(x - 1) / kTile_px]) continue;  // west dark: not a top
-      if (above != nullptr) {
-        if (above[x] < t_above[x / kTile_px]) continue;
-        if (x > 0 && above[x - 1] < t_above[(x - 1) / kTile_px]) continue;
-        if (x + 1 < image.width && above[x + 1] < t_above[(x + 1) / kTile_px]) continue;
-      }
+      if (above != nullptr && above[x] < t_above[x / kTile_px]) continue;   // north dark
       if (!deepBelow(image, x, y)) continue;
       const int n = trace(image, x, y, &budget_);
       if (n < 0) {
@@ -165,28 +162,31 @@ bool QuadScan<S>::deepBelow(const GreyImageView& image, int x, int y) const {
   return false;
 }
 
-// Moore-neighbour tracing of the outer contour of the dark region whose
-// pixel (x0, y0) has light west, north-west, north and north-east
-// neighbours: clockwise on screen, the region on the right. Only the trace
-// that starts at the region's first pixel in raster order is kept, so each
-// contour is traced to its end once; a trace that meets an earlier pixel
-// stops there. Returns the points stored, 0 for a trace abandoned (not
-// first, or longer than kMaxContourPoints), -1 when the budget ran out.
+// The outer contour of the 4-connected dark region whose pixel (x0, y0) has
+// light west and north neighbours, clockwise on screen with the region on
+// the right, by following its edge: from each pixel the first dark
+// neighbour of left, straight on, right and back. 4-connected, so that two
+// squares touching only at a corner (a checkerboard's) are two regions.
+// Only the trace that starts at the region's first pixel in raster order is
+// kept, so each contour is traced to its end once; a trace that meets an
+// earlier pixel stops there. Returns the points stored, 0 for a trace
+// abandoned (not first, longer than kMaxContourPoints, or meandering), -1
+// when the budget ran out.
 template <typename S>
 int QuadScan<S>::trace(const GreyImageView& image, int x0, int y0, int* budget) {
   int n = 0;
   contour_[n++] = Point16{static_cast<std::int16_t>(x0), static_cast<std::int16_t>(y0)};
   int x = x0, y = y0;
-  int back = 4;  // the light neighbour searched from: west
+  int heading = 3;  // as if arrived going north: west and north are light
   int first_dir = -1;
   int x_min = x0, x_max = x0, y_max = y0;  // the points' bounding box (y0 is its top)
   for (;;) {
     if (--*budget < 0) return -1;
     ++stats_.trace_steps;
     int dir = -1;
-    for (int k = 1; k <= 8; ++k) {
-      const int d = (back + k) & 7;
-      if (dark(image, x + kDx[d], y + kDy[d])) {
+    for (int k = 0; k < 4; ++k) {
+      const int d = (heading + 3 + k) & 3;  // left, straight, right, back
+      if (dark(image, x + kDx4[d], y + kDy4[d])) {
         dir = d;
         break;
       }
@@ -199,17 +199,15 @@ int QuadScan<S>::trace(const GreyImageView& image, int x0, int y0, int* budget) 
         return n;  // the same state again: closed (Jacob's criterion)
       }
     }
-    x += kDx[dir];
-    y += kDy[dir];
+    x += kDx4[dir];
+    y += kDy4[dir];
+    heading = dir;
     if (y < y0 || (y == y0 && x < x0)) return 0;
-    // The last light pixel seen, from the new position: two steps back
-    // counter-clockwise after a straight move, three after a diagonal one.
-    back = (dir & 1) ? (dir + 5) & 7 : (dir + 6) & 7;
     if (x == x0 && y == y0) continue;
     if (n == kMaxContourPoints) return 0;
-    // A convex outline takes at most max(|dx|, |dy|) steps per side, so
-    // fewer than its bounding box's perimeter (threshold jags add a few):
-    // a trace far longer meanders (texture) and is not the marker's.
+    // A convex outline takes |dx| + |dy| steps per side, its bounding box's
+    // perimeter in all (threshold jags add a few): a trace far longer
+    // meanders (texture) and is no quad.
     x_min = x < x_min ? x : x_min;
     x_max = x > x_max ? x : x_max;
     y_max = y > y_max ? y : y_max;
@@ -313,11 +311,11 @@ bool QuadScan<S>::refine(const GreyImageView& image, const int corner_index[4],
     const float len = std::sqrt(ex * ex + ey * ey);
     const float tx = ex / len, ty = ey / len;
     const float nx = ty, ny = -tx;  // outward: the dark region is on the right of the trace
-    // Search 0.12 of the side each way: not as far as the code inside (0.2
-    // side in) nor past the white margin (0.14 side out). The area's window
-    // is what the search leaves room for about a peak near its middle: 3 px
-    // each side on a large marker, 2 px at the smallest side accepted.
-    const float reach = 0.12f * len < 10.0f ? 0.12f * len : 10.0f;
+    // Search edge_reach of the side each way (the marker: not as far as its
+    // code, nor past its margin). The area's window is what the search
+    // leaves room for about a peak near its middle: 3 px each side on a
+    // large square, less on the smallest.
+    const float reach = params_.edge_reach * len < 10.0f ? params_.edge_reach * len : 10.0f;
     const int steps = 1 + static_cast<int>(2.0f * reach / kStep_px);
     const int half_room = (steps - 1) / 2 - 2 - 6;  // the guards of 2, and 1.5 px for the peak's place
     const int half = half_room < kWindowSamples ? half_room : kWindowSamples;
@@ -431,11 +429,16 @@ bool QuadScan<S>::refine(const GreyImageView& image, const int corner_index[4],
     if (!(std::fabs(X.z()) > S(1e-12))) return false;
     if (camera_.project(Vec3<S>(X.x() / X.z(), X.y() / X.z(), S(1)), d->corner_uv[k], nullptr) != Status::kOk)
       return false;
-    // The refined corner must be near the contour's (a few pixels: the
-    // contour cuts corners that blur rounds).
+    // The refined corner must be near the contour's: within a few pixels
+    // and a fifth of the longer side meeting there (the contour cuts
+    // corners that blur rounds, and more so where a lowered threshold
+    // parts squares that touch at their corners).
     const Point16 c = contour_[corner_index[k]];
+    const Point16 before = contour_[corner_index[(k + 3) % 4]], after = contour_[corner_index[(k + 1) % 4]];
+    const float side_in = std::hypot(float(c.x - before.x), float(c.y - before.y));
+    const float side_out = std::hypot(float(after.x - c.x), float(after.y - c.y));
     const Vec2<S> delta = d->corner_uv[k] - Vec2<S>(S(c.x), S(c.y));
-    if (!(delta.norm() < S(3) + S(0.1) * S(params_.min_side_px))) return false;
+    if (!(delta.norm() < S(3) + S(0.2f * (side_in > side_out ? side_in : side_out)))) return false;
   }
   for (int k = 0; k < 4; ++k) {
     const float side = static_cast<float>((d->corner_uv[(k + 1) % 4] - d->corner_uv[k]).norm());

@@ -12,4 +12,5 @@ target_sources(didslam_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/corner_detector.cpp
   ${CMAKE_CURRENT_LIST_DIR}/quad_scan.cpp
   ${CMAKE_CURRENT_LIST_DIR}/square_marker.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/checkerboard_marker.cpp
 )

@@ -5,7 +5,8 @@ didslam_add_test(test_port_sim LONG
   test_render.cpp
   test_trajectory.cpp
   test_synthetic_camera.cpp
-  test_square_marker.cpp)
+  test_square_marker.cpp
+  test_checkerboard_marker.cpp)
 target_link_libraries(test_port_sim PRIVATE didslam::port_sim)
 
 if(TARGET didslam_alloc_counter)

@@ -101,13 +101,19 @@ if(DIDSLAM_BUILD_EXAMPLES AND TARGET didslam_port_file)
   didslam_mark_long(test_run_dataset)
 endif()
 
-# The marker start (`didslam run --marker`, issue 13) on the synthetic rail
-# and a dataset of its frames: the host builds only (a few 300-frame runs;
-# the detector itself is tested on every target by test_port_sim).
+# The marker start (`didslam run --marker` and `--board`, issue 13) on the
+# synthetic rail and a dataset of its frames: the host builds only (a few
+# 300-frame runs; the detectors themselves are tested on every target by
+# test_port_sim).
+# The real checkerboard's checks (two 736-frame runs) in host Release only.
 if(DIDSLAM_BUILD_EXAMPLES AND TARGET make_synthetic_dataset AND NOT CMAKE_CROSSCOMPILING)
+  set(marker_test_data "")
+  if(NOT DIDSLAM_SANITIZE AND CMAKE_BUILD_TYPE STREQUAL "Release")
+    set(marker_test_data ${DIDSLAM_DATA_DIR})
+  endif()
   add_test(NAME test_run_marker
     COMMAND ${DIDSLAM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_marker_test.sh
-      $<TARGET_FILE:didslam> $<TARGET_FILE:make_synthetic_dataset> ${DIDSLAM_DATA_DIR})
+      $<TARGET_FILE:didslam> $<TARGET_FILE:make_synthetic_dataset> "${marker_test_data}")
   set_tests_properties(test_run_marker PROPERTIES TIMEOUT 900)
 endif()
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# `didslam run --marker` (issue 13): a start from the square marker alone,
-# no reference points given.
+# `didslam run --marker` and `--board` (issue 13): a start from the square
+# marker or the checkerboard alone, no reference points given.
 #  1. Usage: --marker with --refs, --marker-at without --marker, bad sizes.
 #  2. The synthetic rail started by the marker tracks to the end, within
 #     2 % of the path (the run from the exact reference points: 0.51 %; the
@@ -15,6 +15,9 @@
 #     A calibration of another size than the frames stops the start at once.
 #  5. A sequence without the marker (the dataset all grey; the real
 #     checkerboard when its data is here): exit 1, "never seen".
+#  6. The real checkerboard sequence started from its board (--board) within
+#     1.2x the ATE of the run from its reference points (host Release only:
+#     the data dir is passed there).
 #   run_marker_test.sh <didslam> <make_synthetic_dataset> [<data dir>]
 set -u
 tool="$1" maker="$2" data="${3:-}"
@@ -25,7 +28,8 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 ate_percent() { sed -n 's/^ATE raw .*(\([0-9.]*\) % of path.*/\1/p' "$1"; }
 
 # 1. Usage errors: exit 2.
-for args in "--marker 0.5 --refs x" "--marker-at 0,0,0" "--marker 0" "--marker 200" "--marker 0.5 --marker-at 1,2"; do
+for args in "--marker 0.5 --refs x" "--marker-at 0,0,0" "--marker 0" "--marker 200" "--marker 0.5 --marker-at 1,2" \
+            "--board 10x7:0.04 --marker 0.5" "--board 10x7" "--board 2x7:0.04" "--board 10x7:0"; do
   # shellcheck disable=SC2086
   "${tool}" run ${args} --out "${work}/usage" > /dev/null 2> "${work}/err"
   st=$?
@@ -101,8 +105,22 @@ if [ -n "${data}" ] && [ -d "${data}/vamr_checkerboard" ]; then
   [ "${st}" = 1 ] || fail "checkerboard (no marker): exit ${st}, want 1"
   grep -q 'before the marker was seen (40 frames looked at)' "${work}/board.err" ||
     fail "checkerboard: stderr '$(cat "${work}/board.err")'"
+  # 6. The checkerboard sequence started from its board alone (--board)
+  # against its reference points: measured 0.0059 against 0.0054 m (1.09x;
+  # issue 13's target 1.1x), the bound 1.2x.
+  "${tool}" run --dataset "${data}/vamr_checkerboard" --board 10x7:0.04 --out "${work}/fromboard" --quiet \
+    > /dev/null 2>&1 || fail "checkerboard from its board: exit $?"
+  "${tool}" run --dataset "${data}/vamr_checkerboard" --out "${work}/fromrefs" --quiet > /dev/null 2>&1 ||
+    fail "checkerboard from its reference points: exit $?"
+  grep -q '^board       10x7 squares of 0.040 m: started after 0 frames without it' "${work}/fromboard/summary.txt" ||
+    fail "checkerboard from its board: $(grep '^board' "${work}/fromboard/summary.txt")"
+  board_m="$(sed -n 's/^ATE raw *\([0-9.]*\) m.*/\1/p' "${work}/fromboard/summary.txt")"
+  refs_m="$(sed -n 's/^ATE raw *\([0-9.]*\) m.*/\1/p' "${work}/fromrefs/summary.txt")"
+  echo "checkerboard ATE raw: from its board ${board_m} m, from its reference points ${refs_m} m"
+  awk -v b="${board_m:-9}" -v r="${refs_m:-0}" 'BEGIN { exit !(b <= 1.2 * r) }' ||
+    fail "checkerboard from its board: ATE raw ${board_m} m, over 1.2x the reference points' ${refs_m} m"
 else
-  echo "the real checkerboard sequence is not here: its no-marker check skipped"
+  echo "the real checkerboard sequence is not here (or not a host Release build): its checks skipped"
 fi
 
 [ "${failures}" = 0 ] && echo "run --marker: all checks passed"
