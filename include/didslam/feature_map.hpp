@@ -39,7 +39,11 @@ class FeatureMap {
     std::uint32_t last_matched = 0;  ///< frame of the last validated match
     int rejections = 0;              ///< consecutive validator rejections
     bool visible = false;            ///< predicted inside the image this frame
+    /// A reference point of the metric start (SPEC §9): see ageOut().
+    bool reference = false;
   };
+  /// How many times age_max a reference point may go unmatched.
+  static constexpr int kReferenceAgeFactor = 4;
 
   /// Forget every entry and restart the ids at 0 (the filter is reset apart).
   void clear() { next_id_ = 0; }
@@ -50,9 +54,10 @@ class FeatureMap {
   /// border: its patch is then never rotated). The filter's statuses:
   /// kCapacityExceeded (N_max held), kNonFinite, kNotPositiveDefinite; on
   /// failure neither changes.
+  /// `reference`: a reference point of the metric start (Entry::reference).
   Status add(Filter<Config>& filter, const Vec6<S>& y, const Mat<S, 6, 13>& J_y_xv,
              const Mat6<S>& P_extra, const Patch& patch, const GreyImageView& image,
-             const Quat<S>& q_WC, const Vec2<S>& uv, std::uint32_t frame);
+             const Quat<S>& q_WC, const Vec2<S>& uv, std::uint32_t frame, bool reference = false);
 
   /// Removes feature slot from the filter and its entry; later slots move
   /// down one, in order. kNotFound for a slot not in the filter.
@@ -60,7 +65,10 @@ class FeatureMap {
 
   /// SPEC §8: removes the features not validated for more than age_max
   /// frames before frame, or rejected reject_max frames in a row. Returns
-  /// how many left.
+  /// how many left. A reference point is the map's metric anchor, its
+  /// world position known: a rejection refuses a match, not the point, so
+  /// it is never removed for rejections, and it leaves only after
+  /// kReferenceAgeFactor x age_max frames unmatched.
   int ageOut(Filter<Config>& filter, std::uint32_t frame, int age_max, int reject_max);
 
   /// After the validator: each of the m measurements (meas[j].feature a

@@ -10,7 +10,7 @@ template <typename C>
 Status FeatureMap<C>::add(Filter<C>& filter, const Vec6<S>& y, const Mat<S, 6, 13>& J_y_xv,
                           const Mat6<S>& P_extra, const Patch& patch,
                           const GreyImageView& image, const Quat<S>& q_WC, const Vec2<S>& uv,
-                          std::uint32_t frame) {
+                          std::uint32_t frame, bool reference) {
   int slot = -1;
   const Status st = filter.addFeature(y, J_y_xv, P_extra, &slot);
   if (st != Status::kOk) return st;
@@ -23,6 +23,7 @@ Status FeatureMap<C>::add(Filter<C>& filter, const Vec6<S>& y, const Mat<S, 6, 1
   e.last_matched = frame;
   e.visible = true;
   e.uv = uv;
+  e.reference = reference;
   return Status::kOk;
 }
 
@@ -38,12 +39,15 @@ Status FeatureMap<C>::removeAt(Filter<C>& filter, int slot) {
 template <typename C>
 int FeatureMap<C>::ageOut(Filter<C>& filter, std::uint32_t frame, int age_max, int reject_max) {
   // Features not validated for age_max frames, or rejected reject_max frames
-  // in a row (moving objects, repeated texture), leave.
+  // in a row (moving objects, repeated texture), leave; reference points
+  // only when long unmatched (ageOut's contract).
   int removed = 0;
   for (int i = filter.featureCount() - 1; i >= 0; --i) {
     const Entry& e = entries_[i];
     const std::uint32_t age = frame - e.last_matched;
-    if (age > std::uint32_t(age_max) || e.rejections >= reject_max) {
+    const bool leaves = e.reference ? age > std::uint32_t(kReferenceAgeFactor * age_max)
+                                    : age > std::uint32_t(age_max) || e.rejections >= reject_max;
+    if (leaves) {
       if (removeAt(filter, i) == Status::kOk) ++removed;
     }
   }

@@ -148,7 +148,8 @@ Status addReferenceFeatures(Filter<Config>& filter, FeatureMap<Config>& map,
     st = patch.extract(first_image, int(std::floor(double(refs[j].uv(0)) + 0.5)),
                        int(std::floor(double(refs[j].uv(1)) + 0.5)));
     if (st != Status::kOk) return st;
-    st = map.add(filter, y, J_y_xv, P_extra, patch, first_image, filter.pose().q_WC, refs[j].uv, 0);
+    st = map.add(filter, y, J_y_xv, P_extra, patch, first_image, filter.pose().q_WC, refs[j].uv, 0,
+                 /*reference=*/true);
     if (st != Status::kOk) return st;
   }
   return Status::kOk;

@@ -19,13 +19,13 @@ void startFilter(Filter<ConfigD>& filter) {
 }
 
 // Feature k: a ray along +Z from the origin with inverse depth rho.
-Status addFeature(Filter<ConfigD>& filter, Map& map, double rho, std::uint32_t frame) {
+Status addFeature(Filter<ConfigD>& filter, Map& map, double rho, std::uint32_t frame, bool reference = false) {
   Vec6<double> y = Vec6<double>::Zero();
   y(L::kRho) = rho;
   const Mat<double, 6, 13> J = Mat<double, 6, 13>::Zero();
   const Mat6<double> P_extra = Mat6<double>::Identity() * 1e-3;
   return map.add(filter, y, J, P_extra, Patch{}, GreyImageView{}, Quat<double>(1, 0, 0, 0),
-                 Vec2<double>(rho, 0.0), frame);
+                 Vec2<double>(rho, 0.0), frame, reference);
 }
 
 }  // namespace
@@ -104,6 +104,33 @@ TEST_CASE("validation results age the map: old and repeatedly rejected features 
   CHECK(map.ageOut(filter, 11, 10, 3) == 2);
   REQUIRE(filter.featureCount() == 1);
   CHECK(map[0].id == 0u);
+}
+
+TEST_CASE("a reference point stays through rejections and leaves only when long unmatched") {
+  Filter<ConfigD> filter;
+  startFilter(filter);
+  Map map;
+  REQUIRE(addFeature(filter, map, 0.2, 0, /*reference=*/true) == Status::kOk);
+  REQUIRE(addFeature(filter, map, 0.2, 0) == Status::kOk);
+  CHECK(map[0].reference);
+  CHECK_FALSE(map[1].reference);
+  // Both rejected on frames 1..5: the DI-D feature leaves, the reference
+  // point stays (a rejection refuses a match, not a known point).
+  Measurement<double> meas[2];
+  meas[0].feature = 0;
+  meas[1].feature = 1;
+  const std::uint8_t rejected[2] = {0, 0};
+  for (std::uint32_t f = 1; f <= 5; ++f) map.recordValidation(meas, rejected, 2, true, f);
+  CHECK(map[0].rejections == 5);
+  CHECK(map.ageOut(filter, 5, 10, 3) == 1);
+  REQUIRE(filter.featureCount() == 1);
+  CHECK(map[0].reference);
+  // Unmatched since frame 0: it stays up to kReferenceAgeFactor x age_max.
+  const std::uint32_t limit = std::uint32_t(Map::kReferenceAgeFactor * 10);
+  CHECK(map.ageOut(filter, 11, 10, 3) == 0);
+  CHECK(map.ageOut(filter, limit, 10, 3) == 0);
+  CHECK(map.ageOut(filter, limit + 1, 10, 3) == 1);
+  CHECK(filter.featureCount() == 0);
 }
 
 TEST_CASE("the inverse-depth prior is the median over visible features with positive rho") {

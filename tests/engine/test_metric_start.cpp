@@ -115,3 +115,25 @@ TEST_CASE("a reference point becomes a feature through the camera centre") {
   // A point at the camera centre has no ray.
   CHECK(referenceFeature(r_WC, r_WC, 0.002, y, J_y_xv, P_extra) == Status::kDegenerate);
 }
+
+TEST_CASE("the metric start's features are reference points, kept as the map's anchor") {
+  // Four points 1 m in front of a camera at the origin looking along +Z,
+  // their patches from a textured 64x64 image.
+  static std::uint8_t pixels[64 * 64];
+  for (int i = 0; i < 64 * 64; ++i) pixels[i] = static_cast<std::uint8_t>((i * 37 + (i / 64) * 11) & 0xff);
+  const GreyImageView image{pixels, 64, 64, 64};
+  Filter<ConfigD> filter;
+  CameraState<double> xv = CameraState<double>::Zero();
+  xv(L::kQ) = 1.0;
+  REQUIRE(filter.reset(xv, CameraCovariance<double>::Identity() * 1e-4) == Status::kOk);
+  FeatureMap<ConfigD> map;
+  ReferencePoint<double> refs[4];
+  const double u[4] = {16, 48, 48, 16}, v[4] = {16, 16, 48, 48};
+  for (int k = 0; k < 4; ++k) {
+    refs[k].X_W = Vec3<double>((u[k] - 32) / 50.0, (v[k] - 32) / 50.0, 1.0);
+    refs[k].uv = Vec2<double>(u[k], v[k]);
+  }
+  REQUIRE(addReferenceFeatures(filter, map, refs, 4, image, 0.002) == Status::kOk);
+  REQUIRE(filter.featureCount() == 4);
+  for (int k = 0; k < 4; ++k) CHECK(map[k].reference);
+}
