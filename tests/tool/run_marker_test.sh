@@ -4,7 +4,7 @@
 #  1. Usage: --marker with --refs, --marker-at without --marker, bad sizes.
 #  2. The synthetic rail started by the marker tracks to the end, within
 #     2 % of the path (the run from the exact reference points: 0.51 %; the
-#     marker's: 1.17 %, docs/results.md "The marker start").
+#     marker's: 1.19 %, docs/results.md "The marker start").
 #  3. A dataset whose first 10 frames are a grey wall: 10 rows "waiting",
 #     no pose for them, the start on frame 10, then tracked, within 7 % of
 #     its path (measured 4.74 %: the start assumes the camera at rest, and
@@ -106,7 +106,7 @@ if [ -n "${data}" ] && [ -d "${data}/vamr_checkerboard" ]; then
   grep -q 'before the marker was seen (40 frames looked at)' "${work}/board.err" ||
     fail "checkerboard: stderr '$(cat "${work}/board.err")'"
   # 6. The checkerboard sequence started from its board alone (--board)
-  # against its reference points: measured 0.0059 against 0.0049 m (1.20x;
+  # against its reference points: measured 0.0060 against 0.0049 m (1.22x;
   # issue 13's target 1.1x, met before reference points were kept through
   # rejections, which took the reference points' run from 0.0054 m), the
   # bound 1.3x.
