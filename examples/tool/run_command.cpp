@@ -82,8 +82,9 @@ void runHelp(std::FILE* out) {
       "                  the room's (its marker is 0.5 m)\n"
       "  --marker-at X,Y,Z  the marker's centre in W, metres (its axes stay W's)\n"
       "  --board XxY:SQUARE_M  as --marker, from a whole checkerboard of X by Y squares\n"
-      "                  of SQUARE_M (one of X, Y even): W is the board's, origin at the\n"
-      "                  inner corner by the black corner square, x along its X squares\n"
+      "                  of SQUARE_M (one of X, Y even, the other odd): W is the board's,\n"
+      "                  origin at the inner corner by its top-left black square (X squares\n"
+      "                  along the top), x along the X squares, y down, z into it\n"
       "  --config FILE   engine parameters as 'key = value' lines\n"
       "  --fps F         frame rate: times of a plain folder without time stamps; the\n"
       "                  rate asked of a camera\n"
@@ -131,13 +132,19 @@ void addSourceOptions(OptionParser& p, RunOptions* o) {
   p.value("--refs", "--refs needs a path", path(&o->refs));
   p.value("--marker", "--marker takes the marker's side in metres, from 0.01 to 100",
           [o](const char* v) { return parseRealNumber(v, 0.01, 100.0, &o->marker_m); });
-  p.value("--board", "--board takes XxY:SQUARE_M, X and Y squares from 3 to 16, the side from 0.001 to 10 m",
+  p.value("--board",
+          "--board takes XxY:SQUARE_M, X and Y squares from 3 to 16 (one even, one odd: the corner "
+          "squares must differ in colour), the side from 0.001 to 10 m",
           [o](const char* v) {
             std::string f[2], xy[2];
             long x = 0, y = 0;
-            return splitFields(v, ':', f, 2) == 2 && splitFields(f[0].c_str(), 'x', xy, 2) == 2 &&
-                   parseWholeNumber(xy[0].c_str(), 3, 16, &x) && parseWholeNumber(xy[1].c_str(), 3, 16, &y) &&
-                   parseRealNumber(f[1].c_str(), 0.001, 10.0, &o->board_m) && (o->board_x = int(x), o->board_y = int(y), true);
+            if (splitFields(v, ':', f, 2) != 2 || splitFields(f[0].c_str(), 'x', xy, 2) != 2 ||
+                !parseWholeNumber(xy[0].c_str(), 3, 16, &x) || !parseWholeNumber(xy[1].c_str(), 3, 16, &y) ||
+                (x + y) % 2 == 0 || !parseRealNumber(f[1].c_str(), 0.001, 10.0, &o->board_m))
+              return false;
+            o->board_x = int(x);
+            o->board_y = int(y);
+            return true;
           });
   p.value("--marker-at", "--marker-at takes X,Y,Z in metres, each within 1e6", [o](const char* v) {
     std::string f[3];
@@ -677,7 +684,7 @@ Vec3<double> markerCentre(const RunOptions& o) {
 int runFrames(RunOptions& o, RunSource& src, const EngineParams<S>& params, RunOutputs& out,
               ProblemDump& dump, RunTally* tally) {
   static Engine<Cfg> engine;  // about a megabyte: not on the stack
-  static MarkerStart<S> marker;  // 12 KiB
+  static MarkerStart<S> marker;  // both detectors, about 40 KiB
   std::string error;
   if ((o.marker_m > 0 && !marker.init(src.calibration, o.marker_m, markerCentre(o), params.sigma_px, &error)) ||
       (o.board_m > 0 && !marker.initBoard(src.calibration, o.board_x, o.board_y, o.board_m, params.sigma_px, &error))) {

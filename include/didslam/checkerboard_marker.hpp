@@ -12,9 +12,10 @@
 // lies. Each inner corner is the mean of the two squares' corners that meet
 // there (each a meet of two fitted edges).
 //
-// The board's world frame (the one of the checkerboard sequence): origin at
-// the inner corner next to the black corner square, x along the board's
-// first row of squares_x squares, y along its squares_y, z into the board.
+// The board's world frame (the one of the checkerboard sequence): seen from
+// the front with its squares_x side along the top and a black square at the
+// top-left, the origin is the inner corner by that square, x to the right
+// along the squares_x side, y down, z into the board.
 // One side even and one odd, so that the corner squares' colours differ and
 // a half turn cannot be mistaken (a board whose sides are both even or both
 // odd is refused by init()).
@@ -68,7 +69,7 @@ template <typename S>
 class CheckerboardDetector {
  public:
   static constexpr int kMaxSquaresPerSide = 16;
-  static constexpr int kMaxQuads = 128;  ///< dark quadrilaterals kept from a frame
+  static constexpr int kMaxQuads = 256;  ///< dark quadrilaterals kept from a frame (a 16 x 16 board has 128 black squares)
 
   /// kInvalidArgument for an invalid camera, a board out of range or with
   /// both sides even or both odd, or scan parameters out of range.
@@ -76,14 +77,17 @@ class CheckerboardDetector {
 
   /// Finds the whole board in `image`. kOk with its inner corners; kNotFound
   /// when no set of squares is the board (part of it hidden or out of view,
-  /// or the squares disagree by more than a quarter of a side);
-  /// kBudgetExhausted when the scan's budget ran out; kBadState before
-  /// init(); kBadData for an image not of the camera's size.
+  /// or two squares disagree on an inner corner by more than a quarter of
+  /// the smallest square's side); kBudgetExhausted when the scan's budget
+  /// ran out and the quads found by then were not the board; kBadState
+  /// before init(); kBadData for an image not of the camera's size.
   Status detect(const GreyImageView& image, CheckerboardDetection<S>* out);
 
   const QuadScanStats& stats() const { return scan_.stats(); }
   /// Squares in the largest connected set of the last detect().
   int largestSet() const { return largest_set_; }
+  /// Quads of the last detect() beyond kMaxQuads, not considered.
+  int droppedQuads() const { return dropped_quads_; }
 
  private:
   struct Placed {
@@ -108,6 +112,7 @@ class CheckerboardDetector {
   Vec2<S> corner_sum_[CheckerboardDetection<S>::kMaxInnerCorners];
   std::uint8_t corner_seen_[CheckerboardDetection<S>::kMaxInnerCorners] = {};
   int largest_set_ = 0;
+  int dropped_quads_ = 0;
 };
 
 /// The four outermost inner corners as reference points (SPEC §9): (0, 0),

@@ -67,8 +67,10 @@ class FeatureMap {
   /// frames before frame, or rejected reject_max frames in a row. Returns
   /// how many left. A reference point is the map's metric anchor, its
   /// world position known: a rejection refuses a match, not the point, so
-  /// it is never removed for rejections, and it leaves only after
-  /// kReferenceAgeFactor x age_max frames unmatched.
+  /// it is never removed for rejections, and it ages out only after
+  /// kReferenceAgeFactor x age_max frames unmatched. (Out of view, it can
+  /// still be the one the engine's makeRoom gives up for the scene in
+  /// view, as any feature.) age_max up to 1e8 (the product stays an int).
   int ageOut(Filter<Config>& filter, std::uint32_t frame, int age_max, int reject_max);
 
   /// After the validator: each of the m measurements (meas[j].feature a

@@ -5,7 +5,7 @@
 //
 // Per frame: each 16 px tile's threshold from the darkest and brightest
 // pixel of its 3x3 tiles; a pass testing each pixel as the top of a dark
-// region; the outer contour of each region traced once (Moore-neighbour,
+// region; the outer contour of each region traced once (4-connected,
 // from its first pixel in raster order), a region too thin to be a square
 // or a contour that meanders (longer than three times its bounding box)
 // dropped; contours with four straight sides kept; each side fitted (total

@@ -158,9 +158,10 @@ bool CheckerboardDetector<S>::boardFrom(int mark, int count, CheckerboardDetecti
       sum[i] = Vec2<S>::Zero();
       seen[i] = 0;
     }
-    float worst = 0.0f;
+    float worst = 0.0f, smallest_side = 1e30f;
     for (int q = 0; q < n_quads_; ++q) {
       if (set_of_[q] != mark) continue;
+      smallest_side = quads_[q].side_px < smallest_side ? quads_[q].side_px : smallest_side;
       for (int k = 0; k < 4; ++k) {
         const int o = (k - placed_[q].rotation + 4) & 3;
         const int lx = placed_[q].cx + kOffX[o], ly = placed_[q].cy + kOffY[o];
@@ -174,10 +175,12 @@ bool CheckerboardDetector<S>::boardFrom(int mark, int count, CheckerboardDetecti
         ++seen[at];
       }
     }
-    for (int i = 0; i < ix * iy; ++i) {
+    for (int i = 0; i < ix * iy; ++i)
       if (seen[i] != 2) return false;  // every inner corner is where two black squares meet
-      out->corner_uv[i] = sum[i] * S(0.5);
-    }
+    // Two squares that place each other through other corners but disagree
+    // on this one by a quarter of a side are not one board's.
+    if (worst > 0.25f * smallest_side) return false;
+    for (int i = 0; i < ix * iy; ++i) out->corner_uv[i] = sum[i] * S(0.5);
     out->inner_x = ix;
     out->inner_y = iy;
     out->worst_disagreement_px = worst;
@@ -193,10 +196,14 @@ Status CheckerboardDetector<S>::detect(const GreyImageView& image, CheckerboardD
   Status st = scan_.start(image);
   if (st != Status::kOk) return st;
   n_quads_ = 0;
+  dropped_quads_ = 0;
   Quad<S> quad;
-  while ((st = scan_.next(&quad)) == Status::kOk)
+  while ((st = scan_.next(&quad)) == Status::kOk) {
     if (n_quads_ < kMaxQuads) quads_[n_quads_++] = quad;
-  if (st == Status::kBudgetExhausted) return st;
+    else ++dropped_quads_;
+  }
+  // A budget run out may have left the board among the quads kept.
+  const Status scan_end = st;
   linkCorners();
   for (int q = 0; q < n_quads_; ++q) {
     placed_[q].rotation = -1;
@@ -209,7 +216,7 @@ Status CheckerboardDetector<S>::detect(const GreyImageView& image, CheckerboardD
     largest_set_ = count > largest_set_ ? count : largest_set_;
     if (boardFrom(q, count, out)) return Status::kOk;
   }
-  return Status::kNotFound;
+  return scan_end == Status::kBudgetExhausted ? scan_end : Status::kNotFound;
 }
 
 template <typename S>

@@ -87,12 +87,12 @@ Status QuadScan<S>::next(Quad<S>* quad) {
   return Status::kNotFound;
 }
 
-// Each tile's threshold is the midpoint of the darkest and brightest pixel
-// of its 3x3 tiles (48 px square), where they differ by min_contrast: the
-// level halfway between a marker's black and its white, whatever the
-// lighting. A tile without contrast (inside the black square, or a blank
-// wall) takes the mean of the others' midpoints instead, which puts the
-// marker's black below it and its white above.
+// Each tile's threshold lies dark_percent of the way from the darkest to
+// the brightest pixel of its 3x3 tiles (48 px square), where they differ by
+// min_contrast: at 50 the level halfway between a marker's black and its
+// white, whatever the lighting. A tile without contrast (inside the black
+// square, or a blank wall) takes the mean of the others' thresholds
+// instead, which puts the marker's black below it and its white above.
 template <typename S>
 void QuadScan<S>::computeThresholds(const GreyImageView& image) {
   tiles_x_ = (image.width + kTile_px - 1) / kTile_px;
@@ -125,7 +125,7 @@ void QuadScan<S>::computeThresholds(const GreyImageView& image) {
           hi = tile_max_[j * tiles_x_ + i] > hi ? tile_max_[j * tiles_x_ + i] : hi;
         }
       }
-      // 0 marks a tile without contrast (no midpoint is 0: hi - lo >= 10).
+      // 0 marks a tile without contrast (no threshold is 0: hi - lo >= 10).
       std::uint8_t t = 0;
       if (hi - lo >= params_.min_contrast) {
         t = static_cast<std::uint8_t>(lo + ((hi - lo) * params_.dark_percent + 50) / 100);
@@ -224,7 +224,7 @@ int QuadScan<S>::trace(const GreyImageView& image, int x0, int y0, int* budget) 
 // cut corner is deeper).
 template <typename S>
 bool QuadScan<S>::fitQuad(int n, int corner_index[4]) const {
-  if (n < (params_.min_side_px * 28) / 10) return false;  // 4 sides, diagonal ones at 1/√2
+  if (n < (params_.min_side_px * 28) / 10) return false;  // 4 sides (4-connected: at least a side's length each)
   double cx = 0.0, cy = 0.0;
   for (int i = 0; i < n; ++i) {
     cx += contour_[i].x;

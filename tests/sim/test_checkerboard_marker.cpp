@@ -266,3 +266,33 @@ TEST_CASE("the board's reference points are its outermost inner corners, in its 
     CHECK((refs[k].uv - apply(H, I[k], J[k])).norm() < 0.5);
   }
 }
+
+TEST_CASE("a board with an odd number of squares along x, and a stray square beside a board") {
+  renderBackground();
+  SUBCASE("7 x 10 squares, upright") {
+    CheckerboardParams p;
+    p.squares_x = 7;
+    p.squares_y = 10;
+    REQUIRE(g_detector.init(pinhole(), p) == Status::kOk);
+    const Vec2<double> quad[4] = {{246, 40}, {506, 44}, {516, 440}, {236, 436}};
+    const Eigen::Matrix3d H = boardHomography(7, 10, quad);
+    paintBoard(7, 10, H);
+    REQUIRE(g_detector.detect(image(), &g_found) == Status::kOk);
+    CHECK(g_found.inner_x == 6);
+    CHECK(g_found.inner_y == 9);
+    CHECK(worstCorner(g_found, H) < 0.5);
+  }
+  SUBCASE("a lone black square painted in the room beside a 10 x 7 board is not taken for part of it") {
+    REQUIRE(g_detector.init(pinhole(), CheckerboardParams{}) == Status::kOk);
+    Vec2<double> quad[4];
+    placeBoard(0, 420.0, 0.0, quad);
+    const Eigen::Matrix3d H = boardHomography(10, 7, quad);
+    paintBoard(10, 7, H);
+    for (int y = 20; y < 100; ++y)  // a white card with a black square, above the board's right end
+      for (int x = 600; x < 700; ++x)
+        g_image[y * kW + x] = (x >= 630 && x < 670 && y >= 40 && y < 80) ? 20 : 235;
+    REQUIRE(g_detector.detect(image(), &g_found) == Status::kOk);
+    CHECK(g_detector.largestSet() == 35);
+    CHECK(worstCorner(g_found, H) < 0.5);
+  }
+}

@@ -29,7 +29,8 @@ ate_percent() { sed -n 's/^ATE raw .*(\([0-9.]*\) % of path.*/\1/p' "$1"; }
 
 # 1. Usage errors: exit 2.
 for args in "--marker 0.5 --refs x" "--marker-at 0,0,0" "--marker 0" "--marker 200" "--marker 0.5 --marker-at 1,2" \
-            "--board 10x7:0.04 --marker 0.5" "--board 10x7" "--board 2x7:0.04" "--board 10x7:0"; do
+            "--board 10x7:0.04 --marker 0.5" "--board 10x7" "--board 2x7:0.04" "--board 10x7:0" \
+            "--board 10x8:0.04" "--board 9x7:0.04" "--board 10x7:0.04 --refs x"; do
   # shellcheck disable=SC2086
   "${tool}" run ${args} --out "${work}/usage" > /dev/null 2> "${work}/err"
   st=$?
