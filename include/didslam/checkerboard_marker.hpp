@@ -45,8 +45,9 @@ struct CheckerboardParams {
   int max_trace_steps = 400000;
   /// Below 50: pixels near a corner where two black squares touch are not
   /// dark, and the squares are traced apart where blur joins their
-  /// corners. On the checkerboard sequence the whole board is found in 691
-  /// of its 736 frames at 20, 642 at 30, 41 at 40, none at 50.
+  /// corners. On the checkerboard sequence the whole board is found in 686
+  /// of its 736 frames at 20 (691, 642, 41 and 0 at 20, 30, 40 and 50
+  /// before long edge profiles were sampled every 0.5 px).
   int dark_percent = 20;
 };
 
