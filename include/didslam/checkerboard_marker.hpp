@@ -70,6 +70,8 @@ template <typename S>
 class CheckerboardDetector {
  public:
   static constexpr int kMaxSquaresPerSide = 16;
+  static_assert((kMaxSquaresPerSide - 1) * (kMaxSquaresPerSide - 1) <= CheckerboardDetection<S>::kMaxInnerCorners,
+                "the largest board's inner corners fit a detection");
   static constexpr int kMaxQuads = 256;  ///< dark quadrilaterals kept from a frame (a 16 x 16 board has 128 black squares)
 
   /// kInvalidArgument for an invalid camera, a board out of range or with

@@ -28,8 +28,7 @@ constexpr int kTurnD[4] = {1, 0, -1, 0};
 template <typename S>
 Status CheckerboardDetector<S>::init(const CameraModel<S>& camera, const CheckerboardParams& params) {
   if (params.squares_x < 3 || params.squares_y < 3 || params.squares_x > kMaxSquaresPerSide ||
-      params.squares_y > kMaxSquaresPerSide || (params.squares_x + params.squares_y) % 2 == 0 ||
-      (params.squares_x - 1) * (params.squares_y - 1) > CheckerboardDetection<S>::kMaxInnerCorners)
+      params.squares_y > kMaxSquaresPerSide || (params.squares_x + params.squares_y) % 2 == 0)
     return Status::kInvalidArgument;
   QuadScanParams scan;
   scan.min_side_px = params.min_side_px;
