@@ -58,7 +58,7 @@ void runHelp(std::FILE* out) {
       "                   [--readout-s S]\n"
       "                   [--validator hohct|jcbb|onepoint|ic|none] [--config FILE] [--max-frames N]\n"
       "                   [--fps F] [--out DIR] [--dump-problems FILE] [--quiet]\n"
-      "       synthetic sequence only: [--trajectory rail|handheld] [--moving-object]\n"
+      "       synthetic sequence only: [--trajectory rail|handheld|sweep] [--moving-object]\n"
       "                   [--moving-object-start S] [--repeated-pattern] [--flicker]\n"
       "                   [--noise GREY] [--seed N]\n"
       "       any source: [--cover START:FRAMES] [--freeze START:FRAMES] [--blank START:FRAMES]\n"
@@ -177,10 +177,11 @@ void addSourceOptions(OptionParser& p, RunOptions* o) {
 void addSyntheticOptions(OptionParser& p, RunOptions* o) {
   sim::SyntheticCameraConfig& c = o->synthetic;
   bool& given = o->synthetic_switch;
-  p.value("--trajectory", "--trajectory takes rail or handheld", [&c, &given](const char* v) {
+  p.value("--trajectory", "--trajectory takes rail, handheld or sweep", [&c, &given](const char* v) {
     given = true;
     if (std::strcmp(v, "rail") == 0) c.trajectory = sim::TrajectoryKind::kRail;
     else if (std::strcmp(v, "handheld") == 0) c.trajectory = sim::TrajectoryKind::kHandHeld;
+    else if (std::strcmp(v, "sweep") == 0) c.trajectory = sim::TrajectoryKind::kSweep;
     else return false;
     return true;
   });
@@ -627,7 +628,10 @@ class RunSink {
 
 std::string syntheticDescription(const sim::SyntheticCameraConfig& c) {
   return std::string("built-in synthetic sequence, ") +
-         (c.trajectory == sim::TrajectoryKind::kRail ? "rail" : "hand-held") + ", " +
+         (c.trajectory == sim::TrajectoryKind::kRail       ? "rail"
+          : c.trajectory == sim::TrajectoryKind::kHandHeld ? "hand-held"
+                                                            : "sweep") +
+         ", " +
          std::to_string(c.width) + "x" + std::to_string(c.height) + ", " +
          std::to_string(c.frame_count) + " frames" +
          (c.switches.moving_object ? ", moving object" : "") +

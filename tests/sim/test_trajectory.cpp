@@ -102,3 +102,64 @@ TEST_CASE("trajectory: the rail is straight along x, moves at near-constant spee
   CHECK(max_dv < 0.06);  // no jerk at the ends: < 0.9 m/s²
   CHECK(near_constant > moving / 2);
 }
+
+TEST_CASE("trajectory: the sweep turns every feature out of view, inside the room, from rest") {
+  CameraModel<double> model;
+  CameraIntrinsics<double> k;
+  k.width = 424;
+  k.height = 240;
+  k.fx = k.fy = 320;
+  k.cx = 211.5;
+  k.cy = 119.5;
+  k.k1 = -0.1;
+  REQUIRE(model.init(k) == Status::kOk);
+  const Scene scene(1);
+  const TrajectoryKind kind = TrajectoryKind::kSweep;
+  // At rest at the start: the first frame's step is far below the flight's.
+  const Pose<double> p0 = trajectoryPose(kind, 0.0), p1 = trajectoryPose(kind, 1 / 15.0);
+  CHECK((p1.r_WC - p0.r_WC).norm() < 0.002);
+  CHECK(p0.r_WC.norm() == 0.0);
+  double min_depth = 1e9, max_depth = 0, max_step = 0, max_turn = 0;
+  int away = 0, sampled = 0;
+  Pose<double> prev = p0;
+  for (int i = 0; i < 1800; ++i) {  // two minutes at 15 fps
+    const double t = i / 15.0;
+    const Pose<double> T = trajectoryPose(kind, t);
+    CHECK(T.q_WC.norm() == doctest::Approx(1.0).epsilon(1e-12));
+    CHECK(std::fabs(T.r_WC(0)) < 1.0);
+    CHECK(std::fabs(T.r_WC(1)) < 0.2);
+    CHECK(std::fabs(T.r_WC(2)) < 0.6);
+    const double step = (T.r_WC - prev.r_WC).norm();
+    const Quat<double> dq = quatMultiply<double>(Quat<double>(prev.q_WC(0), -prev.q_WC(1), -prev.q_WC(2), -prev.q_WC(3)), T.q_WC);
+    const double turn = rotationVectorFromQuat<double>(dq).norm();
+    max_step = step > max_step ? step : max_step;
+    max_turn = turn > max_turn ? turn : max_turn;
+    prev = T;
+    if (i % 5) continue;
+    const SceneFrame f = scene.frameState(std::uint32_t(i), t);
+    bool front = false;
+    for (int gy = 0; gy <= 4; ++gy)
+      for (int gx = 0; gx <= 8; ++gx) {
+        Vec3<double> d_W = Vec3<double>::Zero();
+        REQUIRE(test::pixelRay(model, T, Vec2<double>(gx * 423.0 / 8, gy * 239.0 / 4), &d_W));
+        const RayHit hit = scene.castRay(f, T.r_WC.cast<float>(), d_W.cast<float>());
+        REQUIRE(hit.surface != Surface::kNone);
+        front = front || hit.surface == Surface::kFrontWall;
+        const double depth = double(hit.t) * d_W.norm();
+        min_depth = depth < min_depth ? depth : min_depth;
+        max_depth = depth > max_depth ? depth : max_depth;
+      }
+    away += !front;
+    ++sampled;
+  }
+  MESSAGE("sweep: distance to the surfaces seen " << min_depth << " to " << max_depth << " m; per frame at most "
+          << max_step << " m and " << max_turn * 57.29578 << " deg; the front wall out of view in " << away
+          << " of " << sampled << " samples");
+  CHECK(min_depth > 0.8);
+  CHECK(max_depth < 5.0);
+  CHECK(max_step < 0.035);  // < 0.5 m/s
+  CHECK(max_turn < 0.05);   // < 43 deg/s
+  // The map must be replaced: the front wall (the marker's and the start's
+  // features) is out of the whole image for a good share of the flight.
+  CHECK(away > sampled / 5);
+}

@@ -1,4 +1,4 @@
-// Closed-form trajectories: the rail guide and a hand-held wander.
+// Closed-form trajectories: the rail guide, a hand-held wander and a drone's sweep.
 #include <didslam/rotation.hpp>
 #include <didslam/sim/trajectory.hpp>
 
@@ -68,10 +68,36 @@ Pose<double> handHeld(double t_s) {
   return T_WC;
 }
 
+Pose<double> sweep(double t_s) {
+  // Each motion is a sinusoid faded in over the first kFade_s by a smoothstep
+  // (zero value and rate at t = 0: the start is at rest, facing the marker).
+  constexpr double kFade_s = 4.0;
+  const double u = t_s >= kFade_s ? 1.0 : (t_s <= 0.0 ? 0.0 : t_s / kFade_s);
+  const double fade = u * u * (3.0 - 2.0 * u);
+  // The view turns to the right wall and to the left one every 12 s (80
+  // degrees either way, at most 42 degrees/s), out of sight of the front
+  // wall's features for about 4 s each time, longer than a feature's age_max.
+  const double yaw = fade * 80.0 * kDeg * std::sin(kTwoPi * t_s / 12.0);
+  const double pitch = fade * 8.0 * kDeg * std::sin(kTwoPi * t_s / 7.0 + 0.5);
+  // Across the room and towards the front wall and back: at most about
+  // 0.45 m/s, as a drone in a room.
+  Pose<double> T_WC;
+  T_WC.r_WC = Vec3<double>(fade * 0.6 * std::sin(kTwoPi * t_s / 9.0),
+                           fade * 0.15 * std::sin(kTwoPi * t_s / 5.0),
+                           fade * 0.5 * std::sin(kTwoPi * t_s / 13.0 + 1.0));
+  T_WC.q_WC = quatMultiply(axisAngle(1, yaw), quatMultiply(mount(), axisAngle(0, pitch)));
+  return T_WC;
+}
+
 }  // namespace
 
 Pose<double> trajectoryPose(TrajectoryKind kind, double t_s) {
-  return kind == TrajectoryKind::kRail ? rail(t_s) : handHeld(t_s);
+  switch (kind) {
+    case TrajectoryKind::kRail: return rail(t_s);
+    case TrajectoryKind::kHandHeld: return handHeld(t_s);
+    case TrajectoryKind::kSweep: return sweep(t_s);
+  }
+  return rail(t_s);
 }
 
 Pose<double> shakenPose(const Pose<double>& T_WC, const TrajectoryShake& shake, int index) {
