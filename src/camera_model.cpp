@@ -2,8 +2,44 @@
 #include <didslam/camera_model.hpp>
 
 #include <cmath>
+#include <limits>
 
 namespace didslam {
+
+namespace {
+
+// d/dr [r (1 + k1 r² + k2 r⁴ + k3 r⁶)] as a polynomial in s = r².
+template <typename S>
+S radialSlope(const CameraIntrinsics<S>& k, S s) {
+  return S(1) + s * (S(3) * k.k1 + s * (S(5) * k.k2 + s * S(7) * k.k3));
+}
+
+// The first r in (0, kFoldSearchRadius] where the radial slope reaches 0:
+// a scan over s = r² in fixed steps (the slope is a cubic in s, so steps of
+// 1/64 of s_max miss no root pair wider than that), then bisection to the
+// float's precision. Infinity when the slope stays positive.
+template <typename S>
+S foldRadiusOf(const CameraIntrinsics<S>& k) {
+  const S s_max = S(CameraModel<S>::kFoldSearchRadius * CameraModel<S>::kFoldSearchRadius);
+  constexpr int kSteps = 6400;
+  S lo = S(0);
+  for (int i = 1; i <= kSteps; ++i) {
+    const S hi = s_max * S(i) / S(kSteps);
+    if (radialSlope(k, hi) > S(0)) {
+      lo = hi;
+      continue;
+    }
+    S a = lo, b = hi;  // slope(a) > 0 >= slope(b)
+    for (int it = 0; it < 40; ++it) {
+      const S m = S(0.5) * (a + b);
+      (radialSlope(k, m) > S(0) ? a : b) = m;
+    }
+    return std::sqrt(a);
+  }
+  return std::numeric_limits<S>::infinity();
+}
+
+}  // namespace
 
 template <typename S>
 Status CameraModel<S>::init(const CameraIntrinsics<S>& k) {
@@ -15,6 +51,8 @@ Status CameraModel<S>::init(const CameraIntrinsics<S>& k) {
   // A readout longer than a second is no video camera's.
   if (!(k.readout_s >= S(0)) || k.readout_s > S(1)) return Status::kInvalidArgument;
   k_ = k;
+  fold_radius_ = foldRadiusOf(k);
+  fold_radius2_ = fold_radius_ * fold_radius_;
   valid_ = true;
   return Status::kOk;
 }
@@ -45,6 +83,8 @@ Status CameraModel<S>::project(const Vec3<S>& p_C, Vec2<S>& uv, Mat<S, 2, 3>* J)
   if (!(p_C(2) > S(0))) return Status::kBehindCamera;
   const S inv_z = S(1) / p_C(2);
   const Vec2<S> xn(p_C(0) * inv_z, p_C(1) * inv_z);
+  // Past the fold the polynomial is not the lens: no pixel sees the point.
+  if (!(xn.squaredNorm() < fold_radius2_)) return Status::kOutsideImage;
   Mat2<S> J_xd_xn;
   const Vec2<S> xd = distort(xn, J ? &J_xd_xn : nullptr);
   const Vec2<S> out(k_.fx * xd(0) + k_.cx, k_.fy * xd(1) + k_.cy);

@@ -63,8 +63,19 @@ class CameraModel {
   Vec2<S> distort(const Vec2<S>& xn, Mat2<S>* J_xd_xn) const;
 
   /// Camera-frame point (or direction) to pixel, with d(u,v)/d(p_C) when
-  /// J_uv_pC is not null. kBehindCamera when p_C.z is not positive.
+  /// J_uv_pC is not null. kBehindCamera when p_C.z is not positive;
+  /// kOutsideImage beyond foldRadius(), where the distortion polynomial turns
+  /// back and would place a point far outside the view inside the image.
   Status project(const Vec3<S>& p_C, Vec2<S>& uv, Mat<S, 2, 3>* J_uv_pC) const;
+
+  /// The normalised radius r = |x_n| at which the radial distortion
+  /// r (1 + k1 r² + k2 r⁴ + k3 r⁶) first stops growing (its derivative
+  /// 1 + 3 k1 r² + 5 k2 r⁴ + 7 k3 r⁶ reaches 0), searched up to
+  /// kFoldSearchRadius (84°); infinity when it grows over all of that range.
+  /// Beyond it the polynomial folds back: with k1 = -0.1 alone, a point 72°
+  /// off the axis lands where one 9° off it does.
+  S foldRadius() const { return fold_radius_; }
+  static constexpr double kFoldSearchRadius = 10.0;
 
   /// Pixel to normalised undistorted coordinates by Newton's method on the
   /// distortion (at most kMaxUndistortIterations steps), with d(x_n)/d(u,v)
@@ -77,6 +88,8 @@ class CameraModel {
 
  private:
   CameraIntrinsics<S> k_{};
+  S fold_radius_ = S(0);
+  S fold_radius2_ = S(0);
   bool valid_ = false;
 };
 

@@ -204,6 +204,40 @@ TEST_CASE_TEMPLATE("camera init rejects bad intrinsics and keeps the old ones", 
   CHECK(unset.project(Vec3<S>(S(0), S(0), S(1)), uv, nullptr) == Status::kInvalidArgument);
 }
 
+TEST_CASE_TEMPLATE("projection refuses points past the distortion's fold", S, SCALARS) {
+  // The synthetic camera's lens (k1 = -0.1 alone): r (1 + k1 r²) grows up
+  // to r = 1 / sqrt(3 |k1|) (61.3° off the axis) and then turns back, so a
+  // point 72° off the axis would land 9° off it, inside the image, where
+  // the engine would search for a feature far out of view.
+  CameraIntrinsics<S> k;
+  k.width = 424;
+  k.height = 240;
+  k.fx = k.fy = S(320);
+  k.cx = S(211.5);
+  k.cy = S(119.5);
+  k.k1 = S(-0.1);
+  CameraModel<S> cam;
+  REQUIRE(cam.init(k) == Status::kOk);
+  const double fold = 1.0 / std::sqrt(0.3);
+  CHECK(double(cam.foldRadius()) == doctest::Approx(fold).epsilon(1e-5));
+  Vec2<S> uv;
+  const double inside = 60.0 * 3.14159265358979 / 180.0, past = 72.0 * 3.14159265358979 / 180.0;
+  CHECK(cam.project(Vec3<S>(S(std::tan(inside)), S(0), S(1)), uv, nullptr) == Status::kOk);
+  CHECK(double(uv(0)) > 211.5 + 320.0);  // outside the image, as it should be
+  const Vec2<S> xn_past(S(std::tan(past)), S(0));
+  const Vec2<S> folded = cam.distort(xn_past, nullptr);
+  CHECK(double(folded(0)) * 320.0 < 211.5);  // the polynomial alone puts it in the image
+  CHECK(cam.project(Vec3<S>(xn_past(0), S(0), S(1)), uv, nullptr) == Status::kOutsideImage);
+  CHECK(cam.project(Vec3<S>(S(0), -xn_past(0), S(1)), uv, nullptr) == Status::kOutsideImage);
+  // A lens whose polynomial grows everywhere in range has no fold: the real
+  // sequences' k1 = -0.30, k2 = 0.08 (slope 1 - 0.9 r² + 0.4 r⁴ > 0).
+  k.k1 = S(-0.30);
+  k.k2 = S(0.08);
+  REQUIRE(cam.init(k) == Status::kOk);
+  CHECK(std::isinf(double(cam.foldRadius())));
+  CHECK(cam.project(Vec3<S>(xn_past(0), S(0), S(1)), uv, nullptr) == Status::kOk);
+}
+
 TEST_CASE_TEMPLATE("inverse-depth conversions and their Jacobians", S, SCALARS) {
   using L = StateLayout;
   Rng<S> rng(6);
