@@ -42,6 +42,14 @@ didslam plot --run "${out}" --out "${work}/replot.png" > /dev/null || fail "plot
 didslam plot > /dev/null 2>&1; st=$?
 [ "${st}" = 2 ] || fail "plot without --run exited ${st}, want 2"
 
+# The drone's sweep: its own trajectory, named in the summary.
+didslam run --trajectory sweep --max-frames 20 --out "${work}/sweep" --quiet > /dev/null 2>&1 || fail "run --trajectory sweep exited $?"
+[ "$(tum_rows "${work}/sweep/groundtruth.tum")" = 20 ] || fail "sweep: groundtruth.tum rows, want 20"
+grep -q "synthetic sequence, sweep," "${work}/sweep/summary.txt" || fail "sweep: the summary does not name the sweep"
+# The rail stays at z = 0; the sweep flies towards the front wall from its first frame.
+awk '!/^#/ && $4 + 0 != 0 { moved = 1 } END { exit !moved }' "${work}/sweep/groundtruth.tum" || fail "sweep: no motion in z, as the rail"
+awk '!/^#/ && $4 + 0 != 0 { moved = 1 } END { exit !moved }' "${out}/groundtruth.tum" && fail "the rail moves in z"
+
 # 2. Bad usage: exit 2 and one line naming the reason.
 expect_usage_error() {  # <what the message must contain> <args…>
   local want="$1"; shift
@@ -52,6 +60,7 @@ expect_usage_error() {  # <what the message must contain> <args…>
   grep -q -- "${want}" "${work}/err" || fail "run $*: stderr '$(cat "${work}/err")' lacks '${want}'"
 }
 expect_usage_error "--validator" --validator ransac
+expect_usage_error "--trajectory takes rail, handheld or sweep" --trajectory drone
 expect_usage_error "--bogus" --bogus
 expect_usage_error "--max-frames" --max-frames -3
 expect_usage_error "--calib, --refs and --readout-s need" --calib x.txt
