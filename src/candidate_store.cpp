@@ -2,10 +2,12 @@
 #include <didslam/candidate_store.hpp>
 #include <didslam/candidate_tracker.hpp>
 #include <didslam/delayed_init.hpp>
+#include <didslam/inverse_depth.hpp>
 #include <didslam/rolling_shutter.hpp>
 #include <didslam/state_layout.hpp>
 
 #include <cmath>
+#include <limits>
 
 namespace didslam {
 
@@ -96,23 +98,34 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
         params.max_promotions_per_frame == 0 || out.initialised < params.max_promotions_per_frame;
     const bool waited = ctx.timestamp_ns - c.first_timestamp_ns >= wait_ns_ &&
                         visible + out.initialised < params.min_features_on_screen;
-    bool promoted = false;
+    Outcome outcome = Outcome::kWaits;
     if (filter.featureCount() < kMaxFeatures && under_cap && ctx.may_promote &&
         mayPromote(c, ctx, seen_pose, waited)) {
       if (!prior_known) {
         rho_prior = map.medianVisibleInverseDepth(filter, S(1) / params.depth_prior_m);
         prior_known = true;
       }
-      if (promote(c, image, ctx, seen_pose, J_seen_q, waited, rho_prior, filter, map)) {
+      outcome = promote(c, image, ctx, seen_pose, J_seen_q, waited, rho_prior, filter, map);
+      if (outcome == Outcome::kPromoted) {
         ++out.initialised;
-        promoted = true;
         prior_known = false;
       }
     }
     t_promote += now(params.clock_ns) - a;
-    if (promoted) {
+    if (outcome != Outcome::kWaits) {  // promoted, or a track of no single point
       candidates_[i] = candidates_[--count_];
       continue;
+    }
+    // The third view: kept at each power-of-two age, so at a promotion it
+    // lies between half the track and its end.
+    const std::uint32_t age = ctx.frame - c.first_frame;
+    Vec3<S> d_mid;
+    S theta, phi;
+    if ((age & (age - 1)) == 0 && worldRay<S>(*ctx.camera, seen_pose, c.uv_last, d_mid) == Status::kOk &&
+        rayAngles<S>(d_mid, theta, phi, nullptr) == Status::kOk) {
+      for (int k = 0; k < 3; ++k) c.mid_centre[k] = seen_pose.r_WC(k);
+      c.mid_theta = theta;
+      c.mid_phi = phi;
     }
     ++i;
   }
@@ -136,10 +149,10 @@ bool CandidateStore<C>::mayPromote(const Candidate& c, const FrameContext& ctx,
 }
 
 template <typename C>
-bool CandidateStore<C>::promote(const Candidate& c, const GreyImageView& image,
-                                const FrameContext& ctx, const Pose<S>& now_pose,
-                                const Mat4<S>& J_now_q, bool waited,
-                                S rho_prior, Filter<C>& filter, FeatureMap<C>& map) const {
+typename CandidateStore<C>::Outcome CandidateStore<C>::promote(
+    const Candidate& c, const GreyImageView& image, const FrameContext& ctx,
+    const Pose<S>& now_pose, const Mat4<S>& J_now_q, bool waited, S rho_prior, Filter<C>& filter,
+    FeatureMap<C>& map) const {
   // The depth from the parallax (Algorithm 7) when it is measured, fused
   // with the map's inverse-depth prior; the prior alone, on the candidate's
   // ray, when a candidate that waited has no usable triangle.
@@ -154,6 +167,18 @@ bool CandidateStore<C>::promote(const Candidate& c, const GreyImageView& image,
     pr.J_y_xv.template block<6, 4>(0, L::kQ) = J_y_qrow.lazyProduct(J_now_q);
   }
   const bool measured = st == Status::kOk && pr.y(L::kRho) > S(0);
+  // A parallax the track's third view does not confirm is a slide, not a
+  // depth (promotion_track_px): the candidate goes, whether or not it waited.
+  // (The third view is always of an earlier frame: it is kept after this.)
+  if (measured && params.promotion_track_px > S(0) && pr.parallax.alpha >= params.alpha_min &&
+      std::isfinite(c.mid_theta)) {
+    const Vec3<S> c_mid(c.mid_centre[0], c.mid_centre[1], c.mid_centre[2]);
+    const Vec3<S> d_mid = rayDirection<S>(c.mid_theta, c.mid_phi, nullptr, nullptr);
+    S px = S(0);
+    if (trackResidual<S>(*ctx.camera, pr.y, c_mid, d_mid, px) != Status::kOk ||
+        !(px <= params.promotion_track_px))
+      return Outcome::kDropped;
+  }
   // The parallax promotes at alpha_min and b_min (SPEC §7) and, with
   // promotion_sigma_ratio set (beyond the paper), when the inverse depth's
   // own sigma — from both poses' covariances and the pixel noise — is within
@@ -162,7 +187,7 @@ bool CandidateStore<C>::promote(const Candidate& c, const GreyImageView& image,
   // passage over alpha_min favours the noise that enlarged alpha.
   bool parallax = measured && pr.parallax.alpha >= params.alpha_min &&
                   pr.parallax.baseline_m >= params.b_min;
-  if (!parallax && !waited) return false;
+  if (!parallax && !waited) return Outcome::kWaits;
   const S sigma_prior = params.rho_prior_ratio * rho_prior;
   Mat<S, 7, 7> P_pose1;
   for (int col = 0; col < 7; ++col)
@@ -174,16 +199,19 @@ bool CandidateStore<C>::promote(const Candidate& c, const GreyImageView& image,
     if (parallax && params.promotion_sigma_ratio > S(0)) {
       const S limit = params.promotion_sigma_ratio * pr.y(L::kRho);
       parallax = measuredInverseDepthVariance<S>(P_pose, pr, P_extra) <= limit * limit;
-      if (!parallax && !waited) return false;
+      if (!parallax && !waited) return Outcome::kWaits;
     }
     static_cast<void>(fuseInverseDepthPrior<S>(P_pose, rho_prior, sigma_prior, pr, P_extra));
   } else {
-    if (promoteOnRay<S>(*ctx.camera, c.pose1, c.uv1, rho_prior, pr) != Status::kOk) return false;
+    if (promoteOnRay<S>(*ctx.camera, c.pose1, c.uv1, rho_prior, pr) != Status::kOk)
+      return Outcome::kWaits;
     P_extra = promotionInputCovariance<S>(pr.J_y_lambda, P_pose1, params.sigma_px);
     P_extra(L::kRho, L::kRho) += sigma_prior * sigma_prior;
   }
   return map.add(filter, pr.y, pr.J_y_xv, P_extra, c.patch, image, now_pose.q_WC, c.uv_last,
-                 ctx.frame) == Status::kOk;
+                 ctx.frame) == Status::kOk
+             ? Outcome::kPromoted
+             : Outcome::kWaits;
 }
 
 template <typename C>
@@ -241,6 +269,7 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
         for (int r = col; r < 7; ++r) c.P_pose1[packedColumnBase(col, 7) + r] = P_pose(r, col);
       c.first_frame = ctx.frame;
       c.first_timestamp_ns = ctx.timestamp_ns;
+      c.mid_theta = std::numeric_limits<S>::quiet_NaN();  // no third view yet
       ++count_;
       ++out.detected;
     }

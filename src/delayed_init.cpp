@@ -176,6 +176,23 @@ Status promoteOnRay(const CameraModel<S>& camera, const Pose<S>& pose1, const Ve
 }
 
 template <typename S>
+Status trackResidual(const CameraModel<S>& camera, const Vec6<S>& y, const Vec3<S>& c_mid,
+                     const Vec3<S>& d_mid, S& px) {
+  if (!camera.valid()) return Status::kInvalidArgument;
+  if (!y.allFinite() || !c_mid.allFinite() || !d_mid.allFinite()) return Status::kNonFinite;
+  // h_W = rho (r1 - c_mid) + m(theta, phi): the direction from c_mid to the
+  // point, scaled by rho (Eq. 9 before the rotation into the camera).
+  const Vec3<S> m = rayDirection<S>(y(StateLayout::kTheta), y(StateLayout::kPhi), nullptr, nullptr);
+  const Vec3<S> h_W = y(StateLayout::kRho) * (y.template head<3>() - c_mid) + m;
+  const Vec3<S> cr(h_W(1) * d_mid(2) - h_W(2) * d_mid(1), h_W(2) * d_mid(0) - h_W(0) * d_mid(2),
+                   h_W(0) * d_mid(1) - h_W(1) * d_mid(0));
+  const S along = h_W.dot(d_mid), across = cr.norm();
+  if (!(along > S(0))) return Status::kBehindCamera;
+  px = camera.intrinsics().fx * std::atan2(across, along);
+  return std::isfinite(px) ? Status::kOk : Status::kNonFinite;
+}
+
+template <typename S>
 S measuredInverseDepthVariance(const Mat<S, 7, 7>& P_pose, const Promotion<S>& pr,
                                const Mat6<S>& P_extra) {
   constexpr int kRho = StateLayout::kRho;
@@ -220,6 +237,8 @@ Mat6<S> promotionInputCovariance(const Mat<S, 6, 11>& J, const Mat<S, 7, 7>& P_p
   template Mat6<S> promotionInputCovariance<S>(const Mat<S, 6, 11>&, const Mat<S, 7, 7>&, S);  \
   template Status promoteOnRay<S>(const CameraModel<S>&, const Pose<S>&, const Vec2<S>&, S,     \
                                   Promotion<S>&);                                               \
+  template Status trackResidual<S>(const CameraModel<S>&, const Vec6<S>&, const Vec3<S>&,       \
+                                   const Vec3<S>&, S&);                                         \
   template S measuredInverseDepthVariance<S>(const Mat<S, 7, 7>&, const Promotion<S>&,          \
                                              const Mat6<S>&);                                   \
   template S fuseInverseDepthPrior<S>(const Mat<S, 7, 7>&, S, S, Promotion<S>&, Mat6<S>&);

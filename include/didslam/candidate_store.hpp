@@ -42,6 +42,13 @@ class CandidateStore {
     /// P of T_WC when detected (7x7, symmetric): its lower triangle packed
     /// by columns (packedColumnBase with capacity 7).
     S P_pose1[kPosePacked] = {};
+    /// The track at its last power-of-two age (1, 2, 4, ... frames after
+    /// first_frame): a third view for the promotion's track test
+    /// (EngineParams::promotion_track_px), as the camera centre (3) and the
+    /// angles theta, phi of the ray it saw the track on (2): 20 B, so a
+    /// candidate grows by 16 B. mid_theta NaN while there is none yet.
+    S mid_centre[3] = {};
+    S mid_theta = S(0), mid_phi = S(0);
     std::uint32_t first_frame = 0;
     std::int64_t first_timestamp_ns = 0;
   };
@@ -114,9 +121,12 @@ class CandidateStore {
  private:
   bool mayPromote(const Candidate& c, const FrameContext& ctx, const Pose<S>& now_pose,
                   bool waited) const;
-  bool promote(const Candidate& c, const GreyImageView& image, const FrameContext& ctx,
-               const Pose<S>& now_pose, const Mat4<S>& J_now_q, bool waited, S rho_prior,
-               Filter<Config>& filter, FeatureMap<Config>& map) const;
+  /// What promote() did with a candidate: it joined the map, it stays a
+  /// candidate, or its track is of no single point and it goes.
+  enum class Outcome : unsigned char { kPromoted, kWaits, kDropped };
+  Outcome promote(const Candidate& c, const GreyImageView& image, const FrameContext& ctx,
+                  const Pose<S>& now_pose, const Mat4<S>& J_now_q, bool waited, S rho_prior,
+                  Filter<Config>& filter, FeatureMap<Config>& map) const;
 
   CornerDetector detector_;
   Candidate candidates_[kCapacity];

@@ -64,6 +64,21 @@ template <typename S>
 Status promoteOnRay(const CameraModel<S>& camera, const Pose<S>& pose1, const Vec2<S>& uv1,
                     S rho_prior, Promotion<S>& out);
 
+/// The track's consistency with one static point (SPEC §7, beyond the
+/// paper): the point y (a promotion's [r1, theta, phi, rho]) against the
+/// ray d_mid (a unit vector in W) on which a third pose of the track, centred
+/// at c_mid, saw it; px = f_x * angle(d_mid, y - c_mid), the angle in pixels
+/// of the focal length (the lens's distortion left out: a test, not a
+/// measurement). A track that slid along a look-alike edge or pattern looks
+/// like parallax to two views; a third one tells the slide from depth. The
+/// direction to the point is taken scaled by rho (h_W of Eq. 9), so a point
+/// far away is fine. kBehindCamera when the point lies behind c_mid's view
+/// of it (more than 90 degrees off the ray), kNonFinite for a NaN,
+/// kInvalidArgument for an invalid camera.
+template <typename S>
+Status trackResidual(const CameraModel<S>& camera, const Vec6<S>& y, const Vec3<S>& c_mid,
+                     const Vec3<S>& d_mid, S& px);
+
 /// sigma_D² = J_rho,pose P_pose J_rho,pose^T + P_extra(rho, rho): the
 /// variance of the inverse depth the parallax measured, from the current
 /// pose's covariance P_pose (7x7, [r_WC, q_WC]) through the rho row of

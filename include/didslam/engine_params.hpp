@@ -62,6 +62,17 @@ struct EngineParams {
   /// synthetic hand-held medians by about 40 % but costs relocalisation
   /// (docs/results.md, "A depth the parallax measured").
   S promotion_sigma_ratio = S(0);
+  /// Pixels: a parallax promotion also needs its track to be one static
+  /// point (SPEC §7, beyond the paper). The point the track's first and
+  /// current views triangulate must lie this near the ray a middle frame of
+  /// the track saw it on (the frame at its last power-of-two age, so between
+  /// half the track and its end; the angle times f_x, trackResidual); else
+  /// the candidate is dropped. Tracks that slide along a look-alike edge or
+  /// pattern pass the parallax test with depths far too near: on a drone's
+  /// sweep 6-19 px, where good tracks are under 1.2 px; 2 of EuRoC's 3
+  /// parallax promotions at 19 px (docs/results.md, "A drone's sweep").
+  /// 0 = off.
+  S promotion_track_px = S(4);
   /// A candidate tracked this long while the map is short of visible
   /// features is promoted whatever its parallax, its inverse depth fused
   /// with the prior below (SPEC §7; Civera's undelayed start): under

@@ -37,6 +37,7 @@ bool paramsValid(const EngineParams<S>& p) {
   for (S v : positive)
     if (!positiveFinite(v)) return false;
   return std::isfinite(p.promotion_sigma_ratio) && p.promotion_sigma_ratio >= S(0) &&
+         std::isfinite(p.promotion_track_px) && p.promotion_track_px >= S(0) &&
          std::isfinite(search.tau_ncc) && search.tau_ncc >= -1.0f && search.tau_ncc <= 1.0f &&
          std::isfinite(track.tau_ncc) && track.tau_ncc >= -1.0f && track.tau_ncc <= 1.0f &&
          track.half_window_px >= 1 && track.half_window_px <= TrackParams::kMaxHalfWindow_px &&

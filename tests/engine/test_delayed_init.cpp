@@ -352,3 +352,61 @@ TEST_CASE("the inverse-depth prior: fused by weight, a measured depth kept, an u
   }
   CHECK(tested >= 15);
 }
+
+TEST_CASE_TEMPLATE("the track's third view: a static point fits, a slide does not", S, float, double) {
+  const CameraModel<S> cam = camera<S>();
+  const double f = double(cam.intrinsics().fx);
+  sim::Random rng(29);
+  int tested = 0, slid = 0;
+  auto angle = [](const Vec3<double>& a, const Vec3<double>& b) {
+    return std::atan2(a.cross(b).norm(), a.dot(b));
+  };
+  for (int i = 0; i < 1000 && tested < 150; ++i) {
+    Scene<S> sc;
+    if (!makeScene(rng, cam, rng.uniform(0.1, 0.6), sc)) continue;
+    // The middle view: halfway along the baseline; it saw the track on the
+    // ray to the point.
+    const Vec3<double> c1 = sc.pose1.r_WC.template cast<double>();
+    const Vec3<double> c_mid = 0.5 * (c1 + sc.pose2.r_WC.template cast<double>());
+    const Vec3<double> d_mid = (sc.point - c_mid).normalized();
+    // A static point: its two ends triangulate it, and it lies on that ray.
+    Promotion<S> pr;
+    if (promoteCandidate<S>(cam, sc.pose1, sc.uv1, sc.pose2, sc.uv2, pr) != Status::kOk) continue;
+    S px = S(-1);
+    REQUIRE(trackResidual<S>(cam, pr.y, c_mid.cast<S>(), d_mid.cast<S>(), px) == Status::kOk);
+    CHECK(double(px) < (sizeof(S) == 4 ? 0.05 : 1e-5));
+    ++tested;
+    // A slide: at the last frame the track sits where a point at 60 % of the
+    // depth along ray 1 would be, so two views take it for that point. The
+    // residual is the angle at the middle view between the two points, in
+    // pixels of the focal length, computed here from the points themselves.
+    const Vec3<double> near = c1 + 0.6 * (sc.point - c1);
+    const Vec3<double> p_C2 =
+        rotationMatrix<double>(sc.pose2.q_WC.template cast<double>()).transpose() *
+        (near - sc.pose2.r_WC.template cast<double>());
+    Vec2<S> uv2_slid;
+    if (!(p_C2(2) > 0) || cam.project(p_C2.cast<S>(), uv2_slid, nullptr) != Status::kOk) continue;
+    Promotion<S> slide;
+    if (promoteCandidate<S>(cam, sc.pose1, sc.uv1, sc.pose2, uv2_slid, slide) != Status::kOk) continue;
+    REQUIRE(trackResidual<S>(cam, slide.y, c_mid.cast<S>(), d_mid.cast<S>(), px) == Status::kOk);
+    const double expected = f * angle(sc.point - c_mid, near - c_mid);
+    CHECK(double(px) == doctest::Approx(expected).epsilon(0.01).scale(sizeof(S) == 4 ? 0.05 : 1e-5));
+    slid += expected > 1.0;
+  }
+  MESSAGE(tested << " static tracks, " << slid << " slides over 1 px in the middle view");
+  CHECK(tested >= 100);
+  CHECK(slid >= 50);
+  // A ray pointing away from the point, a NaN: statuses.
+  Scene<S> sc;
+  while (!makeScene(rng, cam, 0.3, sc)) {
+  }
+  Promotion<S> pr;
+  REQUIRE(promoteCandidate<S>(cam, sc.pose1, sc.uv1, sc.pose2, sc.uv2, pr) == Status::kOk);
+  const Vec3<S> away = (sc.pose1.r_WC - sc.point.template cast<S>()).normalized();
+  S px = S(0);
+  CHECK(trackResidual<S>(cam, pr.y, sc.pose1.r_WC, away, px) == Status::kBehindCamera);
+  Vec3<S> bad = -away;
+  bad(1) = S(NAN);
+  CHECK(trackResidual<S>(cam, pr.y, sc.pose1.r_WC, bad, px) == Status::kNonFinite);
+  CHECK(trackResidual<S>(CameraModel<S>(), pr.y, sc.pose1.r_WC, -away, px) == Status::kInvalidArgument);
+}

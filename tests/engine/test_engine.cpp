@@ -68,7 +68,7 @@ TEST_CASE("rail sequence: the trajectory error stays small and the map stays bou
     !defined(__clang__) && __GNUC__ == 12 && defined(__GLIBC__) && __GLIBC__ == 2 &&   \
     __GLIBC_MINOR__ == 36
   if (ConfigF::kMaxFeatures == 32 && ConfigF::kMaxCandidates == 32)
-    CHECK(s.digest == 0xc2d244fb02dddb3dull);  // dt computed in float (no soft double)
+    CHECK(s.digest == 0xb531a923b1f50d7bull);  // since the promotion's track test (promotion_track_px)
 #else
   MESSAGE("the pinned rail digest is not checked on this toolchain");
 #endif
