@@ -177,6 +177,30 @@ TEST_CASE("promotion_sigma_ratio refuses parallax promotions whose depth is not 
   CHECK(s[2].digest == s[0].digest);
 }
 
+TEST_CASE("promotion_track_px drops the parallax promotions whose track no third view confirms") {
+  // The rail's burst of parallax promotions (above), with the track test
+  // off, at the default 4 px, and at a limit no track meets: the last drops
+  // every candidate that reaches the parallax with a third view, the
+  // default some at most, and 1e4 px none.
+  const sim::SyntheticCameraConfig c = sequence(sim::TrajectoryKind::kRail, 40);
+  EngineParams<float> params[2] = {syntheticParams<float>(ValidationMethod::kHohct),
+                                   syntheticParams<float>(ValidationMethod::kHohct)};
+  params[0].promotion_track_px = 0;  // off
+  params[1].promotion_track_px = 1e-6f;
+  RunSummary tight[2], loose[2];
+  Run::runSideBySide(c, params, 2, tight);
+  params[1].promotion_track_px = 1e4f;
+  Run::runSideBySide(c, params, 2, loose);
+  for (const RunSummary& r : tight) REQUIRE(r.init_status == Status::kOk);
+  for (const RunSummary& r : loose) REQUIRE(r.init_status == Status::kOk);
+  std::printf("promotions over 40 rail frames: track test off %ld, 1e-6 px %ld, 1e4 px %ld\n",
+              tight[0].initialised, tight[1].initialised, loose[1].initialised);
+  CHECK(tight[0].initialised > 0);
+  CHECK(tight[1].initialised < tight[0].initialised);
+  CHECK(tight[1].lost_or_reset == 0);
+  CHECK(loose[1].digest == loose[0].digest);  // no track fails 1e4 px: as off
+}
+
 TEST_CASE("the same input gives bit-identical output") {
   // 120 frames (60 in a slow build, support/slow_build.hpp): DI-D promotes
   // its first features within both.

@@ -152,6 +152,11 @@ TEST_CASE("engine: bad init input gives a status and no engine") {
     bad.promotion_sigma_ratio = ratio;
     CHECK(e.init(s.calibration, bad, s.frame(0), s.refs, s.n) == Status::kInvalidArgument);
   }
+  for (float px : {-1.0f, NAN, INFINITY}) {
+    bad = p;
+    bad.promotion_track_px = px;
+    CHECK(e.init(s.calibration, bad, s.frame(0), s.refs, s.n) == Status::kInvalidArgument);
+  }
   CHECK(!e.initialised());
   // And after all that, a good init works (with the promotion test on, too).
   bad = p;
