@@ -4,6 +4,7 @@
 
 #include <didslam/rotation.hpp>
 #include <didslam/sim/scene.hpp>
+#include <didslam/sim/synthetic_camera.hpp>
 #include <didslam/sim/trajectory.hpp>
 
 #include <cmath>
@@ -14,16 +15,49 @@ using namespace didslam;
 using namespace didslam::sim;
 using L = RoomLayout;
 
-TEST_CASE("trajectory: both stay in the room looking at surfaces 1-4 m away, smoothly") {
+namespace {
+
+// The synthetic camera's lens at the paper's size (defaultIntrinsics).
+CameraModel<double> syntheticLens() {
   CameraModel<double> model;
-  CameraIntrinsics<double> k;
-  k.width = 424;
-  k.height = 240;
-  k.fx = k.fy = 320;
-  k.cx = 211.5;
-  k.cy = 119.5;
-  k.k1 = -0.1;
-  REQUIRE(model.init(k) == Status::kOk);
+  static_cast<void>(model.init(defaultIntrinsics(424, 240)));
+  return model;
+}
+
+// The translation and the rotation angle from one pose to the next.
+void stepBetween(const Pose<double>& a, const Pose<double>& b, double* step_m, double* turn_rad) {
+  *step_m = (b.r_WC - a.r_WC).norm();
+  const Quat<double> dq =
+      quatMultiply<double>(Quat<double>(a.q_WC(0), -a.q_WC(1), -a.q_WC(2), -a.q_WC(3)), b.q_WC);
+  *turn_rad = rotationVectorFromQuat<double>(dq).norm();
+}
+
+// What a 9 x 5 grid of the image's pixels sees from T: the nearest and
+// farthest surface (widening min_depth, max_depth) and whether any pixel
+// sees `surface`. False when a ray leaves the room.
+bool surveyView(const Scene& scene, const SceneFrame& f, const CameraModel<double>& model,
+                const Pose<double>& T, Surface surface, double* min_depth, double* max_depth,
+                bool* sees_surface) {
+  *sees_surface = false;
+  for (int gy = 0; gy <= 4; ++gy)
+    for (int gx = 0; gx <= 8; ++gx) {
+      Vec3<double> d_W = Vec3<double>::Zero();
+      if (!test::pixelRay(model, T, Vec2<double>(gx * 423.0 / 8, gy * 239.0 / 4), &d_W)) return false;
+      const RayHit hit = scene.castRay(f, T.r_WC.cast<float>(), d_W.cast<float>());
+      if (hit.surface == Surface::kNone) return false;
+      *sees_surface = *sees_surface || hit.surface == surface;
+      const double depth = double(hit.t) * d_W.norm();
+      *min_depth = depth < *min_depth ? depth : *min_depth;
+      *max_depth = depth > *max_depth ? depth : *max_depth;
+    }
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("trajectory: both stay in the room looking at surfaces 1-4 m away, smoothly") {
+  const CameraModel<double> model = syntheticLens();
+  REQUIRE(model.valid());
   SceneSwitches sw;
   sw.moving_object = true;
   const Scene scene(1, sw);
@@ -41,25 +75,16 @@ TEST_CASE("trajectory: both stay in the room looking at surfaces 1-4 m away, smo
       CHECK(T.r_WC(2) > L::kMinZ + 1.0);
       min_x = T.r_WC(0) < min_x ? T.r_WC(0) : min_x;
       max_x = T.r_WC(0) > max_x ? T.r_WC(0) : max_x;
-      const double step = (T.r_WC - prev.r_WC).norm();
-      const Quat<double> dq = quatMultiply<double>(Quat<double>(prev.q_WC(0), -prev.q_WC(1), -prev.q_WC(2), -prev.q_WC(3)), T.q_WC);
-      const double turn = rotationVectorFromQuat<double>(dq).norm();
+      double step = 0, turn = 0;
+      stepBetween(prev, T, &step, &turn);
       max_step = step > max_step ? step : max_step;
       max_turn = turn > max_turn ? turn : max_turn;
       prev = T;
       if (i % 10) continue;
-      const SceneFrame f = scene.frameState(std::uint32_t(i), t);
-      for (int gy = 0; gy <= 4; ++gy)
-        for (int gx = 0; gx <= 8; ++gx) {
-          Vec3<double> d_W = Vec3<double>::Zero();
-          REQUIRE(test::pixelRay(model, T, Vec2<double>(gx * 423.0 / 8, gy * 239.0 / 4), &d_W));
-          const RayHit hit = scene.castRay(f, T.r_WC.cast<float>(), d_W.cast<float>());
-          REQUIRE(hit.surface != Surface::kNone);
-          CHECK(hit.surface != Surface::kBackWall);
-          const double depth = double(hit.t) * d_W.norm();
-          min_depth = depth < min_depth ? depth : min_depth;
-          max_depth = depth > max_depth ? depth : max_depth;
-        }
+      bool back = false;
+      REQUIRE(surveyView(scene, scene.frameState(std::uint32_t(i), t), model, T, Surface::kBackWall,
+                         &min_depth, &max_depth, &back));
+      CHECK(!back);
     }
     MESSAGE(doctest::String(kind == TrajectoryKind::kRail ? "rail" : "hand-held") << ": distance to the surfaces seen "
             << min_depth << " to " << max_depth << " m; x from " << min_x << " to " << max_x
@@ -104,15 +129,8 @@ TEST_CASE("trajectory: the rail is straight along x, moves at near-constant spee
 }
 
 TEST_CASE("trajectory: the sweep turns every feature out of view, inside the room, from rest") {
-  CameraModel<double> model;
-  CameraIntrinsics<double> k;
-  k.width = 424;
-  k.height = 240;
-  k.fx = k.fy = 320;
-  k.cx = 211.5;
-  k.cy = 119.5;
-  k.k1 = -0.1;
-  REQUIRE(model.init(k) == Status::kOk);
+  const CameraModel<double> model = syntheticLens();
+  REQUIRE(model.valid());
   const Scene scene(1);
   const TrajectoryKind kind = TrajectoryKind::kSweep;
   // At rest at the start: the first frame's step is far below the flight's.
@@ -129,26 +147,15 @@ TEST_CASE("trajectory: the sweep turns every feature out of view, inside the roo
     CHECK(std::fabs(T.r_WC(0)) < 1.0);
     CHECK(std::fabs(T.r_WC(1)) < 0.2);
     CHECK(std::fabs(T.r_WC(2)) < 0.6);
-    const double step = (T.r_WC - prev.r_WC).norm();
-    const Quat<double> dq = quatMultiply<double>(Quat<double>(prev.q_WC(0), -prev.q_WC(1), -prev.q_WC(2), -prev.q_WC(3)), T.q_WC);
-    const double turn = rotationVectorFromQuat<double>(dq).norm();
+    double step = 0, turn = 0;
+    stepBetween(prev, T, &step, &turn);
     max_step = step > max_step ? step : max_step;
     max_turn = turn > max_turn ? turn : max_turn;
     prev = T;
     if (i % 5) continue;
-    const SceneFrame f = scene.frameState(std::uint32_t(i), t);
     bool front = false;
-    for (int gy = 0; gy <= 4; ++gy)
-      for (int gx = 0; gx <= 8; ++gx) {
-        Vec3<double> d_W = Vec3<double>::Zero();
-        REQUIRE(test::pixelRay(model, T, Vec2<double>(gx * 423.0 / 8, gy * 239.0 / 4), &d_W));
-        const RayHit hit = scene.castRay(f, T.r_WC.cast<float>(), d_W.cast<float>());
-        REQUIRE(hit.surface != Surface::kNone);
-        front = front || hit.surface == Surface::kFrontWall;
-        const double depth = double(hit.t) * d_W.norm();
-        min_depth = depth < min_depth ? depth : min_depth;
-        max_depth = depth > max_depth ? depth : max_depth;
-      }
+    REQUIRE(surveyView(scene, scene.frameState(std::uint32_t(i), t), model, T, Surface::kFrontWall,
+                       &min_depth, &max_depth, &front));
     away += !front;
     ++sampled;
   }
