@@ -15,9 +15,12 @@ S radialSlope(const CameraIntrinsics<S>& k, S s) {
 }
 
 // The first r in (0, kFoldSearchRadius] where the radial slope reaches 0:
-// a scan over s = r² in fixed steps (the slope is a cubic in s, so steps of
-// 1/64 of s_max miss no root pair wider than that), then bisection to the
-// float's precision. Infinity when the slope stays positive.
+// a scan over s = r² in 6 400 steps of s_max / 6 400 (1/64 in s: the slope
+// is a cubic in s, so only a pair of roots closer than that could be
+// missed), then bisection to the float's precision. kFoldSearchRadius itself
+// when the slope stays positive: a polynomial that still folds past 84°
+// (a small negative k3) would put such points near the centre, and no image
+// of this model sees that far.
 template <typename S>
 S foldRadiusOf(const CameraIntrinsics<S>& k) {
   const S s_max = S(CameraModel<S>::kFoldSearchRadius * CameraModel<S>::kFoldSearchRadius);
@@ -36,7 +39,7 @@ S foldRadiusOf(const CameraIntrinsics<S>& k) {
     }
     return std::sqrt(a);
   }
-  return std::numeric_limits<S>::infinity();
+  return std::sqrt(s_max);
 }
 
 }  // namespace

@@ -71,7 +71,8 @@ class CameraModel {
   /// The normalised radius r = |x_n| at which the radial distortion
   /// r (1 + k1 r² + k2 r⁴ + k3 r⁶) first stops growing (its derivative
   /// 1 + 3 k1 r² + 5 k2 r⁴ + 7 k3 r⁶ reaches 0), searched up to
-  /// kFoldSearchRadius (84°); infinity when it grows over all of that range.
+  /// kFoldSearchRadius (84°); kFoldSearchRadius when it grows over all of
+  /// that range (nothing past 84° off the axis is projected).
   /// Beyond it the polynomial folds back: with k1 = -0.1 alone, a point 72°
   /// off the axis lands where one 9° off it does.
   S foldRadius() const { return fold_radius_; }

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include <didslam/camera_model.hpp>
 #include <didslam/config.hpp>
@@ -45,10 +46,13 @@ class CandidateStore {
     /// The track at its last power-of-two age (1, 2, 4, ... frames after
     /// first_frame): a third view for the promotion's track test
     /// (EngineParams::promotion_track_px), as the camera centre (3) and the
-    /// angles theta, phi of the ray it saw the track on (2): 20 B, so a
-    /// candidate grows by 16 B. mid_theta NaN while there is none yet.
+    /// angles theta, phi of the ray it saw the track on (2): 20 B in float,
+    /// so a candidate grows by 16 B. mid_theta NaN while there is none yet
+    /// (a candidate promoted on its first tracked frame has none, and is not
+    /// tested). Frozen frames are not tracked, so a power-of-two age that
+    /// falls on one is skipped and the view is older.
     S mid_centre[3] = {};
-    S mid_theta = S(0), mid_phi = S(0);
+    S mid_theta = std::numeric_limits<S>::quiet_NaN(), mid_phi = S(0);
     std::uint32_t first_frame = 0;
     std::int64_t first_timestamp_ns = 0;
   };
@@ -78,8 +82,9 @@ class CandidateStore {
   int count() const { return count_; }
 
   /// Tracks each candidate around where the current pose puts its first ray
-  /// (predictCandidateWindow, trackPatch), drops the lost and the too old,
-  /// and promotes those with enough parallax — or that waited
+  /// (predictCandidateWindow, trackPatch), drops the lost, the too old and
+  /// those whose parallax no third view confirms (promotion_track_px), and
+  /// promotes those with enough parallax — or that waited
   /// candidate_wait_s while the map is short of visible features — into a
   /// free slot, at most max_promotions_per_frame. Counts into
   /// out.initialised and times into out.times.

@@ -84,7 +84,8 @@ class Filter {
 
   /// h_i and H_i of feature i (Eq. 8; under a rolling shutter from the pose
   /// at its row, measurement_model.hpp) into out (its z and sigma untouched).
-  /// kNotFound for a bad slot; kBehindCamera, kNonFinite from the model.
+  /// kNotFound for a bad slot; kBehindCamera, kOutsideImage (past the lens's
+  /// fold), kNonFinite from the model.
   Status predictMeasurement(int i, const CameraModel<S>& camera, Measurement<S>& out) const;
 
   /// S_i = H_i P H_i^T + R_uv of one measurement (Eq. 10), pixels²: the

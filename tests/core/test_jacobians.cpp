@@ -234,8 +234,15 @@ TEST_CASE_TEMPLATE("projection refuses points past the distortion's fold", S, SC
   k.k1 = S(-0.30);
   k.k2 = S(0.08);
   REQUIRE(cam.init(k) == Status::kOk);
-  CHECK(std::isinf(double(cam.foldRadius())));
+  CHECK(double(cam.foldRadius()) == doctest::Approx(CameraModel<S>::kFoldSearchRadius));
   CHECK(cam.project(Vec3<S>(xn_past(0), S(0), S(1)), uv, nullptr) == Status::kOk);
+  CHECK(cam.project(Vec3<S>(S(11), S(0), S(1)), uv, nullptr) == Status::kOutsideImage);  // 85°
+  // A fold from k3 alone: 1 + 7 k3 r⁶ = 0 at r = (-1 / (7 k3))^(1/6).
+  k.k1 = S(0);
+  k.k2 = S(0);
+  k.k3 = S(-0.001);
+  REQUIRE(cam.init(k) == Status::kOk);
+  CHECK(double(cam.foldRadius()) == doctest::Approx(std::pow(1.0 / 0.007, 1.0 / 6.0)).epsilon(1e-5));
 }
 
 TEST_CASE_TEMPLATE("inverse-depth conversions and their Jacobians", S, SCALARS) {

@@ -11,6 +11,7 @@ if(TARGET didslam_port_sim)
     moving_object_4s "moving object from 4 s*"
     promotion_cap "DI-D promotions*"
     promotion_sigma "promotion_sigma_ratio*"
+    promotion_track "promotion_track_px*"
     deterministic "the same input*"
     full_map "a full map*")
   # The determinism case runs on every target; the others are long under

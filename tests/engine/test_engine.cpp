@@ -179,9 +179,9 @@ TEST_CASE("promotion_sigma_ratio refuses parallax promotions whose depth is not 
 
 TEST_CASE("promotion_track_px drops the parallax promotions whose track no third view confirms") {
   // The rail's burst of parallax promotions (above), with the track test
-  // off, at the default 4 px, and at a limit no track meets: the last drops
-  // every candidate that reaches the parallax with a third view, the
-  // default some at most, and 1e4 px none.
+  // off, at a limit no track meets (it drops every candidate that reaches
+  // the parallax with a third view) and at one every track meets (it drops
+  // none, so the run is the test off's bit for bit).
   const sim::SyntheticCameraConfig c = sequence(sim::TrajectoryKind::kRail, 40);
   EngineParams<float> params[2] = {syntheticParams<float>(ValidationMethod::kHohct),
                                    syntheticParams<float>(ValidationMethod::kHohct)};

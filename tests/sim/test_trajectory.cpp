@@ -164,7 +164,7 @@ TEST_CASE("trajectory: the sweep turns every feature out of view, inside the roo
           << " of " << sampled << " samples");
   CHECK(min_depth > 0.8);
   CHECK(max_depth < 5.0);
-  CHECK(max_step < 0.035);  // < 0.5 m/s
+  CHECK(max_step < 0.035);  // < 0.53 m/s
   CHECK(max_turn < 0.05);   // < 43 deg/s
   // The map must be replaced: the front wall (the marker's and the start's
   // features) is out of the whole image for a good share of the flight.

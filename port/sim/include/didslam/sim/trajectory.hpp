@@ -17,9 +17,9 @@ enum class TrajectoryKind : unsigned char {
   /// path for every seed, checked once to stay inside the room looking at
   /// surfaces 1–4 m away).
   kHandHeld,
-  /// A drone's sweep: flies back and forth across the room (about 0.45 m/s)
+  /// A drone's sweep: flies back and forth across the room (at most 0.51 m/s)
   /// while its view turns from the front wall to either side wall and back
-  /// (yaw up to 80 degrees, at most about 40 degrees/s), so every feature
+  /// (yaw up to 80 degrees, at most 43 degrees/s at 15 fps), so every feature
   /// leaves the image and the map is replaced several times a minute: the
   /// metric scale must pass from one generation of features to the next.
   /// Starts at rest, facing the marker.
