@@ -68,8 +68,9 @@ struct EngineParams {
   /// the track saw it on (the frame at its last power-of-two age, so between
   /// half the track and its end; the angle times f_x, trackResidual); else
   /// the candidate is dropped. The test runs once the parallax reaches
-  /// alpha_min, even below b_min (5° over less than 1 cm is no scene's). Tracks that slide along a look-alike edge or
-  /// pattern pass the parallax test with depths far too near: on a drone's
+  /// alpha_min, even below b_min (5° over less than 1 cm is no scene's).
+  /// Tracks that slide along a look-alike edge or pattern pass the
+  /// parallax test with depths far too near: on a drone's
   /// sweep 6-19 px, where a track on a wall is 0.4 px; 2 of EuRoC's 3
   /// parallax promotions at 19 px (docs/results.md, "A drone's sweep").
   /// 0 = off.

@@ -75,12 +75,12 @@ Pose<double> sweep(double t_s) {
   const double u = t_s >= kFade_s ? 1.0 : (t_s <= 0.0 ? 0.0 : t_s / kFade_s);
   const double fade = u * u * (3.0 - 2.0 * u);
   // The view turns to the right wall and to the left one every 12 s (80
-  // degrees either way, at most 42 degrees/s), out of sight of the front
+  // degrees either way, at most 43 degrees/s at 15 fps), out of sight of the front
   // wall's features for about 4 s each time, longer than a feature's age_max.
   const double yaw = fade * 80.0 * kDeg * std::sin(kTwoPi * t_s / 12.0);
   const double pitch = fade * 8.0 * kDeg * std::sin(kTwoPi * t_s / 7.0 + 0.5);
-  // Across the room and towards the front wall and back: at most about
-  // 0.45 m/s, as a drone in a room.
+  // Across the room and towards the front wall and back: at most 0.51 m/s
+  // (test_trajectory), as a drone in a room.
   Pose<double> T_WC;
   T_WC.r_WC = Vec3<double>(fade * 0.6 * std::sin(kTwoPi * t_s / 9.0),
                            fade * 0.15 * std::sin(kTwoPi * t_s / 5.0),
