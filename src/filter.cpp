@@ -400,11 +400,18 @@ Status Filter<C>::update(const std::uint8_t* accepted) {
 template <typename C>
 Status Filter<C>::addFeature(const Vec6<S>& y, const Mat<S, 6, 13>& J, const Mat6<S>& P_extra,
                              int* slot) {
+  return addFeature(y, J, -1, Mat6<S>::Zero(), P_extra, slot);
+}
+
+template <typename C>
+Status Filter<C>::addFeature(const Vec6<S>& y, const Mat<S, 6, 13>& J, int source,
+                             const Mat6<S>& J_src, const Mat6<S>& P_extra, int* slot) {
   if (!initialised_) return Status::kInvalidArgument;
+  if (source < -1 || source >= n_) return Status::kNotFound;
   if (n_ >= kMaxFeatures) return Status::kCapacityExceeded;
-  if (!finite(y) || !finite(J) || !finite(P_extra)) return Status::kNonFinite;
-  // With J depending on x_v only, the new P stays SPD iff P_extra is SPD
-  // (it is the Schur complement of the new block).
+  if (!finite(y) || !finite(J) || !finite(J_src) || !finite(P_extra)) return Status::kNonFinite;
+  // With y_new depending on the state only through J_u (below), the new P
+  // stays SPD iff P_extra is SPD (it is the Schur complement of the new block).
   S chol[36];
   for (int c = 0; c < 6; ++c)
     for (int r = 0; r < 6; ++r) {
@@ -416,29 +423,48 @@ Status Filter<C>::addFeature(const Vec6<S>& y, const Mat<S, 6, 13>& J, const Mat
 
   const int d = dim();
   const int off = L::feature(n_);
-  // Cross-covariance J P_v,: — one 6x13 by 13-vector product per column.
-  // P_v,c is column c of P_vv for a camera column, and row c of the stored
-  // camera columns past them.
+  // The inputs u: the camera state (13) and, with a source, its six values;
+  // J_u = [J, J_src] and the rows of P they index.
   constexpr int kV = L::kCameraDim;
-  const S* pv[kV];
-  for (int r = 0; r < kV; ++r) pv[r] = Pcol(r);
-  CameraCovariance<S> Pvv;
-  for (int c = 0; c < kV; ++c)
-    for (int r = c; r < kV; ++r) Pvv(r, c) = Pvv(c, r) = pv[c][r];
-  for (int c = 0; c < d; ++c) {
-    S Pvc_values[kV];
-    if (c < kV)
-      for (int r = 0; r < kV; ++r) Pvc_values[r] = Pvv(r, c);
-    else
-      for (int r = 0; r < kV; ++r) Pvc_values[r] = pv[r][c];
-    Eigen::Map<const Mat<S, 13, 1>> Pvc(Pvc_values);
-    const Vec6<S> cross = J.lazyProduct(Pvc);
-    for (int r = 0; r < 6; ++r) Pcol(c)[off + r] = cross(r);
+  constexpr int kU = kV + L::kFeatureDim;
+  const int nu = source >= 0 ? kU : kV;
+  int rows_u[kU];
+  S Ju[6][kU];
+  for (int a = 0; a < nu; ++a) {
+    rows_u[a] = a < kV ? a : L::feature(source) + (a - kV);
+    for (int r = 0; r < 6; ++r) Ju[r][a] = a < kV ? J(r, a) : J_src(r, a - kV);
   }
-  Mat6<S> B = J.lazyProduct(Pvv).lazyProduct(J.transpose()) + P_extra;
-  B = (B + B.transpose()).eval() * S(0.5);
+  // Cross-covariance J_u P_u,c for every column c of the state: one
+  // 6 x nu by nu-vector product each.
+  S Puu[kU][kU];
+  for (int a = 0; a < nu; ++a)
+    for (int b = 0; b < nu; ++b) Puu[a][b] = Pat(rows_u[a], rows_u[b]);
+  for (int c = 0; c < d; ++c) {
+    S Puc[kU];
+    for (int a = 0; a < nu; ++a) Puc[a] = Pat(rows_u[a], c);
+    for (int r = 0; r < 6; ++r) {
+      S sum = S(0);
+      for (int a = 0; a < nu; ++a) sum += Ju[r][a] * Puc[a];
+      Pcol(c)[off + r] = sum;
+    }
+  }
+  // The new block J_u P_uu J_u^T + P_extra, symmetric by construction.
+  S JP[6][kU];
+  for (int r = 0; r < 6; ++r)
+    for (int b = 0; b < nu; ++b) {
+      S sum = S(0);
+      for (int a = 0; a < nu; ++a) sum += Ju[r][a] * Puu[a][b];
+      JP[r][b] = sum;
+    }
   for (int c = 0; c < 6; ++c)
-    for (int r = c; r < 6; ++r) Pcol(off + c)[off + r] = B(r, c);
+    for (int r = c; r < 6; ++r) {
+      S sum = S(0), mirror = S(0);
+      for (int b = 0; b < nu; ++b) {
+        sum += JP[r][b] * Ju[c][b];
+        mirror += JP[c][b] * Ju[r][b];
+      }
+      Pcol(off + c)[off + r] = S(0.5) * (sum + mirror) + S(0.5) * (P_extra(r, c) + P_extra(c, r));
+    }
   for (int r = 0; r < 6; ++r) x_[off + r] = y(r);
   if (slot) *slot = n_;
   ++n_;

@@ -158,6 +158,16 @@ class Filter {
   Status addFeature(const Vec6<S>& y_new, const Mat<S, 6, 13>& J_ynew_xv,
                     const Mat6<S>& P_extra, int* slot);
 
+  /// The same for y_new that depends on the state through the camera and
+  /// one feature slot `source` too (J_src = dy_new/dy_source, 6x6): with
+  /// u = [x_v, y_source] and J_u = [J_ynew_xv, J_src], P_new,x = J_u P_u,:
+  /// and P_new,new = J_u P_uu J_u^T + P_extra. A DI-D feature anchored to a
+  /// pose clone enters so (SPEC §7). source -1: none, as above (the one
+  /// form delegates to this). kNotFound for a source not in -1..n-1; the
+  /// statuses above otherwise.
+  Status addFeature(const Vec6<S>& y_new, const Mat<S, 6, 13>& J_ynew_xv, int source,
+                    const Mat6<S>& J_src, const Mat6<S>& P_extra, int* slot);
+
   /// Zero v_W and w_C, drop their correlations, and give them the variances
   /// sigma_v², sigma_w² — after a time gap or a reset, when the old velocity
   /// no longer describes the motion. kInvalidArgument for a sigma not

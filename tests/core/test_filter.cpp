@@ -2,6 +2,7 @@
 // written out in the test (an independent reference), feature add/remove,
 // and every kind of bad input.
 #include <didslam/filter.hpp>
+#include <didslam/inverse_depth.hpp>
 #include <didslam/rotation.hpp>
 #include <doctest/doctest.h>
 
@@ -280,6 +281,114 @@ TEST_CASE_TEMPLATE("add and remove features mid-run keep P SPD and the others un
   static_cast<void>(x_before);
 }
 
+TEST_CASE_TEMPLATE("a feature from a source slot: J_u P_u,: against the dense product", Cfg,
+                   ConfigF, ConfigD) {
+  // y_new = g(x_v, y_source): the cross-covariance is [J, J_src] P_u,: and
+  // the new block [J, J_src] P_uu [J, J_src]^T + P_extra, with u the camera
+  // and the source's rows; the dense reference forms J_full (6 x dim) over
+  // the whole state instead.
+  using F = Filter<Cfg>;
+  using S = typename F::Scalar;
+  Running<F> run(10, 20);
+  F& f = *run.filter;
+  Mat<S, 6, 13> J = Mat<S, 6, 13>::Zero();
+  J.template block<3, 3>(0, L::kR).setIdentity();
+  J(3, L::kQ + 1) = S(0.3);
+  J(5, L::kR + 2) = S(0.05);
+  Mat6<S> J_src;
+  for (int c = 0; c < 6; ++c)
+    for (int r = 0; r < 6; ++r) J_src(r, c) = S(0.1) * S(std::sin(1.0 + r + 7.0 * c));
+  const Mat6<S> P_extra = Mat6<S>::Identity() * S(1e-4);
+  Vec6<S> y;
+  y << S(0.1), S(0.2), S(0), S(0.2), S(-0.1), S(0.4);
+  const int source = 6;
+  const MatX P_before = denseP(f);
+  const int d0 = int(P_before.rows());
+  int slot = -1;
+  REQUIRE(f.addFeature(y, J, source, J_src, P_extra, &slot) == Status::kOk);
+  CHECK(slot == 20);
+  CHECK(symmetricPositiveDefinite(f));
+  MatX J_full = MatX::Zero(6, d0);
+  J_full.leftCols(13) = J.template cast<double>();
+  J_full.block(0, L::feature(source), 6, 6) = J_src.template cast<double>();
+  const MatX P_after = denseP(f);
+  CHECK((P_after.topLeftCorner(d0, d0) - P_before).cwiseAbs().maxCoeff() == 0.0);
+  const MatX cross_ref = J_full * P_before;
+  const MatX block_ref =
+      J_full * P_before * J_full.transpose() + MatX(P_extra.template cast<double>());
+  const double tol = sizeof(S) == 4 ? 1e-5 : 1e-12;
+  CHECK((P_after.block(d0, 0, 6, d0) - cross_ref).cwiseAbs().maxCoeff() <
+        tol * (1 + cross_ref.cwiseAbs().maxCoeff()));
+  CHECK((P_after.block(d0, d0, 6, 6) - block_ref).cwiseAbs().maxCoeff() <
+        tol * (1 + block_ref.cwiseAbs().maxCoeff()));
+  for (int r = 0; r < 6; ++r) CHECK(f.x()[L::feature(slot) + r] == y(r));
+}
+
+TEST_CASE("a point anchored on a clone of the pose says nothing of where the camera is") {
+  // SPEC §7's stochastic clone, in the one case where the answer is known:
+  // the camera clones its pose, a point is placed on its optical axis from
+  // the clone (anchor = the clone's position, exactly), and the camera,
+  // not having moved, sees the point where it predicts it. The match then
+  // says nothing about where the camera is: its position covariance must
+  // stay. The same point entered with pose 1's covariance as independent
+  // noise (DI-D as the paper writes it) counts as an absolute reference and
+  // shrinks it.
+  using F = Filter<ConfigD>;
+  double trace_after[2] = {0, 0}, trace_before = 0;
+  for (int independent = 0; independent < 2; ++independent) {
+    Running<F> run(10, 20);
+    F& f = *run.filter;
+    while (f.featureCount() > 0) REQUIRE(f.removeFeature(0) == Status::kOk);
+    const Pose<double> pose = f.pose();
+    trace_before = f.poseCovariance().topLeftCorner<3, 3>().trace();
+    // The clone c = [δr, δθ] at zero: δr = r - r̂, δθ = 2 vec(q ⊗ q̂*).
+    Mat<double, 6, 13> J_c = Mat<double, 6, 13>::Zero();
+    J_c.block<3, 3>(0, L::kR).setIdentity();
+    const Quat<double> q_conj(pose.q_WC(0), -pose.q_WC(1), -pose.q_WC(2), -pose.q_WC(3));
+    J_c.block<3, 4>(3, L::kQ) = 2.0 * quatRight<double>(q_conj).bottomRows<3>();
+    const Mat6<double> floor = Mat6<double>::Identity() * 1e-12;
+    int clone = -1;
+    REQUIRE(f.addFeature(Vec6<double>::Zero(), J_c, floor, &clone) == Status::kOk);
+    // The point 2 m along the optical axis: y = [r̂ + δr, angles of
+    // exp(δθ) d, 1/2]; d(exp(δθ) d)/dδθ = -[d]x.
+    const Vec3<double> d = rotationMatrix<double>(pose.q_WC).col(2);
+    double theta = 0, phi = 0;
+    Mat<double, 2, 3> J_ang;
+    REQUIRE(rayAngles<double>(d, theta, phi, &J_ang) == Status::kOk);
+    Vec6<double> y;
+    y << pose.r_WC(0), pose.r_WC(1), pose.r_WC(2), theta, phi, 0.5;
+    Mat3<double> d_cross;
+    d_cross << 0, -d(2), d(1), d(2), 0, -d(0), -d(1), d(0), 0;
+    Mat6<double> J_src = Mat6<double>::Zero();
+    J_src.topLeftCorner<3, 3>().setIdentity();
+    J_src.block<2, 3>(3, 3) = -J_ang * d_cross;
+    Mat6<double> P_extra = Mat6<double>::Identity() * 1e-12;
+    P_extra(5, 5) = 1e-4;
+    if (independent) {
+      // Pose 1's covariance (the clone's) as noise of its own, no clone.
+      const MatX P = denseP(f);
+      const Mat6<double> P_clone = P.block(L::feature(clone), L::feature(clone), 6, 6);
+      P_extra += J_src * P_clone * J_src.transpose();
+      REQUIRE(f.addFeature(y, Mat<double, 6, 13>::Zero(), P_extra, nullptr) == Status::kOk);
+    } else {
+      REQUIRE(f.addFeature(y, Mat<double, 6, 13>::Zero(), clone, J_src, P_extra, nullptr) ==
+              Status::kOk);
+    }
+    Measurement<double> m;
+    REQUIRE(f.predictMeasurement(f.featureCount() - 1, run.camera, m) == Status::kOk);
+    m.z = m.h;  // seen where it is predicted: the camera did not move
+    m.sigma_px = Vec2<double>::Constant(0.5);
+    REQUIRE(f.computeInnovation(&m, 1) == Status::kOk);
+    REQUIRE(f.update(nullptr) == Status::kOk);
+    trace_after[independent] = f.poseCovariance().topLeftCorner<3, 3>().trace();
+  }
+  std::printf("camera position variance trace %.3e: after the match %.3e with the clone, %.3e "
+              "with pose 1 independent\n",
+              trace_before, trace_after[0], trace_after[1]);
+  CHECK(trace_after[0] > 0.999 * trace_before);
+  CHECK(trace_after[1] < 0.9 * trace_before);
+}
+
 TEST_CASE("bad input: a status, the filter unchanged and usable") {
   using F = Filter<ConfigD>;
   Running<F> run(6);
@@ -377,6 +486,14 @@ TEST_CASE("bad input: a status, the filter unchanged and usable") {
     Pbad = Pe;
     Pbad(0, 1) = 1e-5;  // not symmetric
     CHECK(f.addFeature(y, Mat<double, 6, 13>::Zero(), Pbad, nullptr) == Status::kNotPositiveDefinite);
+    // A source slot that is not a feature, a NaN in its Jacobian.
+    const Mat6<double> J_src = Mat6<double>::Identity();
+    CHECK(f.addFeature(y, Mat<double, 6, 13>::Zero(), f.featureCount(), J_src, Pe, nullptr) ==
+          Status::kNotFound);
+    CHECK(f.addFeature(y, Mat<double, 6, 13>::Zero(), -2, J_src, Pe, nullptr) == Status::kNotFound);
+    Mat6<double> J_nan = J_src;
+    J_nan(4, 1) = std::nan("");
+    CHECK(f.addFeature(y, Mat<double, 6, 13>::Zero(), 0, J_nan, Pe, nullptr) == Status::kNonFinite);
     CHECK(Snapshot<F>(f) == before);
   }
   SUBCASE("bad prediction steps") {
