@@ -193,6 +193,36 @@ Status trackResidual(const CameraModel<S>& camera, const Vec6<S>& y, const Vec3<
 }
 
 template <typename S>
+Mat<S, 6, 13> poseCloneJacobian(const Pose<S>& pose) {
+  // d(2 vec(q ⊗ q̂*))/dq = 2 [0 I] Right(q̂*).
+  Mat<S, 6, 13> J = Mat<S, 6, 13>::Zero();
+  J.template block<3, 3>(0, StateLayout::kR).setIdentity();
+  const Quat<S> q_conj(pose.q_WC(0), -pose.q_WC(1), -pose.q_WC(2), -pose.q_WC(3));
+  J.template block<3, 4>(3, StateLayout::kQ) = S(2) * quatRight<S>(q_conj).template bottomRows<3>();
+  return J;
+}
+
+template <typename S>
+Pose<S> clonedPose(const Pose<S>& pose, const Vec6<S>& clone, Mat<S, 4, 3>* J_q_dtheta) {
+  // d(exp(δθ) ⊗ q)/dδθ = Right(q) d exp(δθ)/dδθ.
+  Mat<S, 4, 3> J_exp;
+  const Quat<S> dq = quatFromRotationVector<S>(Vec3<S>(clone(3), clone(4), clone(5)), &J_exp);
+  Pose<S> out;
+  out.r_WC = pose.r_WC + Vec3<S>(clone(0), clone(1), clone(2));
+  out.q_WC = quatMultiply<S>(dq, pose.q_WC);
+  if (J_q_dtheta) *J_q_dtheta = quatRight<S>(pose.q_WC).lazyProduct(J_exp);
+  return out;
+}
+
+template <typename S>
+Mat6<S> promotionCloneJacobian(const Promotion<S>& pr, const Mat<S, 4, 3>& J_q1_dtheta) {
+  Mat6<S> J;
+  J.template leftCols<3>() = pr.J_y_lambda.template leftCols<3>();
+  J.template rightCols<3>() = pr.J_y_lambda.template block<6, 4>(0, 3).lazyProduct(J_q1_dtheta);
+  return J;
+}
+
+template <typename S>
 S measuredInverseDepthVariance(const Mat<S, 7, 7>& P_pose, const Promotion<S>& pr,
                                const Mat6<S>& P_extra) {
   constexpr int kRho = StateLayout::kRho;
@@ -203,8 +233,14 @@ S measuredInverseDepthVariance(const Mat<S, 7, 7>& P_pose, const Promotion<S>& p
 template <typename S>
 S fuseInverseDepthPrior(const Mat<S, 7, 7>& P_pose, S rho_prior, S sigma_prior, Promotion<S>& pr,
                         Mat6<S>& P_extra) {
+  return fuseInverseDepthPrior<S>(measuredInverseDepthVariance<S>(P_pose, pr, P_extra), rho_prior,
+                                  sigma_prior, pr, P_extra);
+}
+
+template <typename S>
+S fuseInverseDepthPrior(S var_measured, S rho_prior, S sigma_prior, Promotion<S>& pr,
+                        Mat6<S>& P_extra) {
   constexpr int kRho = StateLayout::kRho;
-  const S var_measured = measuredInverseDepthVariance<S>(P_pose, pr, P_extra);
   const S var_prior = sigma_prior * sigma_prior;
   const S w = var_prior / (var_measured + var_prior);
   // rho = w rho_D + (1 - w) rho_prior: the rho row and column of every
@@ -241,7 +277,11 @@ Mat6<S> promotionInputCovariance(const Mat<S, 6, 11>& J, const Mat<S, 7, 7>& P_p
                                    const Vec3<S>&, S&);                                         \
   template S measuredInverseDepthVariance<S>(const Mat<S, 7, 7>&, const Promotion<S>&,          \
                                              const Mat6<S>&);                                   \
-  template S fuseInverseDepthPrior<S>(const Mat<S, 7, 7>&, S, S, Promotion<S>&, Mat6<S>&);
+  template S fuseInverseDepthPrior<S>(const Mat<S, 7, 7>&, S, S, Promotion<S>&, Mat6<S>&);     \
+  template S fuseInverseDepthPrior<S>(S, S, S, Promotion<S>&, Mat6<S>&);                       \
+  template Mat<S, 6, 13> poseCloneJacobian<S>(const Pose<S>&);                                  \
+  template Pose<S> clonedPose<S>(const Pose<S>&, const Vec6<S>&, Mat<S, 4, 3>*);               \
+  template Mat6<S> promotionCloneJacobian<S>(const Promotion<S>&, const Mat<S, 4, 3>&);
 DIDSLAM_INSTANTIATE(float)
 DIDSLAM_INSTANTIATE(double)
 #undef DIDSLAM_INSTANTIATE

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <didslam/camera_model.hpp>
+#include <didslam/state_layout.hpp>
 #include <didslam/pose.hpp>
 #include <didslam/status.hpp>
 #include <didslam/types.hpp>
@@ -79,6 +80,26 @@ template <typename S>
 Status trackResidual(const CameraModel<S>& camera, const Vec6<S>& y, const Vec3<S>& c_mid,
                      const Vec3<S>& d_mid, S& px);
 
+/// SPEC §7, beyond the paper: a stochastic clone of a pose, c = [δr, δθ]
+/// (6 values in a map slot), holds its world-frame errors — the true pose is
+/// r = r̂ + δr, q = exp(δθ) ⊗ q̂ — so the filter corrects a past pose
+/// through the clone's correlations with the camera. At the clone's birth c
+/// is zero and depends on the camera state through dc/dx_v (6x13): δr = r - r̂,
+/// δθ = 2 vec(q ⊗ q̂*), taken at the current pose.
+template <typename S>
+Mat<S, 6, 13> poseCloneJacobian(const Pose<S>& pose);
+
+/// A pose as its clone c corrects it (any pose the clone's errors apply to,
+/// such as a candidate's pose at its own image row): [r + δr, exp(δθ) ⊗ q],
+/// and d q / d δθ (4x3) when J_q_dtheta is not null.
+template <typename S>
+Pose<S> clonedPose(const Pose<S>& pose, const Vec6<S>& clone, Mat<S, 4, 3>* J_q_dtheta);
+
+/// dy/dc (6x6) of a promotion whose pose 1 is clonedPose(pose1, c): the
+/// pose 1 columns of J_y_lambda (r1, q1) chained through J_q1_dtheta.
+template <typename S>
+Mat6<S> promotionCloneJacobian(const Promotion<S>& pr, const Mat<S, 4, 3>& J_q1_dtheta);
+
 /// sigma_D² = J_rho,pose P_pose J_rho,pose^T + P_extra(rho, rho): the
 /// variance of the inverse depth the parallax measured, from the current
 /// pose's covariance P_pose (7x7, [r_WC, q_WC]) through the rho row of
@@ -100,6 +121,13 @@ S measuredInverseDepthVariance(const Mat<S, 7, 7>& P_pose, const Promotion<S>& p
 /// 7x7 covariance of the current pose [r_WC, q_WC]. Returns w.
 template <typename S>
 S fuseInverseDepthPrior(const Mat<S, 7, 7>& P_pose, S rho_prior, S sigma_prior, Promotion<S>& pr,
+                        Mat6<S>& P_extra);
+
+/// The same with sigma_D² given: for a candidate whose pose 1 is a clone in
+/// the state, sigma_D² comes from the joint covariance of the current pose
+/// and the clone (CandidateStore).
+template <typename S>
+S fuseInverseDepthPrior(S var_measured, S rho_prior, S sigma_prior, Promotion<S>& pr,
                         Mat6<S>& P_extra);
 
 /// P_extra = J_lambda blkdiag(P_pose1, R_uv, R_uv) J_lambda^T, the part of the

@@ -172,6 +172,56 @@ TEST_CASE_TEMPLATE("promotion Jacobians against central differences", S, float, 
   CHECK(tested >= 80);
 }
 
+TEST_CASE_TEMPLATE("a pose clone: its birth Jacobian undoes a small error, the promotion's Jacobian in it against central differences", S, float, double) {
+  // SPEC §7's stochastic clone c = [δr, δθ] of pose 1 (beyond the paper).
+  const CameraModel<S> cam = camera<S>();
+  sim::Random rng(14);
+  int tested = 0;
+  for (int i = 0; i < 400 && tested < 60; ++i) {
+    Scene<S> sc;
+    if (!makeScene(rng, cam, rng.uniform(0.1, 0.6), sc)) continue;
+    // Birth: a camera state a small error away from pose 1 maps through
+    // poseCloneJacobian to the c whose clonedPose is that state's pose.
+    const Vec3<double> e_r(rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3),
+                           rng.uniform(-1e-3, 1e-3));
+    const Vec3<double> e_q(rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3),
+                           rng.uniform(-1e-3, 1e-3));
+    const Pose<double> p1{sc.pose1.r_WC.template cast<double>(),
+                          sc.pose1.q_WC.template cast<double>()};
+    Pose<double> truth;
+    truth.r_WC = p1.r_WC + e_r;
+    truth.q_WC = quatMultiply<double>(quatFromRotationVector<double>(e_q, nullptr), p1.q_WC);
+    Mat<double, 13, 1> dx = Mat<double, 13, 1>::Zero();
+    dx.head<3>() = truth.r_WC - p1.r_WC;
+    dx.segment<4>(3) = truth.q_WC - p1.q_WC;
+    const Vec6<double> c = poseCloneJacobian<double>(p1) * dx;
+    const Pose<double> back = clonedPose<double>(p1, c, nullptr);
+    CHECK((back.r_WC - truth.r_WC).norm() < 1e-12);
+    CHECK((back.q_WC - truth.q_WC).norm() < 1e-5);  // second order in 1e-3 rad
+    // The promotion as a function of the clone: y(clonedPose(pose 1, c)).
+    Vec6<S> c0;
+    c0 << S(2e-3), S(-1e-3), S(4e-3), S(3e-3), S(-2e-3), S(1e-3);  // a clone the filter moved
+    Mat<S, 4, 3> J_q1;
+    const Pose<S> pose1 = clonedPose<S>(sc.pose1, c0, &J_q1);
+    Promotion<S> pr;
+    if (promoteCandidate<S>(cam, pose1, sc.uv1, sc.pose2, sc.uv2, pr) != Status::kOk) continue;
+    ++tested;
+    auto fc = [&](const Vec6<S>& cc) {
+      Promotion<S> o;
+      REQUIRE(promoteCandidate<S>(cam, clonedPose<S>(sc.pose1, cc, nullptr), sc.uv1, sc.pose2,
+                                  sc.uv2, o) == Status::kOk);
+      return o.y;
+    };
+    // In float the 2e-3 rad step's truncation in the inverse depth's rows
+    // reaches 4e-2 (the double case is the tight one).
+    const S h = didslam::test::DiffTolerance<S>::kStep;
+    const S tol = (sizeof(S) == 4 ? S(6e-2) : S(1e-5));
+    CHECK(relativeError(promotionCloneJacobian<S>(pr, J_q1), centralDifference<6, 6>(fc, c0, h)) <
+          tol);
+  }
+  CHECK(tested >= 50);
+}
+
 TEST_CASE("Monte-Carlo: the promoted covariance matches the sampled spread") {
   using S = double;
   const CameraModel<S> cam = camera<S>();
