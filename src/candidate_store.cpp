@@ -129,8 +129,20 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
     }
     ++i;
   }
+  removeOrphanClones(filter, map);
   out.times.promotion_us = stageMicroseconds(0, t_promote);
   out.times.detection_us = stageMicroseconds(t0, now(params.clock_ns)) - out.times.promotion_us;
+}
+
+template <typename C>
+void CandidateStore<C>::removeOrphanClones(Filter<C>& filter, FeatureMap<C>& map) const {
+  for (int slot = filter.featureCount() - 1; slot >= 0; --slot) {
+    if (!map[slot].clone) continue;
+    bool used = false;
+    for (int i = 0; i < count_ && !used; ++i)
+      used = candidates_[i].first_frame == map[slot].last_matched;  // the clone's frame
+    if (!used) static_cast<void>(map.removeAt(filter, slot));
+  }
 }
 
 template <typename C>
@@ -157,9 +169,12 @@ typename CandidateStore<C>::Outcome CandidateStore<C>::promote(
   // with the map's inverse-depth prior; the prior alone, on the candidate's
   // ray, when a candidate that waited has no usable triangle.
   const EngineParams<S>& params = *ctx.params;
+  // Pose 1 as the filter knows it now: corrected by its clone's errors when
+  // the candidate's frame has one (PoseOrigin), as it was detected otherwise.
+  const PoseOrigin origin = poseOrigin(c, filter, map);
   Promotion<S> pr;
   Mat6<S> P_extra;
-  Status st = promoteCandidate<S>(*ctx.camera, c.pose1, c.uv1, now_pose, c.uv_last, pr);
+  Status st = promoteCandidate<S>(*ctx.camera, origin.pose1, c.uv1, now_pose, c.uv_last, pr);
   // now_pose is the pose at the candidate's row: chain its d q / d q_WC into
   // the q columns (the identity under a global shutter, so skipped there).
   if (st == Status::kOk && ctx.camera->intrinsics().readout_s != S(0)) {
@@ -189,34 +204,90 @@ typename CandidateStore<C>::Outcome CandidateStore<C>::promote(
                   pr.parallax.baseline_m >= params.b_min;
   if (!parallax && !waited) return Outcome::kWaits;
   const S sigma_prior = params.rho_prior_ratio * rho_prior;
-  Mat<S, 7, 7> P_pose1;
-  for (int col = 0; col < 7; ++col)
-    for (int r = col; r < 7; ++r)
-      P_pose1(r, col) = P_pose1(col, r) = c.P_pose1[packedColumnBase(col, 7) + r];
-  const Mat<S, 7, 7> P_pose = filter.poseCovariance();
   if (measured) {
-    P_extra = promotionInputCovariance<S>(pr.J_y_lambda, P_pose1, params.sigma_px);
+    P_extra = inputCovariance(c, origin, pr, params.sigma_px);
+    const S var_measured = measuredVariance(origin, pr, filter, P_extra);
     if (parallax && params.promotion_sigma_ratio > S(0)) {
       const S limit = params.promotion_sigma_ratio * pr.y(L::kRho);
-      parallax = measuredInverseDepthVariance<S>(P_pose, pr, P_extra) <= limit * limit;
+      parallax = var_measured <= limit * limit;
       if (!parallax && !waited) return Outcome::kWaits;
     }
-    static_cast<void>(fuseInverseDepthPrior<S>(P_pose, rho_prior, sigma_prior, pr, P_extra));
+    static_cast<void>(fuseInverseDepthPrior<S>(var_measured, rho_prior, sigma_prior, pr, P_extra));
   } else {
-    if (promoteOnRay<S>(*ctx.camera, c.pose1, c.uv1, rho_prior, pr) != Status::kOk)
+    if (promoteOnRay<S>(*ctx.camera, origin.pose1, c.uv1, rho_prior, pr) != Status::kOk)
       return Outcome::kWaits;
-    P_extra = promotionInputCovariance<S>(pr.J_y_lambda, P_pose1, params.sigma_px);
+    P_extra = inputCovariance(c, origin, pr, params.sigma_px);
     P_extra(L::kRho, L::kRho) += sigma_prior * sigma_prior;
   }
-  return map.add(filter, pr.y, pr.J_y_xv, P_extra, c.patch, image, now_pose.q_WC, c.uv_last,
-                 ctx.frame) == Status::kOk
+  return map.add(filter, pr.y, pr.J_y_xv, origin.clone, cloneJacobian(origin, pr), P_extra,
+                 c.patch, image, now_pose.q_WC, c.uv_last, ctx.frame) == Status::kOk
              ? Outcome::kPromoted
              : Outcome::kWaits;
 }
 
 template <typename C>
+typename CandidateStore<C>::PoseOrigin CandidateStore<C>::poseOrigin(
+    const Candidate& c, const Filter<C>& filter, const FeatureMap<C>& map) {
+  PoseOrigin o;
+  o.pose1 = c.pose1;
+  o.clone = map.cloneOf(c.first_frame, filter.featureCount());
+  if (o.clone >= 0) o.pose1 = clonedPose<S>(c.pose1, filter.feature(o.clone), &o.J_q1_dtheta);
+  return o;
+}
+
+template <typename C>
+Mat6<typename C::Scalar> CandidateStore<C>::cloneJacobian(const PoseOrigin& o,
+                                                          const Promotion<S>& pr) {
+  return o.clone >= 0 ? promotionCloneJacobian<S>(pr, o.J_q1_dtheta) : Mat6<S>::Zero();
+}
+
+template <typename C>
+Mat6<typename C::Scalar> CandidateStore<C>::inputCovariance(const Candidate& c,
+                                                            const PoseOrigin& o,
+                                                            const Promotion<S>& pr, S sigma_px) {
+  // Pose 1's covariance is an input of its own only without a clone (SPEC
+  // §7); with one it is in the state and the pixels are the only inputs left.
+  // The anchor is then the clone's copy exactly; kCloneFloor keeps the new
+  // block definite (Filter::addFeature).
+  Mat<S, 7, 7> P_pose1 = Mat<S, 7, 7>::Zero();
+  if (o.clone < 0) {
+    for (int col = 0; col < 7; ++col)
+      for (int r = col; r < 7; ++r)
+        P_pose1(r, col) = P_pose1(col, r) = c.P_pose1[packedColumnBase(col, 7) + r];
+  }
+  Mat6<S> P = promotionInputCovariance<S>(pr.J_y_lambda, P_pose1, sigma_px);
+  if (o.clone >= 0)
+    for (int k = 0; k < 3; ++k) P(L::kAnchor + k, L::kAnchor + k) += kCloneFloor * kCloneFloor;
+  return P;
+}
+
+template <typename C>
+typename C::Scalar CandidateStore<C>::measuredVariance(const PoseOrigin& o,
+                                                       const Promotion<S>& pr,
+                                                       const Filter<C>& filter,
+                                                       const Mat6<S>& P_extra) {
+  // sigma_D² of the measured inverse depth: its row of [dy/d pose, dy/d clone]
+  // through the joint covariance of the current pose and the clone, plus the
+  // inputs' share (measuredInverseDepthVariance without a clone).
+  if (o.clone < 0)
+    return measuredInverseDepthVariance<S>(filter.poseCovariance(), pr, P_extra);
+  constexpr int kU = L::kPoseDim + L::kFeatureDim;
+  int rows[kU];
+  for (int k = 0; k < L::kPoseDim; ++k) rows[k] = k;
+  for (int k = 0; k < L::kFeatureDim; ++k) rows[L::kPoseDim + k] = L::feature(o.clone) + k;
+  const ConstSymmetricView<S> P = filter.P();
+  Mat<S, 1, kU> J;
+  J.template leftCols<L::kPoseDim>() = pr.J_y_xv.template block<1, L::kPoseDim>(L::kRho, 0);
+  J.template rightCols<L::kFeatureDim>() = cloneJacobian(o, pr).row(L::kRho);
+  S var = P_extra(L::kRho, L::kRho);
+  for (int a = 0; a < kU; ++a)
+    for (int b = 0; b < kU; ++b) var += J(a) * P(rows[a], rows[b]) * J(b);
+  return var;
+}
+
+template <typename C>
 void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& ctx,
-                               Filter<C>& filter, const FeatureMap<C>& map,
+                               Filter<C>& filter, FeatureMap<C>& map,
                                FrameResult<S>& out) {
   // Detect only when visible features + candidates run short, in grid cells
   // holding neither, strongest first, a patch apart.
@@ -259,6 +330,14 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
     const Pose<S> pose = filter.pose();
     const CameraMotion<S> motion = filter.motion();
     const Mat<S, 7, 7> P_pose = filter.poseCovariance();
+    // The frame's pose clone (pose_clones): before its candidates, so they
+    // find it by their first_frame.
+    const int n_slots = filter.featureCount();
+    if (found > 0 && map.cloneCount(n_slots) < ctx.params->pose_clones &&
+        n_slots < kMaxFeatures && map.cloneOf(ctx.frame, n_slots) < 0) {
+      const Mat6<S> floor = Mat6<S>::Identity() * (kCloneFloor * kCloneFloor);
+      static_cast<void>(map.addClone(filter, poseCloneJacobian<S>(pose), floor, ctx.frame));
+    }
     for (int k = 0; k < found && count_ < kMaxCandidates; ++k) {
       Candidate& c = candidates_[count_];
       if (c.patch.extract(image, corners[k].x_px, corners[k].y_px) != Status::kOk) continue;

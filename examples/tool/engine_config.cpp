@@ -73,6 +73,7 @@ const Key* keys(int* count) {
       real(DIDSLAM_FIELD(b_min), 0, kInf, false),
       real(DIDSLAM_FIELD(promotion_sigma_ratio), 0, kInf, false),
       real(DIDSLAM_FIELD(promotion_track_px), 0, kInf, false),
+      integer(DIDSLAM_FIELD(pose_clones), 0, 1000000),
       real(DIDSLAM_FIELD(candidate_wait_s), 0, kInf, true),
       real(DIDSLAM_FIELD(depth_prior_m), 0, kInf, true),
       real(DIDSLAM_FIELD(rho_prior_ratio), 0, kInf, true),

@@ -97,7 +97,7 @@ struct MarkerRestartingEngine {
     ++*restarts;
     r.state = TrackingState::kRelocalised;
     r.pose = engine.filter().pose();
-    r.features = engine.filter().featureCount();
+    r.features = engine.mapFeatureCount();
     r.candidates = engine.candidateCount();
     r.reloc_pairs = r.reloc_inliers = 4;
     return r;

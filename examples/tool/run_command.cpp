@@ -305,6 +305,7 @@ void recordMapPoints(const Engine<Cfg>& engine, RunTally* tally) {
   const Filter<Cfg>& f = engine.filter();
   for (int i = 0; i < f.featureCount(); ++i) {
     Vec3<S> p;
+    if (engine.isPoseClone(i)) continue;
     if (inverseDepthToEuclidean<S>(f.feature(i), p, nullptr) == Status::kOk)
       tally->map_points[(std::uint64_t(tally->marker_restarts) << 32) | engine.featureId(i)] = p.cast<double>();
   }
@@ -500,7 +501,7 @@ class RunSink {
     init_row.t = t0;
     init_row.status = toString(Status::kOk);
     init_row.state = "init";
-    init_row.features = engine_.filter().featureCount();
+    init_row.features = engine_.mapFeatureCount();
     init_row.candidates = engine_.candidateCount();
     out_.writeFrame(init_row);
     recordMapPoints(engine_, &tally_);

@@ -11,6 +11,7 @@
 #include <didslam/camera_model.hpp>
 #include <didslam/config.hpp>
 #include <didslam/corner_detector.hpp>
+#include <didslam/delayed_init.hpp>
 #include <didslam/engine_params.hpp>
 #include <didslam/feature_map.hpp>
 #include <didslam/filter.hpp>
@@ -97,8 +98,18 @@ class CandidateStore {
   /// out.detected. The detector works in the filter's borrowed P H^T scratch
   /// (Filter::borrowScratch(), so a pending innovation is dropped) when that
   /// is large enough, in the store's own workspace otherwise.
+  /// With EngineParams::pose_clones above 0, a frame that detects
+  /// candidates first clones its pose into a map slot (FeatureMap::addClone)
+  /// while fewer clones than that are held and a slot is free;
+  /// trackAndPromote removes a clone once no candidate of its frame is left.
   void detect(const GreyImageView& image, const FrameContext& ctx, Filter<Config>& filter,
-              const FeatureMap<Config>& map, FrameResult<S>& out);
+              FeatureMap<Config>& map, FrameResult<S>& out);
+
+  /// Metres and radians: the standard deviation a pose clone's copy, and a
+  /// feature's anchor on it, get beyond the camera's (so P stays definite in
+  /// single precision). Far below any pose error the filter sees: 1 mm and
+  /// 1 mrad, 0.5 px at f_x 500.
+  static constexpr S kCloneFloor = S(1e-3);
 
   /// Whether detection borrows the filter's scratch (true at the default and
   /// the firmware capacities) or needs a workspace of its own.
@@ -126,6 +137,28 @@ class CandidateStore {
  private:
   bool mayPromote(const Candidate& c, const FrameContext& ctx, const Pose<S>& now_pose,
                   bool waited) const;
+  /// A candidate's pose 1 as the filter knows it now: with the clone of its
+  /// detection frame (its slot, -1 when it has none) the detected pose
+  /// corrected by the clone's errors, and d q1 / d δθ.
+  struct PoseOrigin {
+    Pose<S> pose1;
+    Mat<S, 4, 3> J_q1_dtheta = Mat<S, 4, 3>::Zero();
+    int clone = -1;
+  };
+  static PoseOrigin poseOrigin(const Candidate& c, const Filter<Config>& filter,
+                               const FeatureMap<Config>& map);
+  /// dy/dclone (6x6) of a promotion from its pose 1's Jacobian columns; zero
+  /// without a clone.
+  static Mat6<S> cloneJacobian(const PoseOrigin& o, const Promotion<S>& pr);
+  /// P_extra: the pixels' share, and pose 1's stored covariance when it has
+  /// no clone (promotionInputCovariance).
+  static Mat6<S> inputCovariance(const Candidate& c, const PoseOrigin& o, const Promotion<S>& pr,
+                                 S sigma_px);
+  /// sigma_D² of a measured inverse depth (fuseInverseDepthPrior).
+  static S measuredVariance(const PoseOrigin& o, const Promotion<S>& pr,
+                            const Filter<Config>& filter, const Mat6<S>& P_extra);
+  /// Removes the clones no candidate refers to any more.
+  void removeOrphanClones(Filter<Config>& filter, FeatureMap<Config>& map) const;
   /// What promote() did with a candidate: it joined the map, it stays a
   /// candidate, or its track is of no single point and it goes.
   enum class Outcome : unsigned char { kPromoted, kWaits, kDropped };

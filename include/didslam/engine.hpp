@@ -96,6 +96,13 @@ class Engine {
   int candidateCount() const { return candidates_.count(); }
   /// Stable id of the feature in slot i (ids count up from 0 over the run).
   std::uint32_t featureId(int slot) const { return map_[slot].id; }
+  /// The filter's features that are points: its slots less the pose clones.
+  int mapFeatureCount() const {
+    return filter_.featureCount() - map_.cloneCount(filter_.featureCount());
+  }
+  /// Whether slot i holds a pose clone (EngineParams::pose_clones), not a
+  /// point: its six values are a past pose's errors.
+  bool isPoseClone(int slot) const { return map_[slot].clone; }
   /// The world points a lost engine searches for (SPEC §8a).
   const RelocalisationMap<Config>& relocalisationMap() const { return reloc_map_; }
   /// Lost and searching the relocalisation map each frame.

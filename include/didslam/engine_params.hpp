@@ -75,6 +75,19 @@ struct EngineParams {
   /// parallax promotions at 19 px (docs/results.md, "A drone's sweep").
   /// 0 = off.
   S promotion_track_px = S(4);
+  /// Pose clones at most in the state at once (SPEC §7, beyond the paper;
+  /// FeatureMap::addClone): the pose of a frame that detects candidates is
+  /// copied into a map slot with its correlations, and the features its
+  /// candidates become are anchored to it, so their anchors are correlated
+  /// with the camera as they truly are. Without it pose 1's covariance enters
+  /// a new feature as noise independent of the camera: each feature then
+  /// counts as an independent absolute reference, and a filter that replaces
+  /// its map grows sure of a drifting position and scale (docs/results.md,
+  /// "A drone's sweep"). A clone takes a map slot while a candidate of its
+  /// frame lives; a frame that finds none free (or this many held) detects
+  /// its candidates without one, as with 0 (off). Rarely more than two are
+  /// held: 2, 4 and 8 run the sweep bit for bit alike.
+  int pose_clones = 4;
   /// A candidate tracked this long while the map is short of visible
   /// features is promoted whatever its parallax, its inverse depth fused
   /// with the prior below (SPEC §7; Civera's undelayed start): under

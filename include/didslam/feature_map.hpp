@@ -41,6 +41,10 @@ class FeatureMap {
     bool visible = false;            ///< predicted inside the image this frame
     /// A reference point of the metric start (SPEC §9): see ageOut().
     bool reference = false;
+    /// Not a feature but a pose clone (SPEC §7, addClone()): never
+    /// predicted, matched, aged out or given up for room; last_matched is
+    /// the frame whose pose it copies.
+    bool clone = false;
   };
   /// How many times age_max a reference point may go unmatched.
   static constexpr int kReferenceAgeFactor = 4;
@@ -59,6 +63,28 @@ class FeatureMap {
              const Mat6<S>& P_extra, const Patch& patch, const GreyImageView& image,
              const Quat<S>& q_WC, const Vec2<S>& uv, std::uint32_t frame, bool reference = false);
 
+  /// The same for a feature anchored to the pose clone in slot `source`
+  /// (Filter::addFeature with a source, J_src = dy/dclone).
+  Status add(Filter<Config>& filter, const Vec6<S>& y, const Mat<S, 6, 13>& J_y_xv, int source,
+             const Mat6<S>& J_src, const Mat6<S>& P_extra, const Patch& patch,
+             const GreyImageView& image, const Quat<S>& q_WC, const Vec2<S>& uv,
+             std::uint32_t frame);
+
+  /// SPEC §7, beyond the paper: appends a stochastic clone of the current
+  /// pose, c = [δr, δθ] (the world-frame errors of the pose as it is now:
+  /// r_true = r + δr, q_true = exp(δθ) ⊗ q), at zero, with J (6x13) its
+  /// Jacobian in the camera state and P_extra a small floor that keeps P
+  /// definite. The candidates detected in `frame` keep their pose 1 as it is
+  /// now; the filter corrects it through the clone's correlations, so a
+  /// promoted feature's anchor is correlated with the camera as it truly is.
+  /// The filter's statuses (kCapacityExceeded when N_max slots are held).
+  Status addClone(Filter<Config>& filter, const Mat<S, 6, 13>& J, const Mat6<S>& P_extra,
+                  std::uint32_t frame);
+  /// The slot, of the filter's n, of the clone of `frame`'s pose; -1 if none.
+  int cloneOf(std::uint32_t frame, int n) const;
+  /// Pose clones among the filter's n slots.
+  int cloneCount(int n) const;
+
   /// Removes feature slot from the filter and its entry; later slots move
   /// down one, in order. kNotFound for a slot not in the filter.
   Status removeAt(Filter<Config>& filter, int slot);
@@ -70,7 +96,8 @@ class FeatureMap {
   /// it is never removed for rejections, and it ages out only after
   /// kReferenceAgeFactor x age_max frames unmatched. (Out of view, it can
   /// still be the one the engine's makeRoom gives up for the scene in
-  /// view, as any feature.) age_max up to 1e8 (the product stays an int).
+  /// view, as any feature.) Pose clones stay (their candidates' store
+  /// removes them). age_max up to 1e8 (the product stays an int).
   int ageOut(Filter<Config>& filter, std::uint32_t frame, int age_max, int reject_max);
 
   /// After the validator: each of the m measurements (meas[j].feature a
@@ -85,7 +112,7 @@ class FeatureMap {
 
   /// The slot, of the filter's n, of the feature out of view this frame
   /// that was validated longest ago (the lowest slot on ties); -1 when every
-  /// feature is in view.
+  /// feature is in view. Pose clones are not features and are not chosen.
   int longestUnseen(int n) const;
 
   /// The median inverse depth of the visible features (anchor-relative,

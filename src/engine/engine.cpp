@@ -115,6 +115,7 @@ void Engine<C>::searchFeatures(const GreyImageView& image, bool frozen, FrameRes
   for (int i = 0; i < filter_.featureCount(); ++i) {
     typename FeatureMap<C>::Entry& f = map_[i];
     f.visible = false;
+    if (f.clone) continue;  // a pose clone, not a point (SPEC §7)
     Measurement<S>& mi = meas_[n_visible];
     if (filter_.predictMeasurement(i, camera_, mi) != Status::kOk) continue;
     if (!camera_.inImage(mi.h, margin)) continue;
@@ -244,12 +245,12 @@ void Engine<C>::updateTrackingState(FrameResult<S>& out) {
   if (accepted > 0) {
     frames_without_match_ = 0;
     supported_sigma_px_ = out.search_sigma_px;
-  } else if (filter_.featureCount() > 0) {
+  } else if (mapFeatureCount() > 0) {
     ++frames_without_match_;
   }
   if (accepted > 0 || out.predicted > 0) {
     frames_unseen_ = 0;
-  } else if (filter_.featureCount() > 0) {
+  } else if (mapFeatureCount() > 0) {
     ++frames_unseen_;
   }
   // With relocalisation, lost as soon as the estimate is unsupported: no
@@ -261,7 +262,7 @@ void Engine<C>::updateTrackingState(FrameResult<S>& out) {
   const float sigma_limit = std::fmax(float(params_.lost_sigma_growth) * supported_sigma_px_,
                                       float(params_.lost_sigma_px));
   const bool unsupported =
-      accepted == 0 && filter_.featureCount() > 0 &&
+      accepted == 0 && mapFeatureCount() > 0 &&
       (out.search_sigma_px > sigma_limit || frames_unseen_ >= params_.lost_unseen_frames ||
        frames_without_match_ >= params_.lost_frames);
   if (relocalises && unsupported && giveUpMap()) {
@@ -305,6 +306,7 @@ void Engine<C>::keepForRelocalisation(int slot) {
   // A feature leaving the state joins the relocalisation map when its
   // position is known to max_relative_sigma of its distance (SPEC §8a):
   // X = anchor + m(theta, phi) / rho and its covariance J P_yy J^T.
+  if (map_[slot].clone) return;
   const Vec6<S> y = filter_.feature(slot);
   Vec3<S> X_W;
   Mat<S, 3, 6> J;
@@ -332,10 +334,15 @@ int Engine<C>::makeRoom() {
   // Only features out of view for kUnseenToMakeRoom frames or more: one
   // that left the view a frame ago may be back the next (and with N_max 16
   // against min_features_on_screen 20, the MCU build is always short).
+  // With pose clones one slot more: this frame's detection clones its pose
+  // there (after the promotions), or its candidates would enter the map with
+  // pose 1's covariance independent of the camera (EngineParams::pose_clones).
   constexpr std::uint32_t kUnseenToMakeRoom = 5;
-  const int wanted = params_.max_promotions_per_frame > 0 ? params_.max_promotions_per_frame : 2;
+  const bool clones = params_.pose_clones > 0;
+  const int wanted = (params_.max_promotions_per_frame > 0 ? params_.max_promotions_per_frame : 2) +
+                     (clones ? 1 : 0);
   int removed = 0;
-  while (kMaxFeatures - filter_.featureCount() < wanted && candidates_.count() > 0 &&
+  while (kMaxFeatures - filter_.featureCount() < wanted && (candidates_.count() > 0 || clones) &&
          map_.visibleCount(filter_.featureCount()) < params_.min_features_on_screen) {
     const int slot = map_.longestUnseen(filter_.featureCount());
     if (slot < 0 || frame_index_ - map_[slot].last_matched < kUnseenToMakeRoom) break;
@@ -435,7 +442,7 @@ void Engine<C>::fillResult(FrameResult<S>& out) const {
   const CameraState<S> xv = filter_.cameraState();
   out.v_W = xv.template segment<3>(StateLayout::kV);
   out.w_C = xv.template segment<3>(StateLayout::kW);
-  out.features = filter_.featureCount();
+  out.features = mapFeatureCount();
   out.candidates = candidates_.count();
   out.frame_index = frame_index_;
 }
@@ -501,7 +508,7 @@ FrameResult<typename C::Scalar> Engine<C>::processFrame(const Frame& frame) {
   }
   out.removed = map_.ageOut(filter_, frame_index_, params_.age_max, params_.reject_max);  // §8
   auto ctx = frameContext(dt);
-  ctx.may_promote = out.predicted > 0 || filter_.featureCount() == 0;
+  ctx.may_promote = out.predicted > 0 || mapFeatureCount() == 0;
   if (!out.frozen) {
     if (ctx.may_promote) out.removed += makeRoom();
     candidates_.trackAndPromote(frame.image, ctx, filter_, map_, out);  // Algorithm 7

@@ -41,7 +41,7 @@ bool paramsValid(const EngineParams<S>& p) {
          std::isfinite(search.tau_ncc) && search.tau_ncc >= -1.0f && search.tau_ncc <= 1.0f &&
          std::isfinite(track.tau_ncc) && track.tau_ncc >= -1.0f && track.tau_ncc <= 1.0f &&
          track.half_window_px >= 1 && track.half_window_px <= TrackParams::kMaxHalfWindow_px &&
-         p.candidate_max_age >= 1 && p.max_promotions_per_frame >= 0 &&
+         p.candidate_max_age >= 1 && p.max_promotions_per_frame >= 0 && p.pose_clones >= 0 &&
          p.min_features_on_screen >= 0 && search.budget_windows >= 1 && p.age_max >= 1 &&
          p.reject_max >= 1 && p.lost_frames >= 1 && p.lost_unseen_frames >= 1 &&
          std::isfinite(p.lost_sigma_growth) && p.lost_sigma_growth > S(1) &&

@@ -11,8 +11,19 @@ Status FeatureMap<C>::add(Filter<C>& filter, const Vec6<S>& y, const Mat<S, 6, 1
                           const Mat6<S>& P_extra, const Patch& patch,
                           const GreyImageView& image, const Quat<S>& q_WC, const Vec2<S>& uv,
                           std::uint32_t frame, bool reference) {
+  const Status st =
+      add(filter, y, J_y_xv, -1, Mat6<S>::Zero(), P_extra, patch, image, q_WC, uv, frame);
+  if (st == Status::kOk) entries_[filter.featureCount() - 1].reference = reference;
+  return st;
+}
+
+template <typename C>
+Status FeatureMap<C>::add(Filter<C>& filter, const Vec6<S>& y, const Mat<S, 6, 13>& J_y_xv,
+                          int source, const Mat6<S>& J_src, const Mat6<S>& P_extra,
+                          const Patch& patch, const GreyImageView& image, const Quat<S>& q_WC,
+                          const Vec2<S>& uv, std::uint32_t frame) {
   int slot = -1;
-  const Status st = filter.addFeature(y, J_y_xv, P_extra, &slot);
+  const Status st = filter.addFeature(y, J_y_xv, source, J_src, P_extra, &slot);
   if (st != Status::kOk) return st;
   Entry& e = entries_[slot];
   e = Entry{};
@@ -23,8 +34,35 @@ Status FeatureMap<C>::add(Filter<C>& filter, const Vec6<S>& y, const Mat<S, 6, 1
   e.last_matched = frame;
   e.visible = true;
   e.uv = uv;
-  e.reference = reference;
   return Status::kOk;
+}
+
+template <typename C>
+Status FeatureMap<C>::addClone(Filter<C>& filter, const Mat<S, 6, 13>& J, const Mat6<S>& P_extra,
+                               std::uint32_t frame) {
+  int slot = -1;
+  const Status st = filter.addFeature(Vec6<S>::Zero(), J, P_extra, &slot);
+  if (st != Status::kOk) return st;
+  Entry& e = entries_[slot];
+  e = Entry{};
+  e.id = next_id_++;
+  e.last_matched = frame;
+  e.clone = true;
+  return Status::kOk;
+}
+
+template <typename C>
+int FeatureMap<C>::cloneOf(std::uint32_t frame, int n) const {
+  for (int i = 0; i < n; ++i)
+    if (entries_[i].clone && entries_[i].last_matched == frame) return i;
+  return -1;
+}
+
+template <typename C>
+int FeatureMap<C>::cloneCount(int n) const {
+  int count = 0;
+  for (int i = 0; i < n; ++i) count += entries_[i].clone ? 1 : 0;
+  return count;
 }
 
 template <typename C>
@@ -44,6 +82,7 @@ int FeatureMap<C>::ageOut(Filter<C>& filter, std::uint32_t frame, int age_max, i
   int removed = 0;
   for (int i = filter.featureCount() - 1; i >= 0; --i) {
     const Entry& e = entries_[i];
+    if (e.clone) continue;
     const std::uint32_t age = frame - e.last_matched;
     const bool leaves = e.reference ? age > std::uint32_t(kReferenceAgeFactor * age_max)
                                     : age > std::uint32_t(age_max) || e.rejections >= reject_max;
@@ -79,7 +118,8 @@ template <typename C>
 int FeatureMap<C>::longestUnseen(int n) const {
   int slot = -1;
   for (int i = 0; i < n; ++i)
-    if (!entries_[i].visible && (slot < 0 || entries_[i].last_matched < entries_[slot].last_matched))
+    if (!entries_[i].visible && !entries_[i].clone &&
+        (slot < 0 || entries_[i].last_matched < entries_[slot].last_matched))
       slot = i;
   return slot;
 }

@@ -12,17 +12,21 @@ if(TARGET didslam_port_sim)
     promotion_cap "DI-D promotions*"
     promotion_sigma "promotion_sigma_ratio*"
     promotion_track "promotion_track_px*"
+    pose_clones "pose clones*"
     deterministic "the same input*"
     full_map "a full map*")
   # The determinism case runs on every target; the others are long under
   # qemu-user (didslam_add_test's LONG): 4-5 minutes for the rail.
   didslam_mark_long(test_engine_rail test_engine_moving_object_0s test_engine_moving_object_4s
-                    test_engine_full_map)
+                    test_engine_full_map test_engine_pose_clones)
   # The moving-object study measures the validators, not the target or its
   # memory safety (the other cases run the same code): in a slow build
   # (qemu-user, sanitizers; support/slow_build.hpp) it is left to host Release.
+  # So does the pose clones' consistency study (four 450-frame sweeps); every
+  # other engine case runs the clones too, as they are on by default.
   if(CMAKE_CROSSCOMPILING_EMULATOR OR DIDSLAM_SANITIZE)
-    set_tests_properties(test_engine_moving_object_0s test_engine_moving_object_4s PROPERTIES DISABLED TRUE)
+    set_tests_properties(test_engine_moving_object_0s test_engine_moving_object_4s
+                         test_engine_pose_clones PROPERTIES DISABLED TRUE)
   endif()
   # Lost and found (SPEC §8a), one ctest entry per case. The scenarios
   # measure recovery, the same code on every target: in a slow build only

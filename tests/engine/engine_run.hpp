@@ -7,6 +7,8 @@
 #include <didslam/sim/engine_params.hpp>
 #include <didslam/sim/synthetic_camera.hpp>
 
+#include <Eigen/Cholesky>
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -21,6 +23,9 @@ struct RunSummary {
   double final_error_m = 0;
   double max_error_m = 0;
   double path_m = 0;           ///< ground-truth path length
+  /// The position's NEES, e^T P_rr^-1 e (3 degrees of freedom: 3 on average
+  /// for a consistent filter), summed over the frames.
+  double nees_sum = 0;
   int max_features = 0;
   int max_candidates = 0;
   long matched = 0, rejected = 0, initialised = 0, removed = 0;
@@ -44,6 +49,10 @@ void score(const FrameResult<S>& r, const Pose<double>& gt, double* sum2, Pose<d
            RunSummary* out) {
   const double e = (r.pose.r_WC.template cast<double>() - gt.r_WC).norm();
   *sum2 += e * e;
+  const Eigen::Vector3d e_r = r.pose.r_WC.template cast<double>() - gt.r_WC;
+  const Eigen::Matrix3d P_rr =
+      r.pose_covariance.template topLeftCorner<3, 3>().template cast<double>();
+  out->nees_sum += e_r.dot(P_rr.ldlt().solve(e_r));
   out->final_error_m = e;
   if (e > out->max_error_m) out->max_error_m = e;
   out->path_m += (gt.r_WC - prev->r_WC).norm();

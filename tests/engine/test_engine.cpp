@@ -68,7 +68,7 @@ TEST_CASE("rail sequence: the trajectory error stays small and the map stays bou
     !defined(__clang__) && __GNUC__ == 12 && defined(__GLIBC__) && __GLIBC__ == 2 &&   \
     __GLIBC_MINOR__ == 36
   if (ConfigF::kMaxFeatures == 32 && ConfigF::kMaxCandidates == 32)
-    CHECK(s.digest == 0xb531a923b1f50d7bull);  // since the promotion's track test (promotion_track_px)
+    CHECK(s.digest == 0x81b26926f9f2f7c6ull);  // since pose clones (RMS 20.7 -> 13.4 mm)
 #else
   MESSAGE("the pinned rail digest is not checked on this toolchain");
 #endif
@@ -201,6 +201,34 @@ TEST_CASE("promotion_track_px drops the parallax promotions whose track no third
   CHECK(loose[1].digest == loose[0].digest);  // no track fails 1e4 px: as off
 }
 
+TEST_CASE("pose clones keep the position's covariance consistent on a drone's sweep") {
+  // The sweep replaces its map about five times (docs/results.md, "A drone's
+  // sweep"). Without clones, DI-D enters pose 1's covariance as noise
+  // independent of the camera, each new feature counts as an absolute
+  // reference, and the filter grows sure of a drifting position; with them
+  // (EngineParams::pose_clones) its covariance keeps up with its error.
+  // The library defaults, as a user's engine has them.
+  sim::SyntheticCameraConfig c = sequence(sim::TrajectoryKind::kSweep, 450);
+  EngineParams<float> params[2] = {EngineParams<float>{}, EngineParams<float>{}};
+  params[0].pose_clones = 0;
+  params[1].pose_clones = 4;
+  for (std::uint64_t seed : {1ull, 4ull}) {
+    c.seed = seed;
+    RunSummary s[2];
+    Run::runSideBySide(c, params, 2, s);
+    REQUIRE(s[0].init_status == Status::kOk);
+    REQUIRE(s[1].init_status == Status::kOk);
+    const double nees[2] = {s[0].nees_sum / s[0].frames, s[1].nees_sum / s[1].frames};
+    std::printf("sweep seed %llu: mean position NEES %.2f without clones, %.2f with; RMS error "
+                "%.3f / %.3f m\n",
+                static_cast<unsigned long long>(seed), nees[0], nees[1], s[0].rms_error_m,
+                s[1].rms_error_m);
+    CHECK(s[1].lost_or_reset == 0);
+    CHECK(nees[1] < 6.0);  // twice the 3 of a consistent filter
+    CHECK(nees[0] > nees[1]);
+  }
+}
+
 TEST_CASE("the same input gives bit-identical output") {
   // 120 frames (60 in a slow build, support/slow_build.hpp): DI-D promotes
   // its first features within both.
@@ -223,17 +251,28 @@ TEST_CASE("the same input gives bit-identical output") {
 }
 
 TEST_CASE("a full map is handled, not an error") {
-  // Many candidates, easy promotion: the state fills to N_max and stays there.
-  EngineParams<float> p = syntheticParams<float>(ValidationMethod::kHohct);
-  p.min_features_on_screen = 1000;
-  p.b_min = 0.02f;
-  p.alpha_min = 0.03f;
-  const RunSummary s = Run::run(sequence(sim::TrajectoryKind::kRail, 150), p);
-  REQUIRE(s.init_status == Status::kOk);
-  print("full map", s);
-  CHECK(s.max_features == ConfigF::kMaxFeatures);
-  CHECK(s.max_candidates <= ConfigF::kMaxCandidates);
-  CHECK(s.lost_or_reset == 0);
+  // Many candidates, easy promotion: the state fills to N_max and stays
+  // there. Without pose clones every slot is a point; with them (the
+  // default) the clones held take their slots, at most pose_clones.
+  EngineParams<float> p[2] = {syntheticParams<float>(ValidationMethod::kHohct),
+                              syntheticParams<float>(ValidationMethod::kHohct)};
+  for (EngineParams<float>& q : p) {
+    q.min_features_on_screen = 1000;
+    q.b_min = 0.02f;
+    q.alpha_min = 0.03f;
+  }
+  p[0].pose_clones = 0;
+  RunSummary s[2];
+  Run::runSideBySide(sequence(sim::TrajectoryKind::kRail, 150), p, 2, s);
+  for (const RunSummary& r : s) {
+    REQUIRE(r.init_status == Status::kOk);
+    print("full map", r);
+    CHECK(r.max_candidates <= ConfigF::kMaxCandidates);
+    CHECK(r.lost_or_reset == 0);
+  }
+  CHECK(s[0].max_features == ConfigF::kMaxFeatures);
+  CHECK(s[1].max_features >= ConfigF::kMaxFeatures - p[1].pose_clones);
+  CHECK(s[1].max_features < ConfigF::kMaxFeatures);
 }
 
 TEST_CASE("detection's per-call arrays lie in the filter's scratch, clear of the detector's") {
