@@ -100,7 +100,7 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
                         visible + out.initialised < params.min_features_on_screen;
     Outcome outcome = Outcome::kWaits;
     if (filter.featureCount() < kMaxFeatures && under_cap && ctx.may_promote &&
-        mayPromote(c, ctx, seen_pose, waited)) {
+        mayPromote(c, ctx, seen_pose, waited, filter, map)) {
       if (!prior_known) {
         rho_prior = map.medianVisibleInverseDepth(filter, S(1) / params.depth_prior_m);
         prior_known = true;
@@ -147,14 +147,16 @@ void CandidateStore<C>::removeOrphanClones(Filter<C>& filter, FeatureMap<C>& map
 
 template <typename C>
 bool CandidateStore<C>::mayPromote(const Candidate& c, const FrameContext& ctx,
-                                   const Pose<S>& now_pose, bool waited) const {
+                                   const Pose<S>& now_pose, bool waited, const Filter<C>& filter,
+                                   const FeatureMap<C>& map) const {
   // Most tracked candidates are far from the parallax test each frame; the
   // parallax alone (no Jacobians) turns those away before promote() builds
   // the whole Promotion. The margins keep every candidate the full test
   // could accept: the two computations round differently, by far less.
   if (waited) return true;
   Parallax<S> px;
-  if (computeParallax<S>(*ctx.camera, c.pose1, c.uv1, now_pose, c.uv_last, px) != Status::kOk)
+  const Pose<S> pose1 = poseOrigin(c, filter, map).pose1;  // as promote() will see it
+  if (computeParallax<S>(*ctx.camera, pose1, c.uv1, now_pose, c.uv_last, px) != Status::kOk)
     return true;  // let promote() decide on its own triangle
   return px.alpha >= ctx.params->alpha_min - S(1e-3) &&
          px.baseline_m >= ctx.params->b_min * (S(1) - S(1e-3));
@@ -330,14 +332,7 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
     const Pose<S> pose = filter.pose();
     const CameraMotion<S> motion = filter.motion();
     const Mat<S, 7, 7> P_pose = filter.poseCovariance();
-    // The frame's pose clone (pose_clones): before its candidates, so they
-    // find it by their first_frame.
-    const int n_slots = filter.featureCount();
-    if (found > 0 && map.cloneCount(n_slots) < ctx.params->pose_clones &&
-        n_slots < kMaxFeatures && map.cloneOf(ctx.frame, n_slots) < 0) {
-      const Mat6<S> floor = Mat6<S>::Identity() * (kCloneFloor * kCloneFloor);
-      static_cast<void>(map.addClone(filter, poseCloneJacobian<S>(pose), floor, ctx.frame));
-    }
+    const int count_before = count_;
     for (int k = 0; k < found && count_ < kMaxCandidates; ++k) {
       Candidate& c = candidates_[count_];
       if (c.patch.extract(image, corners[k].x_px, corners[k].y_px) != Status::kOk) continue;
@@ -351,6 +346,14 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
       c.mid_theta = std::numeric_limits<S>::quiet_NaN();  // no third view yet
       ++count_;
       ++out.detected;
+    }
+    // The frame's pose clone (pose_clones), when it gave candidates: they
+    // find it by their first_frame.
+    const int n_slots = filter.featureCount();
+    if (count_ > count_before && map.cloneCount(n_slots) < ctx.params->pose_clones &&
+        n_slots < kMaxFeatures && map.cloneOf(ctx.frame, n_slots) < 0) {
+      const Mat6<S> floor = Mat6<S>::Identity() * (kCloneFloor * kCloneFloor);
+      static_cast<void>(map.addClone(filter, poseCloneJacobian<S>(pose), floor, ctx.frame));
     }
   }
   // Rotate the first cell scanned so a bounded scan covers the image over frames.

@@ -99,7 +99,7 @@ class CandidateStore {
   /// (Filter::borrowScratch(), so a pending innovation is dropped) when that
   /// is large enough, in the store's own workspace otherwise.
   /// With EngineParams::pose_clones above 0, a frame that detects
-  /// candidates first clones its pose into a map slot (FeatureMap::addClone)
+  /// candidates clones its pose into a map slot (FeatureMap::addClone)
   /// while fewer clones than that are held and a slot is free;
   /// trackAndPromote removes a clone once no candidate of its frame is left.
   void detect(const GreyImageView& image, const FrameContext& ctx, Filter<Config>& filter,
@@ -136,7 +136,7 @@ class CandidateStore {
 
  private:
   bool mayPromote(const Candidate& c, const FrameContext& ctx, const Pose<S>& now_pose,
-                  bool waited) const;
+                  bool waited, const Filter<Config>& filter, const FeatureMap<Config>& map) const;
   /// A candidate's pose 1 as the filter knows it now: with the clone of its
   /// detection frame (its slot, -1 when it has none) the detected pose
   /// corrected by the clone's errors, and d q1 / d δθ.

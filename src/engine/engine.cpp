@@ -334,15 +334,20 @@ int Engine<C>::makeRoom() {
   // Only features out of view for kUnseenToMakeRoom frames or more: one
   // that left the view a frame ago may be back the next (and with N_max 16
   // against min_features_on_screen 20, the MCU build is always short).
-  // With pose clones one slot more: this frame's detection clones its pose
-  // there (after the promotions), or its candidates would enter the map with
-  // pose 1's covariance independent of the camera (EngineParams::pose_clones).
+  // With a pose clone still to be had, one slot more: this frame's detection
+  // clones its pose there (after the promotions), or its candidates would
+  // enter the map with pose 1's covariance independent of the camera
+  // (EngineParams::pose_clones).
   constexpr std::uint32_t kUnseenToMakeRoom = 5;
-  const bool clones = params_.pose_clones > 0;
-  const int wanted = (params_.max_promotions_per_frame > 0 ? params_.max_promotions_per_frame : 2) +
-                     (clones ? 1 : 0);
+  const int promotions =
+      candidates_.count() > 0
+          ? (params_.max_promotions_per_frame > 0 ? params_.max_promotions_per_frame : 2)
+          : 0;
+  const int clone =
+      map_.cloneCount(filter_.featureCount()) < params_.pose_clones ? 1 : 0;
+  const int wanted = promotions + clone;
   int removed = 0;
-  while (kMaxFeatures - filter_.featureCount() < wanted && (candidates_.count() > 0 || clones) &&
+  while (kMaxFeatures - filter_.featureCount() < wanted &&
          map_.visibleCount(filter_.featureCount()) < params_.min_features_on_screen) {
     const int slot = map_.longestUnseen(filter_.featureCount());
     if (slot < 0 || frame_index_ - map_[slot].last_matched < kUnseenToMakeRoom) break;

@@ -1,6 +1,7 @@
 // The filter's block-sparse prediction and batch update against a dense EKF
 // written out in the test (an independent reference), feature add/remove,
 // and every kind of bad input.
+#include <didslam/delayed_init.hpp>
 #include <didslam/filter.hpp>
 #include <didslam/inverse_depth.hpp>
 #include <didslam/rotation.hpp>
@@ -11,6 +12,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -346,6 +348,7 @@ TEST_CASE("a point anchored on a clone of the pose says nothing of where the cam
     J_c.block<3, 3>(0, L::kR).setIdentity();
     const Quat<double> q_conj(pose.q_WC(0), -pose.q_WC(1), -pose.q_WC(2), -pose.q_WC(3));
     J_c.block<3, 4>(3, L::kQ) = 2.0 * quatRight<double>(q_conj).bottomRows<3>();
+    CHECK((poseCloneJacobian<double>(pose) - J_c).cwiseAbs().maxCoeff() == 0.0);  // the engine's
     const Mat6<double> floor = Mat6<double>::Identity() * 1e-12;
     int clone = -1;
     REQUIRE(f.addFeature(Vec6<double>::Zero(), J_c, floor, &clone) == Status::kOk);

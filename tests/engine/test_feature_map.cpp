@@ -166,3 +166,39 @@ TEST_CASE("the feature out of view validated longest ago is the one to make room
   CHECK(map.longestUnseen(filter.featureCount()) == -1);  // all in view: none
   CHECK(map.longestUnseen(0) == -1);
 }
+
+TEST_CASE("a pose clone is found by its frame and is never aged out nor given up for room") {
+  // SPEC §7's pose clone (FeatureMap::addClone): a slot of the filter that is
+  // not a point. The candidate store removes it; the map's own rules skip it.
+  Filter<ConfigD> filter;
+  startFilter(filter);
+  Map map;
+  map.clear();
+  REQUIRE(addFeature(filter, map, 0.2, 0) == Status::kOk);
+  Mat<double, 6, 13> J = Mat<double, 6, 13>::Zero();
+  J.block<3, 3>(0, L::kR).setIdentity();
+  REQUIRE(map.addClone(filter, J, Mat6<double>::Identity() * 1e-6, 3) == Status::kOk);
+  REQUIRE(addFeature(filter, map, 0.4, 3) == Status::kOk);
+  CHECK(filter.featureCount() == 3);
+  CHECK(map.cloneCount(3) == 1);
+  CHECK(map.cloneOf(3, 3) == 1);
+  CHECK(map.cloneOf(2, 3) == -1);
+  CHECK(map[1].clone);
+  CHECK_FALSE(map[1].visible);
+  CHECK(map[1].id == 1u);
+  for (int r = 0; r < 6; ++r) CHECK(filter.feature(1)(r) == 0.0);  // the errors start at zero
+  // Its covariance is the camera position's copy (the J above) and the floor.
+  CHECK(filter.P()(L::feature(1), L::feature(1)) == doctest::Approx(1e-4 + 1e-6));
+  CHECK(filter.P()(L::feature(1), L::kR) == doctest::Approx(1e-4));
+  // Out of view and long unmatched, the points leave and the clone stays;
+  // it is never the one to make room with.
+  for (int i = 0; i < 3; ++i) map[i].visible = false;
+  CHECK(map.longestUnseen(3) == 0);
+  CHECK(map.ageOut(filter, 1000, 10, 3) == 2);
+  REQUIRE(filter.featureCount() == 1);
+  CHECK(map[0].clone);
+  CHECK(map.longestUnseen(1) == -1);
+  CHECK(map.cloneOf(3, 1) == 0);
+  REQUIRE(map.removeAt(filter, 0) == Status::kOk);
+  CHECK(map.cloneCount(filter.featureCount()) == 0);
+}
