@@ -372,6 +372,9 @@ TEST_CASE("a point anchored on a clone of the pose says nothing of where the cam
       const MatX P = denseP(f);
       const Mat6<double> P_clone = P.block(L::feature(clone), L::feature(clone), 6, 6);
       P_extra += J_src * P_clone * J_src.transpose();
+      // Exactly symmetric, as addFeature requires (a fused multiply-add, as
+      // on aarch64, rounds the two triangles apart).
+      P_extra = (0.5 * (P_extra + P_extra.transpose())).eval();
       REQUIRE(f.addFeature(y, Mat<double, 6, 13>::Zero(), P_extra, nullptr) == Status::kOk);
     } else {
       REQUIRE(f.addFeature(y, Mat<double, 6, 13>::Zero(), clone, J_src, P_extra, nullptr) ==
