@@ -5,8 +5,11 @@
 // workspace is a few rows (< 2 KiB of stack) whatever the cell size:
 //   gradients   g_x = I(x+1, y) − I(x−1, y), g_y = I(x, y+1) − I(x, y−1)
 //   tensor      [Σ g_x², Σ g_x g_y; Σ g_x g_y, Σ g_y²] over the 3x3 window,
-//               as column sums updated by one row in, one row out, then a
-//               running sum along the row (exact 32-bit integers)
+//               as column sums updated by one row in, one row out, then
+//               each pixel's three columns summed (exact 32-bit integers;
+//               each pixel on its own, so the loops vectorise — that and
+//               the 16-bit gradients took a relocalisation attempt's
+//               detection from 13.6 to 9.7 M instructions, docs/results.md)
 //   score       λ_min = (a + c − sqrt((a − c)² + 4 b²)) / 2, divided by
 //               4 · 9 (central differences are twice the gradient; the
 //               mean over the window) to read in (grey levels / pixel)².
@@ -35,49 +38,58 @@ struct RowProducts {
 };
 
 // Computes row y's products into p and adds them to the column sums, after
-// taking out what p held (the row leaving the window): each row's gradients
-// are computed once, not once entering and again leaving (exact integers, so
-// the sums are the same either way).
+// taking out what p held (the row leaving the window, when `replace`): each
+// row's gradients are computed once, not once entering and again leaving
+// (exact integers, so the sums are the same either way). Three plain loops
+// over restrict pointers, so that the compiler vectorises each.
 inline void slideInRow(const GreyImageView& image, int y, int x0, int n, bool replace,
-                       RowProducts& p, std::int32_t* cxx, std::int32_t* cyy, std::int32_t* cxy) {
-  const std::uint8_t* up = image.row(y - 1);
-  const std::uint8_t* mid = image.row(y);
-  const std::uint8_t* down = image.row(y + 1);
+                       RowProducts& p, std::int32_t* __restrict cxx, std::int32_t* __restrict cyy,
+                       std::int32_t* __restrict cxy) {
+  std::int32_t* __restrict pxx = p.xx;
+  std::int32_t* __restrict pyy = p.yy;
+  std::int32_t* __restrict pxy = p.xy;
+  if (replace) {
+    for (int i = 0; i < n; ++i) {
+      cxx[i] -= pxx[i];
+      cyy[i] -= pyy[i];
+      cxy[i] -= pxy[i];
+    }
+  }
+  const std::uint8_t* __restrict up = image.row(y - 1) + x0;
+  const std::uint8_t* __restrict mid = image.row(y) + x0;
+  const std::uint8_t* __restrict down = image.row(y + 1) + x0;
   for (int i = 0; i < n; ++i) {
-    const int x = x0 + i;
-    const std::int32_t gx = std::int32_t(mid[x + 1]) - std::int32_t(mid[x - 1]);
-    const std::int32_t gy = std::int32_t(down[x]) - std::int32_t(up[x]);
-    const std::int32_t xx = gx * gx, yy = gy * gy, xy = gx * gy;
-    cxx[i] += replace ? xx - p.xx[i] : xx;
-    cyy[i] += replace ? yy - p.yy[i] : yy;
-    cxy[i] += replace ? xy - p.xy[i] : xy;
-    p.xx[i] = xx;
-    p.yy[i] = yy;
-    p.xy[i] = xy;
+    // |g| <= 255 fits 16 bits: a 16 x 16 -> 32-bit multiply, which SIMD has.
+    const std::int16_t gx = std::int16_t(std::int16_t(mid[i + 1]) - std::int16_t(mid[i - 1]));
+    const std::int16_t gy = std::int16_t(std::int16_t(down[i]) - std::int16_t(up[i]));
+    pxx[i] = std::int32_t(gx) * std::int32_t(gx);
+    pyy[i] = std::int32_t(gy) * std::int32_t(gy);
+    pxy[i] = std::int32_t(gx) * std::int32_t(gy);
+  }
+  for (int i = 0; i < n; ++i) {
+    cxx[i] += pxx[i];
+    cyy[i] += pyy[i];
+    cxy[i] += pxy[i];
   }
 }
 
-// Scores row y of the response region [rx0, rx0 + n) into resp[0 .. n).
-inline void scoreRow(const std::int32_t* cxx, const std::int32_t* cyy, const std::int32_t* cxy,
-                     int n, float* resp) {
-  std::int32_t a = 0, c = 0, b = 0;
-  for (int k = 0; k < 2 * kR; ++k) {
-    a += cxx[k];
-    c += cyy[k];
-    b += cxy[k];
-  }
+// Scores row y of the response region [rx0, rx0 + n) into resp[0 .. n): the
+// window's sums along the row from the column sums (exact integers), then
+// lambda_min, each pixel on its own so the loop vectorises.
+inline void scoreRow(const std::int32_t* __restrict cxx, const std::int32_t* __restrict cyy,
+                     const std::int32_t* __restrict cxy, int n, float* __restrict resp) {
   for (int i = 0; i < n; ++i) {
-    a += cxx[i + 2 * kR];
-    c += cyy[i + 2 * kR];
-    b += cxy[i + 2 * kR];
+    std::int32_t a = 0, c = 0, b = 0;
+    for (int k = 0; k <= 2 * kR; ++k) {
+      a += cxx[i + k];
+      c += cyy[i + k];
+      b += cxy[i + k];
+    }
     const float fa = float(a);
     const float fc = float(c);
     const float fb = float(b);
     const float d = fa - fc;
     resp[i] = 0.5f * (fa + fc - std::sqrt(d * d + 4.0f * fb * fb)) * kScoreScale;
-    a -= cxx[i];
-    c -= cyy[i];
-    b -= cxy[i];
   }
 }
 

@@ -14,3 +14,7 @@ target_sources(didslam_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/square_marker.cpp
   ${CMAKE_CURRENT_LIST_DIR}/checkerboard_marker.cpp
 )
+# The detector's score loop takes a square root per pixel of a sum of squares
+# (never negative): without errno to set, the compiler vectorises it.
+set_property(SOURCE ${CMAKE_CURRENT_LIST_DIR}/corner_detector.cpp APPEND PROPERTY COMPILE_OPTIONS
+  $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-fno-math-errno>)

@@ -4,7 +4,9 @@
 #include <didslam/corner_detector.hpp>
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -215,6 +217,109 @@ TEST_CASE("flat and textured images; partial cells at the image edge") {
   MESSAGE("textured " << W << "x" << H << ": " << count << " corners from " << stats.cells_scanned
                       << " cells, " << stats.pixels_scored << " responses, " << us << " us ("
                       << 1000.0 * us / stats.pixels_scored << " ns per response)");
+}
+
+namespace {
+
+// The detector's result recomputed directly from its definition: each
+// pixel's score from the nine gradient products of its 3x3 window (no
+// running sums), each empty cell's strongest strict local maximum (the first
+// in raster order among equals, neighbours before it strictly below, after
+// it at most equal), then strongest first (ties: lower cell) a patch apart.
+float directScore(const GreyImageView& v, int x, int y) {
+  std::int32_t a = 0, b = 0, c = 0;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const std::int32_t gx = std::int32_t(v.row(y + dy)[x + dx + 1]) - v.row(y + dy)[x + dx - 1];
+      const std::int32_t gy = std::int32_t(v.row(y + dy + 1)[x + dx]) - v.row(y + dy - 1)[x + dx];
+      a += gx * gx;
+      c += gy * gy;
+      b += gx * gy;
+    }
+  }
+  const float fa = float(a), fc = float(c), fb = float(b);
+  const float d = fa - fc;
+  return 0.5f * (fa + fc - std::sqrt(d * d + 4.0f * fb * fb)) * (1.0f / 36.0f);
+}
+
+int directDetect(const GreyImageView& v, int cell, float min_score, Corner* out, int capacity) {
+  const int B = CornerDetector::kBorder_px;
+  const int cols = (v.width + cell - 1) / cell, rows = (v.height + cell - 1) / cell;
+  static Corner best[CornerDetector::kMaxCells];
+  static int cell_of[CornerDetector::kMaxCells];
+  int n = 0;
+  for (int idx = 0; idx < cols * rows; ++idx) {
+    const int x0 = std::max((idx % cols) * cell, B), x1 = std::min((idx % cols + 1) * cell - 1, v.width - 1 - B);
+    const int y0 = std::max((idx / cols) * cell, B), y1 = std::min((idx / cols + 1) * cell - 1, v.height - 1 - B);
+    bool found = false;
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        const float s = directScore(v, x, y);
+        if (!(s >= min_score) || !(s > 0.0f) || (found && !(s > best[n].score))) continue;
+        bool peak = true;
+        for (int dy = -1; dy <= 1 && peak; ++dy)
+          for (int dx = -1; dx <= 1 && peak; ++dx) {
+            if (dx == 0 && dy == 0) continue;
+            const float u = directScore(v, x + dx, y + dy);
+            peak = (dy < 0 || (dy == 0 && dx < 0)) ? s > u : s >= u;
+          }
+        if (!peak) continue;
+        best[n] = Corner{x, y, s};
+        found = true;
+      }
+    }
+    if (found) cell_of[n++] = idx;
+  }
+  static int order[CornerDetector::kMaxCells];
+  for (int i = 0; i < n; ++i) order[i] = i;
+  std::sort(order, order + n, [&](int i, int j) {
+    return best[i].score != best[j].score ? best[i].score > best[j].score : cell_of[i] < cell_of[j];
+  });
+  int count = 0;
+  for (int k = 0; k < n && count < capacity; ++k) {
+    const Corner& c = best[order[k]];
+    bool spaced = true;
+    for (int j = 0; j < count && spaced; ++j)
+      spaced = std::max(std::abs(c.x_px - out[j].x_px), std::abs(c.y_px - out[j].y_px)) >= Patch::kSize;
+    if (spaced) out[count++] = c;
+  }
+  return count;
+}
+
+}  // namespace
+
+TEST_CASE("the detector's corners and scores are those of its definition, computed directly") {
+  // Textures at three scales and cell sizes (partial cells at the edge).
+  int compared = 0;
+  for (const std::uint32_t seed : {3u, 12u, 40u}) {
+    for (const int cell : {16, 20, 32, 64}) {
+      renderTexture(gImg, W, H, seed);
+      CornerDetectorParams params;
+      params.cell_size_px = cell;
+      params.min_score = 25.0f;
+      params.max_cells_per_call = CornerDetector::kMaxCells;
+      REQUIRE(gDetector.init(params) == Status::kOk);
+      const int cells = gDetector.gridCols(W) * gDetector.gridRows(H);
+      std::memset(gOccupied, 0, sizeof gOccupied);
+      static Corner got[CornerDetector::kMaxCells], want[CornerDetector::kMaxCells];
+      int n_got = -1;
+      REQUIRE(gDetector.detect(gImg.view(), gOccupied, cells, nullptr, 0, 0, got,
+                               CornerDetector::kMaxCells, n_got, gWorkspace) == Status::kOk);
+      const int n_want = directDetect(gImg.view(), cell, params.min_score, want, CornerDetector::kMaxCells);
+      CHECK(n_got > 10);
+      REQUIRE(n_got == n_want);
+      for (int i = 0; i < n_got; ++i) {
+        CHECK(got[i].x_px == want[i].x_px);
+        CHECK(got[i].y_px == want[i].y_px);
+        // The same integers and float operations: equal where the compiler
+        // keeps the expression's rounding (x86-64); a fused multiply-add
+        // elsewhere may move the last bit.
+        CHECK(got[i].score == doctest::Approx(want[i].score).epsilon(1e-6));
+        ++compared;
+      }
+    }
+  }
+  CHECK(compared > 100);
 }
 
 TEST_CASE("corner detector bad input gives a status") {
