@@ -7,8 +7,11 @@
 #include <didslam/rotation.hpp>
 #include <didslam/zncc.hpp>
 
+#include "frontend/zncc_kernel.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <new>
 
 namespace didslam {
 
@@ -125,6 +128,42 @@ Status relocalise(const CameraModel<typename Config::Scalar>& camera,
   out->corners = n_corners;
   if (n_corners < params.min_inliers) return Status::kNotFound;
 
+  // The image's share of each corner's two windows (its even row and the odd
+  // one below) is the same for every point scored there: computed once, in
+  // the detector's workspace, idle from here on, when it holds them (on the
+  // host's 752x480 it does; a smaller build scores each pair whole). The
+  // same integer sums either way, so the same scores bit for bit.
+  using frontend::detail::WindowSums;
+  constexpr int kNoWindow = -1;  // a window that leaves the image: zncc()'s kOutsideImage
+  WindowSums* const windows =
+      sizeof(WindowSums) * 2 * std::size_t(n_corners) <= CornerDetector::kWorkspaceBytes
+          ? static_cast<WindowSums*>(w.detector)
+          : nullptr;
+  if (windows != nullptr) {
+    for (int k = 0; k < 2 * n_corners; ++k) {
+      const int x = w.corners[k / 2].x_px, y = w.corners[k / 2].y_px + k % 2;
+      WindowSums* const ws = ::new (static_cast<void*>(windows + k)) WindowSums{};
+      if (!patchFits(image, x, y)) {
+        ws->sb = kNoWindow;
+        continue;
+      }
+      *ws = frontend::detail::windowSums(image.row(y - Patch::kHalf) + (x - Patch::kHalf),
+                                         image.stride);
+    }
+  }
+  // zncc(patch, image, x, y) of corner c's window dy, from its window sums
+  // when they are kept; false where the window leaves the image.
+  auto score_at = [&](const Patch& patch, int c, int dy, float& score) {
+    const int x = w.corners[c].x_px, y = w.corners[c].y_px + dy;
+    if (windows == nullptr) return zncc(patch, image, x, y, score) == Status::kOk;
+    const WindowSums& ws = windows[2 * c + dy];
+    if (ws.sb == kNoWindow) return false;
+    const std::int32_t sab = frontend::detail::crossSum(
+        patch, image.row(y - Patch::kHalf) + (x - Patch::kHalf), image.stride);
+    score = frontend::detail::znccFromSums(patch, ws.sb, ws.sbb, sab);
+    return true;
+  };
+
   const Mat3<S> R_last = rotationMatrix<S>(last_pose.q_WC).transpose();
   PnPParams<S> hypothesis_pnp;
   hypothesis_pnp.max_rms_px = params.inlier_px;
@@ -158,7 +197,7 @@ Status relocalise(const CameraModel<typename Config::Scalar>& camera,
         for (int dy = 0; dy < 2; ++dy) {  // the even row found and the odd one below
           float score = kZnccNoScore;
           const int x = w.corners[c].x_px, y = w.corners[c].y_px + dy;
-          if (zncc(patch, image, x, y, score) != Status::kOk || !(score > w.score_of[j])) continue;
+          if (!score_at(patch, c, dy, score) || !(score > w.score_of[j])) continue;
           w.score_of[j] = score;
           w.corner_of[j] = c;
           w.uv_of[2 * j] = S(x);

@@ -61,6 +61,58 @@ inline float znccAt(const Patch& patch, const std::uint8_t* topLeft, int stride)
   return znccFromSums(patch, sb, sbb, sab);
 }
 
+/// The image's share of a score at one window: its Σb and Σb², the same for
+/// every patch scored there. A caller that scores many patches at one window
+/// (relocalisation's pairing) computes them once and adds crossSum() per
+/// patch: znccFromSums() of the three is znccAt() bit for bit.
+struct WindowSums {
+  std::int32_t sb = 0;
+  std::int32_t sbb = 0;
+};
+inline WindowSums windowSums(const std::uint8_t* topLeft, int stride) {
+  constexpr int P = Patch::kSize;
+  WindowSums w;
+  for (int r = 0; r < P; ++r) {
+    const std::uint8_t* b = topLeft + r * stride;
+    for (int c = 0; c < P; ++c) {
+      const std::int32_t bv = b[c];
+      w.sb += bv;
+      w.sbb += bv * bv;
+    }
+  }
+  return w;
+}
+/// Σab of `patch` against the window at topLeft (exact integers: on SSE2
+/// the first 8 pixels of each row by PMADDWD, which sums pairs of 16-bit
+/// products into 32 bits, then the rest one by one).
+inline std::int32_t crossSum(const Patch& patch, const std::uint8_t* topLeft, int stride) {
+  constexpr int P = Patch::kSize;
+  const std::uint8_t* a = patch.pixels();
+  std::int32_t sab = 0;
+  int c0 = 0;
+#if defined(__SSE2__)
+  static_assert(P >= 8, "a patch row holds the 8 pixels one load reads");
+  const __m128i zero = _mm_setzero_si128();
+  __m128i acc = zero;
+  for (int r = 0; r < P; ++r) {
+    const __m128i av = _mm_unpacklo_epi8(
+        _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a + r * P)), zero);
+    const __m128i bv = _mm_unpacklo_epi8(
+        _mm_loadl_epi64(reinterpret_cast<const __m128i*>(topLeft + r * stride)), zero);
+    acc = _mm_add_epi32(acc, _mm_madd_epi16(av, bv));
+  }
+  acc = _mm_add_epi32(acc, _mm_shuffle_epi32(acc, _MM_SHUFFLE(1, 0, 3, 2)));
+  acc = _mm_add_epi32(acc, _mm_shuffle_epi32(acc, _MM_SHUFFLE(2, 3, 0, 1)));
+  sab = _mm_cvtsi128_si32(acc);
+  c0 = 8;
+#endif
+  for (int r = 0; r < P; ++r) {
+    const std::uint8_t* b = topLeft + r * stride;
+    const std::uint8_t* ar = a + r * P;
+    for (int c = c0; c < P; ++c) sab += std::int32_t(ar[c]) * std::int32_t(b[c]);
+  }
+  return sab;
+}
 /// Candidates scored together by znccBlockSums().
 inline constexpr int kZnccBlock = 8;
 

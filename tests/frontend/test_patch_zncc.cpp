@@ -253,7 +253,7 @@ std::uint8_t gTight[kTightBytes];
 
 }  // namespace
 
-TEST_CASE("every block kernel gives the direct window sums, at the image border too") {
+TEST_CASE("every block kernel, and the split window and cross sums, give the direct window sums, at the image border too") {
   using frontend::detail::BlockSums;
   using frontend::detail::kZnccBlock;
   constexpr int P = Patch::kSize;
@@ -262,6 +262,7 @@ TEST_CASE("every block kernel gives the direct window sums, at the image border 
   const int widths[] = {P + kZnccBlock - 1, P + kZnccBlock, 2 * P + 5, 3 * P + 4};
   int blocks = 0;
   int runs = 0;
+  int split = 0;
   for (int pattern = 0; pattern < 5; ++pattern) {
     for (const int w : widths) {
       for (const int pad : {0, 3}) {
@@ -311,6 +312,23 @@ TEST_CASE("every block kernel gives the direct window sums, at the image border 
               }
               ++blocks;
             }
+            // The split sums relocalisation's pairing keeps (windowSums once
+            // per window, crossSum per patch) at every window, the last
+            // column's too: the same integers, so the same score bit for bit.
+            for (int x = H; x <= w - 1 - H; ++x) {
+              const std::uint8_t* topLeft = v.row(y - H) + (x - H);
+              std::int32_t sb, sbb, sab;
+              directSums(p, topLeft, v.stride, sb, sbb, sab);
+              const frontend::detail::WindowSums ws =
+                  frontend::detail::windowSums(topLeft, v.stride);
+              const std::int32_t cross = frontend::detail::crossSum(p, topLeft, v.stride);
+              CHECK(ws.sb == sb);
+              CHECK(ws.sbb == sbb);
+              CHECK(cross == sab);
+              CHECK(frontend::detail::znccFromSums(p, ws.sb, ws.sbb, cross) ==
+                    frontend::detail::znccAt(p, topLeft, v.stride));
+              ++split;
+            }
             // Runs of every length from every start, the last ones shorter
             // than a block and ending on the last window that fits.
             for (int xs = H; xs <= w - 1 - H; ++xs) {
@@ -330,6 +348,7 @@ TEST_CASE("every block kernel gives the direct window sums, at the image border 
   }
   CHECK(blocks > 500);
   CHECK(runs > 500);
+  CHECK(split > 500);
 }
 
 namespace {
