@@ -91,20 +91,21 @@ inline std::int32_t crossSum(const Patch& patch, const std::uint8_t* topLeft, in
   std::int32_t sab = 0;
   int c0 = 0;
 #if defined(__SSE2__)
-  static_assert(P >= 8, "a patch row holds the 8 pixels one load reads");
-  const __m128i zero = _mm_setzero_si128();
-  __m128i acc = zero;
-  for (int r = 0; r < P; ++r) {
-    const __m128i av = _mm_unpacklo_epi8(
-        _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a + r * P)), zero);
-    const __m128i bv = _mm_unpacklo_epi8(
-        _mm_loadl_epi64(reinterpret_cast<const __m128i*>(topLeft + r * stride)), zero);
-    acc = _mm_add_epi32(acc, _mm_madd_epi16(av, bv));
+  if constexpr (P >= 8) {  // a row holds the 8 pixels one load reads
+    const __m128i zero = _mm_setzero_si128();
+    __m128i acc = zero;
+    for (int r = 0; r < P; ++r) {
+      const __m128i av = _mm_unpacklo_epi8(
+          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a + r * P)), zero);
+      const __m128i bv = _mm_unpacklo_epi8(
+          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(topLeft + r * stride)), zero);
+      acc = _mm_add_epi32(acc, _mm_madd_epi16(av, bv));
+    }
+    acc = _mm_add_epi32(acc, _mm_shuffle_epi32(acc, _MM_SHUFFLE(1, 0, 3, 2)));
+    acc = _mm_add_epi32(acc, _mm_shuffle_epi32(acc, _MM_SHUFFLE(2, 3, 0, 1)));
+    sab = _mm_cvtsi128_si32(acc);
+    c0 = 8;
   }
-  acc = _mm_add_epi32(acc, _mm_shuffle_epi32(acc, _MM_SHUFFLE(1, 0, 3, 2)));
-  acc = _mm_add_epi32(acc, _mm_shuffle_epi32(acc, _MM_SHUFFLE(2, 3, 0, 1)));
-  sab = _mm_cvtsi128_si32(acc);
-  c0 = 8;
 #endif
   for (int r = 0; r < P; ++r) {
     const std::uint8_t* b = topLeft + r * stride;

@@ -242,20 +242,38 @@ float directScore(const GreyImageView& v, int x, int y) {
   return 0.5f * (fa + fc - std::sqrt(d * d + 4.0f * fb * fb)) * (1.0f / 36.0f);
 }
 
-int directDetect(const GreyImageView& v, int cell, float min_score, Corner* out, int capacity) {
+struct DirectCall {
+  int cell = 32;
+  float min_score = 25.0f;
+  const std::uint8_t* occupied = nullptr;
+  const PixelCoord* avoid = nullptr;
+  int avoid_count = 0;
+  int start_cell = 0;
+  int max_cells = CornerDetector::kMaxCells;
+};
+
+int directDetect(const GreyImageView& v, const DirectCall& call, Corner* out, int capacity) {
   const int B = CornerDetector::kBorder_px;
+  const int cell = call.cell;
   const int cols = (v.width + cell - 1) / cell, rows = (v.height + cell - 1) / cell;
+  const int cells = cols * rows;
   static Corner best[CornerDetector::kMaxCells];
   static int cell_of[CornerDetector::kMaxCells];
-  int n = 0;
-  for (int idx = 0; idx < cols * rows; ++idx) {
+  int n = 0, scanned = 0;
+  // Cells in index order from start_cell, wrapping; occupied ones skipped,
+  // and at most max_cells of those inside the border scanned.
+  for (int k = 0; k < cells && scanned < call.max_cells; ++k) {
+    const int idx = (call.start_cell + k) % cells;
+    if (call.occupied[idx] != 0) continue;
     const int x0 = std::max((idx % cols) * cell, B), x1 = std::min((idx % cols + 1) * cell - 1, v.width - 1 - B);
     const int y0 = std::max((idx / cols) * cell, B), y1 = std::min((idx / cols + 1) * cell - 1, v.height - 1 - B);
+    if (x0 > x1 || y0 > y1) continue;
+    ++scanned;
     bool found = false;
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) {
         const float s = directScore(v, x, y);
-        if (!(s >= min_score) || !(s > 0.0f) || (found && !(s > best[n].score))) continue;
+        if (!(s >= call.min_score) || !(s > 0.0f) || (found && !(s > best[n].score))) continue;
         bool peak = true;
         for (int dy = -1; dy <= 1 && peak; ++dy)
           for (int dx = -1; dx <= 1 && peak; ++dx) {
@@ -275,51 +293,94 @@ int directDetect(const GreyImageView& v, int cell, float min_score, Corner* out,
   std::sort(order, order + n, [&](int i, int j) {
     return best[i].score != best[j].score ? best[i].score > best[j].score : cell_of[i] < cell_of[j];
   });
+  auto chebyshev = [](int ax, int ay, int bx, int by) { return std::max(std::abs(ax - bx), std::abs(ay - by)); };
   int count = 0;
   for (int k = 0; k < n && count < capacity; ++k) {
     const Corner& c = best[order[k]];
     bool spaced = true;
     for (int j = 0; j < count && spaced; ++j)
-      spaced = std::max(std::abs(c.x_px - out[j].x_px), std::abs(c.y_px - out[j].y_px)) >= Patch::kSize;
+      spaced = chebyshev(c.x_px, c.y_px, out[j].x_px, out[j].y_px) >= Patch::kSize;
+    for (int j = 0; j < call.avoid_count && spaced; ++j)
+      spaced = chebyshev(c.x_px, c.y_px, call.avoid[j].x_px, call.avoid[j].y_px) >= Patch::kSize;
     if (spaced) out[count++] = c;
   }
   return count;
 }
 
+// Squares of one grey on black: the four corners of a square score alike
+// (ties), as do the pixels along its edges.
+void renderTies(std::uint32_t seed) {
+  gImg.resize(W, H);
+  gImg.fill(0);
+  std::uint32_t r = seed;
+  auto next = [&r](int n) {
+    r = r * 1664525u + 1013904223u;
+    return int((r >> 8) % std::uint32_t(n));
+  };
+  for (int k = 0; k < 40; ++k) drawSquare(gImg, 4 + next(W - 24), 4 + next(H - 24), 4 + next(16), 200);
+}
+
 }  // namespace
 
 TEST_CASE("the detector's corners and scores are those of its definition, computed directly") {
-  // Textures at three scales and cell sizes (partial cells at the edge).
-  int compared = 0;
-  for (const std::uint32_t seed : {3u, 12u, 40u}) {
+  // Textured images (two seeds) and squares that tie; cell sizes with and
+  // without partial cells at the edge; every cell, then some occupied, an
+  // avoid list, a start cell and a cell budget.
+  int compared = 0, calls = 0;
+  for (int image = 0; image < 4; ++image) {
+    if (image < 2) {
+      renderTexture(gImg, W, H, image == 0 ? 3u : 40u);
+    } else {
+      renderTies(image == 2 ? 7u : 11u);
+    }
     for (const int cell : {16, 20, 32, 64}) {
-      renderTexture(gImg, W, H, seed);
-      CornerDetectorParams params;
-      params.cell_size_px = cell;
-      params.min_score = 25.0f;
-      params.max_cells_per_call = CornerDetector::kMaxCells;
-      REQUIRE(gDetector.init(params) == Status::kOk);
-      const int cells = gDetector.gridCols(W) * gDetector.gridRows(H);
-      std::memset(gOccupied, 0, sizeof gOccupied);
-      static Corner got[CornerDetector::kMaxCells], want[CornerDetector::kMaxCells];
-      int n_got = -1;
-      REQUIRE(gDetector.detect(gImg.view(), gOccupied, cells, nullptr, 0, 0, got,
-                               CornerDetector::kMaxCells, n_got, gWorkspace) == Status::kOk);
-      const int n_want = directDetect(gImg.view(), cell, params.min_score, want, CornerDetector::kMaxCells);
-      CHECK(n_got > 10);
-      REQUIRE(n_got == n_want);
-      for (int i = 0; i < n_got; ++i) {
-        CHECK(got[i].x_px == want[i].x_px);
-        CHECK(got[i].y_px == want[i].y_px);
-        // The same integers and float operations: equal where the compiler
-        // keeps the expression's rounding (x86-64); a fused multiply-add
-        // elsewhere may move the last bit.
-        CHECK(got[i].score == doctest::Approx(want[i].score).epsilon(1e-6));
-        ++compared;
+      for (int variant = 0; variant < 2; ++variant) {
+        CornerDetectorParams params;
+        params.cell_size_px = cell;
+        params.min_score = 25.0f;
+        const int cells = ((W + cell - 1) / cell) * ((H + cell - 1) / cell);
+        params.max_cells_per_call = variant == 0 ? CornerDetector::kMaxCells : cells / 2;
+        REQUIRE(gDetector.init(params) == Status::kOk);
+        REQUIRE(cells == gDetector.gridCols(W) * gDetector.gridRows(H));
+        DirectCall call;
+        call.cell = cell;
+        call.min_score = params.min_score;
+        call.max_cells = params.max_cells_per_call;
+        std::memset(gOccupied, 0, sizeof gOccupied);
+        static const PixelCoord kAvoid[] = {{40, 40}, {100, 70}, {200, 150}, {130, 20}};
+        if (variant == 1) {
+          for (int k = 0; k < cells; k += 3) gOccupied[k] = 1;
+          call.avoid = kAvoid;
+          call.avoid_count = 4;
+          call.start_cell = cells / 3;
+        }
+        call.occupied = gOccupied;
+        static Corner got[CornerDetector::kMaxCells], want[CornerDetector::kMaxCells];
+        int n_got = -1;
+        REQUIRE(gDetector.detect(gImg.view(), gOccupied, cells, call.avoid, call.avoid_count,
+                                 call.start_cell, got, CornerDetector::kMaxCells, n_got,
+                                 gWorkspace) == Status::kOk);
+        const int n_want = directDetect(gImg.view(), call, want, CornerDetector::kMaxCells);
+        CHECK(n_got > 3);
+        REQUIRE(n_got == n_want);
+        ++calls;
+        for (int i = 0; i < n_got; ++i) {
+          CHECK(got[i].x_px == want[i].x_px);
+          CHECK(got[i].y_px == want[i].y_px);
+#if defined(__x86_64__) && !defined(__FMA__)
+          // The same integers and the same float expression, rounded alike.
+          CHECK(got[i].score == want[i].score);
+#else
+          // A fused multiply-add (armhf, aarch64) may round the two apart.
+          CHECK(got[i].score == doctest::Approx(want[i].score).epsilon(1e-6));
+#endif
+          ++compared;
+        }
       }
     }
   }
-  CHECK(compared > 100);
+  CHECK(calls == 32);
+  CHECK(compared > 200);
 }
 
 TEST_CASE("corner detector bad input gives a status") {
