@@ -99,16 +99,19 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
     const bool waited = ctx.timestamp_ns - c.first_timestamp_ns >= wait_ns_ &&
                         visible + out.initialised < params.min_features_on_screen;
     Outcome outcome = Outcome::kWaits;
-    if (filter.featureCount() < kMaxFeatures && under_cap && ctx.may_promote &&
-        mayPromote(c, ctx, seen_pose, waited, filter, map)) {
-      if (!prior_known) {
-        rho_prior = map.medianVisibleInverseDepth(filter, S(1) / params.depth_prior_m);
-        prior_known = true;
-      }
-      outcome = promote(c, image, ctx, seen_pose, J_seen_q, waited, rho_prior, filter, map);
-      if (outcome == Outcome::kPromoted) {
-        ++out.initialised;
-        prior_known = false;
+    if (filter.featureCount() < kMaxFeatures && under_cap && ctx.may_promote) {
+      // Pose 1 as the filter knows it now, for the pre-test and the promotion.
+      const PoseOrigin origin = poseOrigin(c, filter, map);
+      if (mayPromote(c, origin, ctx, seen_pose, waited)) {
+        if (!prior_known) {
+          rho_prior = map.medianVisibleInverseDepth(filter, S(1) / params.depth_prior_m);
+          prior_known = true;
+        }
+        outcome = promote(c, origin, image, ctx, seen_pose, J_seen_q, waited, rho_prior, filter, map);
+        if (outcome == Outcome::kPromoted) {
+          ++out.initialised;
+          prior_known = false;
+        }
       }
     }
     t_promote += now(params.clock_ns) - a;
@@ -146,17 +149,16 @@ void CandidateStore<C>::removeOrphanClones(Filter<C>& filter, FeatureMap<C>& map
 }
 
 template <typename C>
-bool CandidateStore<C>::mayPromote(const Candidate& c, const FrameContext& ctx,
-                                   const Pose<S>& now_pose, bool waited, const Filter<C>& filter,
-                                   const FeatureMap<C>& map) const {
+bool CandidateStore<C>::mayPromote(const Candidate& c, const PoseOrigin& origin,
+                                   const FrameContext& ctx, const Pose<S>& now_pose,
+                                   bool waited) const {
   // Most tracked candidates are far from the parallax test each frame; the
   // parallax alone (no Jacobians) turns those away before promote() builds
   // the whole Promotion. The margins keep every candidate the full test
   // could accept: the two computations round differently, by far less.
   if (waited) return true;
   Parallax<S> px;
-  const Pose<S> pose1 = poseOrigin(c, filter, map).pose1;  // as promote() will see it
-  if (computeParallax<S>(*ctx.camera, pose1, c.uv1, now_pose, c.uv_last, px) != Status::kOk)
+  if (computeParallax<S>(*ctx.camera, origin.pose1, c.uv1, now_pose, c.uv_last, px) != Status::kOk)
     return true;  // let promote() decide on its own triangle
   return px.alpha >= ctx.params->alpha_min - S(1e-3) &&
          px.baseline_m >= ctx.params->b_min * (S(1) - S(1e-3));
@@ -164,16 +166,15 @@ bool CandidateStore<C>::mayPromote(const Candidate& c, const FrameContext& ctx,
 
 template <typename C>
 typename CandidateStore<C>::Outcome CandidateStore<C>::promote(
-    const Candidate& c, const GreyImageView& image, const FrameContext& ctx,
-    const Pose<S>& now_pose, const Mat4<S>& J_now_q, bool waited, S rho_prior, Filter<C>& filter,
-    FeatureMap<C>& map) const {
+    const Candidate& c, const PoseOrigin& origin, const GreyImageView& image,
+    const FrameContext& ctx, const Pose<S>& now_pose, const Mat4<S>& J_now_q, bool waited,
+    S rho_prior, Filter<C>& filter, FeatureMap<C>& map) const {
   // The depth from the parallax (Algorithm 7) when it is measured, fused
   // with the map's inverse-depth prior; the prior alone, on the candidate's
   // ray, when a candidate that waited has no usable triangle.
   const EngineParams<S>& params = *ctx.params;
-  // Pose 1 as the filter knows it now: corrected by its clone's errors when
-  // the candidate's frame has one (PoseOrigin), as it was detected otherwise.
-  const PoseOrigin origin = poseOrigin(c, filter, map);
+  // Pose 1 (origin) is as the filter knows it now: corrected by its clone's
+  // errors when the candidate's frame has one, as it was detected otherwise.
   Promotion<S> pr;
   Mat6<S> P_extra;
   Status st = promoteCandidate<S>(*ctx.camera, origin.pose1, c.uv1, now_pose, c.uv_last, pr);

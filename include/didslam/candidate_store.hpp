@@ -135,8 +135,6 @@ class CandidateStore {
       kDetectsInFilterScratch && kDetectArraysEnd <= Filter<Config>::kScratchBytes;
 
  private:
-  bool mayPromote(const Candidate& c, const FrameContext& ctx, const Pose<S>& now_pose,
-                  bool waited, const Filter<Config>& filter, const FeatureMap<Config>& map) const;
   /// A candidate's pose 1 as the filter knows it now: with the clone of its
   /// detection frame (its slot, -1 when it has none) the detected pose
   /// corrected by the clone's errors, and d q1 / d δθ.
@@ -147,6 +145,9 @@ class CandidateStore {
   };
   static PoseOrigin poseOrigin(const Candidate& c, const Filter<Config>& filter,
                                const FeatureMap<Config>& map);
+  /// The parallax pre-test of promote(), on the same pose 1 (origin).
+  bool mayPromote(const Candidate& c, const PoseOrigin& origin, const FrameContext& ctx,
+                  const Pose<S>& now_pose, bool waited) const;
   /// dy/dclone (6x6) of a promotion from its pose 1's Jacobian columns; zero
   /// without a clone.
   static Mat6<S> cloneJacobian(const PoseOrigin& o, const Promotion<S>& pr);
@@ -162,9 +163,9 @@ class CandidateStore {
   /// What promote() did with a candidate: it joined the map, it stays a
   /// candidate, or its track is of no single point and it goes.
   enum class Outcome : unsigned char { kPromoted, kWaits, kDropped };
-  Outcome promote(const Candidate& c, const GreyImageView& image, const FrameContext& ctx,
-                  const Pose<S>& now_pose, const Mat4<S>& J_now_q, bool waited, S rho_prior,
-                  Filter<Config>& filter, FeatureMap<Config>& map) const;
+  Outcome promote(const Candidate& c, const PoseOrigin& origin, const GreyImageView& image,
+                  const FrameContext& ctx, const Pose<S>& now_pose, const Mat4<S>& J_now_q,
+                  bool waited, S rho_prior, Filter<Config>& filter, FeatureMap<Config>& map) const;
 
   CornerDetector detector_;
   Candidate candidates_[kCapacity];
