@@ -10,22 +10,10 @@
 # worst 8.45 M (frame 7)"; frame k is the k-th processed frame after the
 # metric start (frame 0).
 set -u
-if [ $# -lt 2 ]; then
-  echo "usage: $0 <didslam> <dataset dir> [extra didslam run args]" >&2
-  exit 2
-fi
-tool="$1" seq="$2"
-shift 2
-command -v valgrind > /dev/null || { echo "$0: valgrind is not installed" >&2; exit 2; }
-work="$(mktemp -d)"
-trap 'rm -rf "${work}"' EXIT
-valgrind --tool=callgrind --toggle-collect='*processFrame*' \
-  "--dump-after=didslam::Engine<didslam::BasicConfig<float> >::processFrame(didslam::Frame const&)" \
-  --callgrind-out-file="${work}/cg" "${tool}" run --dataset "${seq}" --quiet --out "${work}/out" "$@" \
-  > "${work}/log" 2>&1 || { echo "$0: the run failed: $(tail -n 1 "${work}/log")" >&2; exit 1; }
-for f in "${work}"/cg.*; do
-  echo "${f##*.} $(awk '/^totals:/ {print $2}' "${f}")"
-done | sort -k2 -n > "${work}/per_frame"
+. "$(dirname "$0")/per_call_cost.sh"
+per_call_cost '*processFrame*' \
+  'didslam::Engine<didslam::BasicConfig<float> >::processFrame(didslam::Frame const&)' "$@"
+mv "${work}/per_call" "${work}/per_frame"
 [ -s "${work}/per_frame" ] || { echo "$0: no per-frame dump (did the function's name change?)" >&2; exit 1; }
 awk -v name="$(basename "${seq}")" '{ a[NR] = $2; s += $2; if ($2 > m) { m = $2; at = $1 } }
   END { printf "%s: %d frames, mean %.2f M, median %.2f M, worst %.2f M (frame %d)\n",

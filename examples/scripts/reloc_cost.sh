@@ -10,23 +10,11 @@
 # Prints one line, e.g. "vamr_checkerboard: 20 attempts, mean 17.68 M,
 # median 16.98 M, worst 22.23 M".
 set -u
-if [ $# -lt 2 ]; then
-  echo "usage: $0 <didslam> <dataset dir> [extra didslam run args]" >&2
-  exit 2
-fi
-tool="$1" seq="$2"
-shift 2
-command -v valgrind > /dev/null || { echo "$0: valgrind is not installed" >&2; exit 2; }
-work="$(mktemp -d)"
-trap 'rm -rf "${work}"' EXIT
-fn='didslam::Status didslam::relocalise<didslam::BasicConfig<float> >(didslam::CameraModel<didslam::BasicConfig<float>::Scalar> const&, didslam::CornerDetectorParams const&, didslam::RelocalisationMap<didslam::BasicConfig<float> > const&, didslam::GreyImageView const&, didslam::Pose<didslam::BasicConfig<float>::Scalar> const&, didslam::RelocalisationParams<didslam::BasicConfig<float>::Scalar> const&, unsigned int, void*, unsigned long, didslam::RelocalisationResult<didslam::BasicConfig<float>::Scalar>*)'
-valgrind --tool=callgrind --dump-instr=no '--toggle-collect=didslam::Status didslam::relocalise<*' \
-  "--dump-after=${fn}" --callgrind-out-file="${work}/cg" "${tool}" run --dataset "${seq}" --quiet \
-  --out "${work}/out" "$@" > "${work}/log" 2>&1 ||
-  { echo "$0: the run failed: $(tail -n 1 "${work}/log")" >&2; exit 1; }
-for f in "${work}"/cg.*; do
-  awk '/^totals:/ {print $2}' "${f}"
-done | sort -n > "${work}/per_attempt"
+. "$(dirname "$0")/per_call_cost.sh"
+per_call_cost 'didslam::Status didslam::relocalise<*' \
+  'didslam::Status didslam::relocalise<didslam::BasicConfig<float> >(didslam::CameraModel<didslam::BasicConfig<float>::Scalar> const&, didslam::CornerDetectorParams const&, didslam::RelocalisationMap<didslam::BasicConfig<float> > const&, didslam::GreyImageView const&, didslam::Pose<didslam::BasicConfig<float>::Scalar> const&, didslam::RelocalisationParams<didslam::BasicConfig<float>::Scalar> const&, unsigned int, void*, unsigned long, didslam::RelocalisationResult<didslam::BasicConfig<float>::Scalar>*)' \
+  "$@"
+cut -d' ' -f2 "${work}/per_call" > "${work}/per_attempt"
 [ -s "${work}/per_attempt" ] ||
   { echo "$0: no attempt dumped (no lost frame, or the function's name changed)" >&2; exit 1; }
 awk -v name="$(basename "${seq}")" '{ a[NR] = $1; s += $1 }
