@@ -14,6 +14,12 @@
 // Usage: didslam_bench_validation [--float] [--problems N] [--cell M R]
 // [--reps N] [--outliers MIN MAX] (outlier offsets in sigma, default 8 20; --cell runs the one cell m = M, r = R, e.g. under valgrind --tool=callgrind with --reps, which
 // makes every method run exactly N times per problem).
+//
+// --mix M RMAX N (issue 14's target): N problems at m = M, each with a planted
+// r drawn uniformly from 0..RMAX, timed the same way; prints per method the
+// median, 90th, 99th percentile and worst time per call, the problems per r
+// found and the worst problem's r. The worst is a per-problem best of five
+// windows, so it is the problem's cost, not a preemption.
 #include <didslam/validation.hpp>
 
 #include <algorithm>
@@ -155,12 +161,64 @@ void runTable(int problems, int onlyM, int onlyR) {
   }
 }
 
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const size_t i = size_t(q * double(v.size() - 1) + 0.5);
+  return v[std::min(i, v.size() - 1)];
+}
+
+template <typename ConfigT>
+void runMix(int m, int rMax, int problems) {
+  using Scalar = typename ConfigT::Scalar;
+  auto v = std::make_unique<BatchValidator<ConfigT>>();
+  const ValidationOptions& o = v->options();
+  std::printf("mix: m=%d planted r uniform in 0..%d, %d problems, scalar=%s tau=%.2f r_max=%d "
+              "outliers=%.1f..%.1f sigma\n",
+              m, rMax, problems, sizeof(Scalar) == 8 ? "double" : "float", o.confidence,
+              o.max_rejected, gOutlierMin, gOutlierMax);
+  const ValidationMethod methods[] = {ValidationMethod::kHohct, ValidationMethod::kOnePointRansac,
+                                      ValidationMethod::kJcbb};
+  constexpr int kMethods = 3;
+  ProblemRng rng(777u * m + rMax);
+  GeneratorOptions go;
+  go.outlier_min_sigma = gOutlierMin;
+  go.outlier_max_sigma = gOutlierMax;
+  std::vector<double> us[kMethods];
+  std::vector<int> found[kMethods];
+  int cut[kMethods] = {};
+  for (int p = 0; p < problems; ++p) {
+    const int planted = rng.uniformInt(0, rMax);
+    const GeneratedProblem gp = test::generateProblem(rng, m, planted, go);
+    const Eigen::Matrix<Scalar, -1, -1> S = gp.S.cast<Scalar>();
+    const Eigen::Matrix<Scalar, -1, 1> g = gp.g.cast<Scalar>();
+    for (int k = 0; k < kMethods; ++k) {
+      const Sample s = timeOne(*v, methods[k], S, g);
+      us[k].push_back(s.us);
+      found[k].push_back(s.r);
+      cut[k] += s.budget_hit ? 1 : 0;
+    }
+  }
+  std::printf("%-9s | %8s %8s %8s %8s | %-27s | %s\n", "method", "median", "p90", "p99", "worst",
+              "problems with r = 0/1/2/3/4+", "worst's r, cut");
+  for (int k = 0; k < kMethods; ++k) {
+    int hist[5] = {};
+    for (int r : found[k]) ++hist[std::min(r, 4)];
+    const size_t w = size_t(std::max_element(us[k].begin(), us[k].end()) - us[k].begin());
+    char h[64];
+    std::snprintf(h, sizeof h, "%d/%d/%d/%d/%d", hist[0], hist[1], hist[2], hist[3], hist[4]);
+    std::printf("%-9s | %8.2f %8.2f %8.2f %8.2f | %-27s | r=%d, %d cut\n", toString(methods[k]),
+                quantile(us[k], 0.5), quantile(us[k], 0.9), quantile(us[k], 0.99), us[k][w], h,
+                found[k][w], cut[k]);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   bool useFloat = false;
   int problems = 31;
   int onlyM = -1, onlyR = -1;
+  int mixM = 0, mixR = 0, mixN = 0;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--float") == 0) {
       useFloat = true;
@@ -171,19 +229,39 @@ int main(int argc, char** argv) {
       gOutlierMax = std::atof(argv[++i]);
     } else if (std::strcmp(argv[i], "--reps") == 0 && i + 1 < argc) {
       gFixedReps = std::atoi(argv[++i]);
+    } else if (std::strcmp(argv[i], "--mix") == 0 && i + 3 < argc) {
+      mixM = std::atoi(argv[++i]);
+      mixR = std::atoi(argv[++i]);
+      mixN = std::atoi(argv[++i]);
     } else if (std::strcmp(argv[i], "--cell") == 0 && i + 2 < argc) {
       onlyM = std::atoi(argv[++i]);
       onlyR = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: didslam_bench_validation [--float] [--problems N] [--cell M R] [--reps N] [--outliers MIN MAX]\n");
+      std::fprintf(stderr,
+                   "usage: didslam_bench_validation [--float] [--problems N] [--cell M R] "
+                   "[--reps N] [--outliers MIN MAX] [--mix M RMAX N]\n");
       return 2;
     }
   }
   if (problems < 1) problems = 1;
+  if (mixN > 0) {
+    if (mixM < 1 || mixM > ConfigD::kMaxPairs || mixR < 0 || mixR > mixM) {
+      std::fprintf(stderr,
+                   "didslam_bench_validation: --mix needs 1 <= M <= %d and 0 <= RMAX <= M\n",
+                   ConfigD::kMaxPairs);
+      return 2;
+    }
+    if (useFloat)
+      runMix<ConfigF>(mixM, mixR, mixN);
+    else
+      runMix<ConfigD>(mixM, mixR, mixN);
+    return 0;
+  }
   std::printf("didslam_bench_validation: median time per call (us) over seeded problems\n");
-  std::printf("hyp = HOHCT hypotheses evaluated (1 + Eq.16 when exact), nodes = JCBB tree nodes;\n");
+  std::printf("hyp = HOHCT hypotheses decided (1 + Eq.16 when exact), nodes = JCBB tree nodes;\n");
   std::printf("jc/ho = JCBB/HOHCT median-time ratio; r_hoh = median r found by HOHCT;\n");
-  std::printf("leaf columns: measured (median) beside Eq. 16 / Eq. 17 at the planted r;\n");
+  std::printf("leaf columns: measured (median) beside Eq. 16 / Eq. 17 at the planted r\n");
+  std::printf("  (hoh_leaf: hypotheses whose D2 was computed; level 1's bound rules most out);\n");
   std::printf("cutH/cutJ = problems where a bound cut HOHCT (greedy) / JCBB (best so far).\n");
   if (useFloat)
     runTable<ConfigF>(problems, onlyM, onlyR);
