@@ -29,23 +29,41 @@ Status choleskyInPlace(MatrixView<S> A) {
   return Status::kOk;
 }
 
+// Column-oriented: each step is an axpy down a contiguous column of L. b and
+// L never overlap (restrict), so it vectorises; an axpy's elements are
+// independent, so that changes no rounding.
 template <typename S>
 void solveLowerInPlace(ConstMatrixView<S> L, S* b) {
   const int n = L.rows;
+  S* __restrict x = b;
   for (int j = 0; j < n; ++j) {
-    const S bj = b[j] / L(j, j);
-    b[j] = bj;
-    for (int i = j + 1; i < n; ++i) b[i] -= L(i, j) * bj;
+    const S* __restrict col = &L(0, j);
+    const S bj = x[j] / col[j];
+    x[j] = bj;
+    for (int i = j + 1; i < n; ++i) x[i] -= col[i] * bj;
   }
 }
 
+// Each step is a dot product of the solved tail of b with a contiguous
+// column of L, summed in four interleaved partial sums (k = i+1+4t+c for
+// lane c) so that it vectorises without reassociation by the compiler; the
+// order is fixed, so the result is the same run after run.
 template <typename S>
 void solveLowerTransposeInPlace(ConstMatrixView<S> L, S* b) {
   const int n = L.rows;
   for (int i = n - 1; i >= 0; --i) {
-    S s = b[i];
-    for (int k = i + 1; k < n; ++k) s -= L(k, i) * b[k];
-    b[i] = s / L(i, i);
+    const S* __restrict col = &L(0, i);
+    const S* __restrict x = b;
+    S s0 = S(0), s1 = S(0), s2 = S(0), s3 = S(0);
+    int k = i + 1;
+    for (; k + 4 <= n; k += 4) {
+      s0 += col[k] * x[k];
+      s1 += col[k + 1] * x[k + 1];
+      s2 += col[k + 2] * x[k + 2];
+      s3 += col[k + 3] * x[k + 3];
+    }
+    for (; k < n; ++k) s0 += col[k] * x[k];
+    b[i] = (b[i] - ((s0 + s1) + (s2 + s3))) / col[i];
   }
 }
 

@@ -16,6 +16,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <random>
 #include <vector>
 
 #include "dense.hpp"
@@ -656,4 +657,35 @@ TEST_CASE("lending the scratch's end during an innovation leaves the update the 
   CHECK(run.filter->lendScratchDuringInnovation(kTotal + 1) == nullptr);
   CHECK(run.filter->lendScratchDuringInnovation(-1) == nullptr);
   CHECK(run.filter->lendScratchDuringInnovation(kTotal) != nullptr);
+}
+
+TEST_CASE_TEMPLATE("dense::solveLowerInPlace and solveLowerTransposeInPlace solve L x = b and "
+                   "L^T x = b as Eigen's triangular solves",
+                   S, float, double) {
+  using Mat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vec = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+  std::mt19937_64 bits(42);
+  auto uniform = [&bits](double lo, double hi) {
+    return lo + (hi - lo) * double(bits() >> 11) * (1.0 / 9007199254740992.0);
+  };
+  const S tol = sizeof(S) == 8 ? S(1e-12) : S(2e-5);
+  for (int n : {1, 2, 3, 4, 5, 7, 8, 9, 13, 31, 64}) {  // every remainder of the 4-way sums
+    Mat Lm = Mat::Zero(n, n);
+    for (int c = 0; c < n; ++c) {
+      Lm(c, c) = S(uniform(1.0, 2.0));
+      for (int r = c + 1; r < n; ++r) Lm(r, c) = S(uniform(-0.5, 0.5) / n);
+    }
+    Vec b(n);
+    for (int i = 0; i < n; ++i) b(i) = S(uniform(-1.0, 1.0));
+    const ConstMatrixView<S> view(Lm.data(), n, n, n);
+    Vec x = b;
+    dense::solveLowerInPlace(view, x.data());
+    const Vec xRef = Lm.template triangularView<Eigen::Lower>().solve(b);
+    CHECK((x - xRef).cwiseAbs().maxCoeff() <= tol * (S(1) + xRef.cwiseAbs().maxCoeff()));
+    Vec y = b;
+    dense::solveLowerTransposeInPlace(view, y.data());
+    const Vec yRef = Lm.transpose().template triangularView<Eigen::Upper>().solve(b);
+    CHECK((y - yRef).cwiseAbs().maxCoeff() <= tol * (S(1) + yRef.cwiseAbs().maxCoeff()));
+    CHECK(((Lm.transpose() * y) - b).cwiseAbs().maxCoeff() <= S(10) * tol);
+  }
 }
