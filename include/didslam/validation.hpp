@@ -83,14 +83,17 @@ struct ValidationResult {
   /// applies nothing; it reports the gate the full set would face), chi2(2,
   /// tau) for individual compatibility and for 1-point RANSAC (its rescue).
   S threshold = S(0);
-  /// HOHCT: hypotheses whose D² was computed, the full set included, so an
-  /// exact answer at level r costs 1 + sum_{i<=r} C(m, i) (Eq. 16 + 1), plus
-  /// one per pair tried by greedy removal. JCBB: interpretation-tree nodes
-  /// visited, root included. IC: m. 1-point RANSAC: hypotheses drawn. None: 0.
+  /// HOHCT: hypotheses decided, the full set included, so an exact answer at
+  /// level r costs 1 + sum_{i<=r} C(m, i) (Eq. 16 + 1), plus one per pair
+  /// tried by greedy removal; a hypothesis is decided when its D² is computed
+  /// or, at level 1, bounded above the level's best. JCBB: interpretation-tree
+  /// nodes visited, root included. IC: m. 1-point RANSAC: hypotheses drawn.
+  /// None: 0.
   std::int64_t evaluated = 0;
-  /// Complete hypotheses reached: HOHCT the level hypotheses (Eq. 16 counts
-  /// these), JCBB the leaves of the interpretation tree (Eq. 17); 0 for the
-  /// other methods.
+  /// Complete hypotheses whose D² was computed: HOHCT the level hypotheses
+  /// (Eq. 16 counts them all; level 1 computes only those its bound cannot
+  /// rule out), JCBB the leaves of the interpretation tree (Eq. 17); 0 for
+  /// the other methods.
   std::int64_t leaves = 0;
   /// A bound (r_max, a hypothesis or node budget) cut the exact search short:
   /// HOHCT then answered by greedy removal, JCBB with its best so far. The

@@ -14,11 +14,25 @@
 // so a hypothesis costs a 2|R| x 2|R| solve instead of a 2m x 2m
 // factorisation. The enumeration is depth-first over R in increasing pair
 // order and grows the Cholesky factor of L_RR by one pair per depth, so a
-// hypothesis costs O(|R|^2) on top of its parent's work.
+// hypothesis costs O(|R|^2) on top of its parent's work. Levels 2 and 3 sweep
+// the last pair of their hypotheses across all pairs at once, vectorised
+// (sweepLeavesVectorised), and level 3 reuses what its first pair gives every
+// leaf (fillPrefixRows01) instead of recomputing it per leaf.
 //
 // Only what a level needs is computed: level 0 needs C alone; level 1 the
-// 2x2 diagonal blocks of L and w (from C^-1, O(m^3)); level 2 and deeper the
-// full L (one more O(m^3) product).
+// 2x2 diagonal blocks of L and w, and only for the pairs its bound cannot
+// rule out (below); level 2 and deeper the full L (C^-1 and one more O(m^3)
+// product).
+//
+// Level 1 by bound. Removing pair j lowers D² by q_j = w_j^T (L_jj)^-1 w_j,
+// and (L_jj)^-1 = S_jj|rest, the Schur complement of the other pairs in S,
+// is at most S_jj; so q_j <= w_j^T S_jj w_j, a bound from S's own diagonal
+// block. The pairs are taken by decreasing bound and q_j computed exactly
+// (two columns of C^-1, O((2m - 2j)^2)) until the next bound cannot reach
+// the best q found: every hypothesis of the level is still decided, so the
+// answer is the exhaustive one, and a gross outlier, whose q dwarfs the
+// inliers' bounds, usually costs one column pair instead of the O(m^3)
+// inverse.
 //
 // Bounds (beyond the paper). r_max and the hypothesis budget stop the exact
 // search; a level is only started when all of its C(m, r) hypotheses fit the
@@ -39,6 +53,7 @@ using detail::PairExtension;
 using detail::buildInformation;
 using detail::invertLowerInPlace;
 using detail::levelOneTerms;
+using detail::PairBlocks;
 using detail::removePair;
 
 // The leaves below one prefix P of a level (P = the first level-1 rejected
@@ -46,15 +61,14 @@ using detail::removePair;
 // w_P^T L_PP^-1 w_P in removedP): for every last pair j >= first,
 //     D²_(all but P+j) = D² - removedP - (r_j^T Z_j^-1 r_j),
 // Z_j = L_jj - X_j^T X_j and r_j = w_j - X_j^T yP with X_j = C^-1 L_Pj: the
-// last step of the downdate, with no factor stored. kRows >= 0 fixes rows at
-// compile time (levels 1..3, unrolled; a call costs more than its arithmetic
-// there); kRows < 0 takes it at run time. Updates the level's best.
-template <int kRows, typename S>
-void sweepLeaves(ConstMatrixView<S> L, const S* w, const S* pair_blocks, int m, int rowsRuntime,
+// last step of the downdate, with no factor stored. Updates the level's
+// best. Levels 2 and 3 (rows 2 and 4) take sweepLeavesInChunks instead, the
+// same arithmetic in the same order, laid out for the vectoriser.
+template <typename S>
+void sweepLeaves(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& Ljj, int m, int rows,
                  const int* prefixRows, const S* invDiag, ConstMatrixView<S> C, const S* yP,
                  S d2Full, S removedP, int first, const int* prefix, const Workspace<S>& ws,
                  std::int64_t* leaves, bool* found, S* bestD2) {
-  const int rows = kRows >= 0 ? kRows : rowsRuntime;
   S x0[2 * kMaxRejectDepth];
   S x1[2 * kMaxRejectDepth];
   for (int j = first; j < m; ++j) {
@@ -64,7 +78,7 @@ void sweepLeaves(ConstMatrixView<S> L, const S* w, const S* pair_blocks, int m, 
       x0[l] = col[2 * j];
       x1[l] = col[2 * j + 1];
     }
-    S s00 = pair_blocks[3 * j], s10 = pair_blocks[3 * j + 1], s11 = pair_blocks[3 * j + 2];
+    S s00 = Ljj.l00[j], s10 = Ljj.l10[j], s11 = Ljj.l11[j];
     S r0 = w[2 * j], r1 = w[2 * j + 1];
     for (int l = 0; l < rows; ++l) {  // X = C^-1 L_Pj, and the Schur terms on the fly
       S a0 = x0[l], a1 = x1[l];
@@ -95,6 +109,171 @@ void sweepLeaves(ConstMatrixView<S> L, const S* w, const S* pair_blocks, int m, 
   }
 }
 
+// Levels 2 and 3 have their own sweeps, laid out for the vectoriser, except
+// in a build optimised for size (-Os: the firmware), which does not
+// vectorise: there they would only add code, and the one generic sweep gives
+// the same D² bit for bit.
+#if defined(__OPTIMIZE_SIZE__)
+constexpr bool kVectorisedSweeps = false;
+#else
+constexpr bool kVectorisedSweeps = true;
+#endif
+
+// Rows 0 and 1 of X_j = C^-1 L_Pj for every j >= first below the first pair
+// a of a prefix (columns 2a, 2a+1 of L; C's rows 0, 1 are a's factor):
+// x<k>_<l> is row l of column k of X_j, kept in four arrays of the
+// capacity. They are the same for every prefix that starts with a, so level 3
+// computes them once per a instead of once per leaf.
+template <typename S>
+struct PrefixRows01 {
+  S* x0_0;
+  S* x0_1;
+  S* x1_0;
+  S* x1_1;
+};
+
+template <typename S>
+void fillPrefixRows01(ConstMatrixView<S> L, const int* prefixRows, const S* invDiag,
+                      ConstMatrixView<S> C, int m, int first, const PrefixRows01<S>& X) {
+  const S* __restrict col0 = &L(0, prefixRows[0]);
+  const S* __restrict col1 = &L(0, prefixRows[1]);
+  const S c10 = C(1, 0), inv0 = invDiag[0], inv1 = invDiag[1];
+  S* __restrict x00 = X.x0_0;
+  S* __restrict x01 = X.x0_1;
+  S* __restrict x10 = X.x1_0;
+  S* __restrict x11 = X.x1_1;
+  for (int j = first; j < m; ++j) {
+    const S a0 = col0[2 * j] * inv0, a1 = col0[2 * j + 1] * inv0;
+    x00[j] = a0;
+    x10[j] = a1;
+    x01[j] = (col1[2 * j] - c10 * a0) * inv1;
+    x11[j] = (col1[2 * j + 1] - c10 * a1) * inv1;
+  }
+}
+
+// sweepLeaves for a prefix of one pair (kRows = 2, level 2) or two (kRows =
+// 4, level 3, rows 0 and 1 of X_j from fillPrefixRows01): each product, sum
+// and quotient is the one sweepLeaves forms, in its order, so the D² are the
+// same bit for bit. A branch-free pass over all the leaves gives each its
+// r_j^T Z_j^-1 r_j and the two pivots of Z_j, and the compiler vectorises it
+// across the leaves; a scalar pass then drops the numerically singular (a
+// pivot not positive, as detail::quadForm2) and keeps the best. Leaf by leaf,
+// each waited for its own three divisions. The pair blocks L_jj and w are in
+// structure-of-arrays form (levelOneTerms, validateHohct) so the pass loads
+// them as vectors.
+template <int kRows, typename S>
+void sweepLeavesVectorised(ConstMatrixView<S> L, const S* w0, const S* w1,
+                           const PairBlocks<S>& Ljj, int m, const int* prefixRows,
+                           const S* invDiag, ConstMatrixView<S> C, const S* yP, S d2Full,
+                           S removedP, int first, const int* prefix, const PrefixRows01<S>& X,
+                           const Workspace<S>& ws, std::int64_t* leaves, bool* found,
+                           S* bestD2) {
+  static_assert(kRows == 2 || kRows == 4, "levels 2 and 3");
+  const S* __restrict colA = &L(0, prefixRows[kRows - 2]);  // the last pair's two columns
+  const S* __restrict colB = &L(0, prefixRows[kRows - 1]);
+  const S* __restrict l00 = Ljj.l00;
+  const S* __restrict l10 = Ljj.l10;
+  const S* __restrict l11 = Ljj.l11;
+  const S* __restrict wa = w0;  // w by component, one array each
+  const S* __restrict wb = w1;
+  const S* __restrict x00 = X.x0_0;
+  const S* __restrict x01 = X.x0_1;
+  const S* __restrict x10 = X.x1_0;
+  const S* __restrict x11 = X.x1_1;
+  // The prefix factor's entries this sweep reads (kRows = 2 uses c10 and
+  // yP[0..1] only).
+  const S c10 = C(1, 0);
+  const S c20 = kRows == 4 ? C(2, 0) : S(0), c21 = kRows == 4 ? C(2, 1) : S(0);
+  const S c30 = kRows == 4 ? C(3, 0) : S(0), c31 = kRows == 4 ? C(3, 1) : S(0);
+  const S c32 = kRows == 4 ? C(3, 2) : S(0);
+  const S inv0 = invDiag[0], inv1 = invDiag[1];
+  const S invA = invDiag[kRows - 2], invB = invDiag[kRows - 1];
+  const S y0 = yP[0], y1 = yP[1];
+  const S yA = yP[kRows - 2], yB = yP[kRows - 1];
+  constexpr int kChunk = 32;  // one chunk for up to 32 leaves; 768 B of stack in double
+  S q[kChunk], pivot0[kChunk], pivot1[kChunk];
+  for (int j0 = first; j0 < m; j0 += kChunk) {
+    const int len = m - j0 < kChunk ? m - j0 : kChunk;
+    for (int t = 0; t < len; ++t) {
+      const int j = j0 + t;
+      S s00 = l00[j], s10 = l10[j], s11 = l11[j];
+      S r0 = wa[j], r1 = wb[j];
+      S p0, p1;  // rows 0, 1 of the first column of X_j
+      S e0, e1;  // ... of the second
+      if (kRows == 2) {
+        p0 = colA[2 * j] * inv0;
+        e0 = colA[2 * j + 1] * inv0;
+      } else {
+        p0 = x00[j];
+        e0 = x10[j];
+      }
+      s00 -= p0 * p0;
+      s10 -= e0 * p0;
+      s11 -= e0 * e0;
+      r0 -= p0 * y0;
+      r1 -= e0 * y0;
+      if (kRows == 2) {
+        p1 = (colB[2 * j] - c10 * p0) * inv1;
+        e1 = (colB[2 * j + 1] - c10 * e0) * inv1;
+      } else {
+        p1 = x01[j];
+        e1 = x11[j];
+      }
+      s00 -= p1 * p1;
+      s10 -= e1 * p1;
+      s11 -= e1 * e1;
+      r0 -= p1 * y1;
+      r1 -= e1 * y1;
+      if (kRows == 4) {
+        S a0 = colA[2 * j], a1 = colA[2 * j + 1];
+        a0 -= c20 * p0;
+        a1 -= c20 * e0;
+        a0 -= c21 * p1;
+        a1 -= c21 * e1;
+        a0 *= invA;
+        a1 *= invA;
+        s00 -= a0 * a0;
+        s10 -= a1 * a0;
+        s11 -= a1 * a1;
+        r0 -= a0 * yA;
+        r1 -= a1 * yA;
+        S b0 = colB[2 * j], b1 = colB[2 * j + 1];
+        b0 -= c30 * p0;
+        b1 -= c30 * e0;
+        b0 -= c31 * p1;
+        b1 -= c31 * e1;
+        b0 -= c32 * a0;
+        b1 -= c32 * a1;
+        b0 *= invB;
+        b1 *= invB;
+        s00 -= b0 * b0;
+        s10 -= b1 * b0;
+        s11 -= b1 * b1;
+        r0 -= b0 * yB;
+        r1 -= b1 * yB;
+      }
+      // detail::quadForm2, without its branches.
+      const S c = s10 / s00;
+      const S e11 = s11 - c * s10;
+      const S u1 = r1 - c * r0;
+      q[t] = r0 * r0 / s00 + u1 * u1 / e11;
+      pivot0[t] = s00;
+      pivot1[t] = e11;
+    }
+    for (int t = 0; t < len; ++t) {
+      if (!(pivot0[t] > S(0)) || !(pivot1[t] > S(0))) continue;  // numerically singular
+      ++*leaves;
+      const S d2 = d2Full - (removedP + q[t]);  // the downdate
+      if (!*found || d2 < *bestD2) {
+        *found = true;
+        *bestD2 = d2;
+        for (int a = 0; a < kRows / 2; ++a) ws.best_index[a] = prefix[a];
+        ws.best_index[kRows / 2] = j0 + t;
+      }
+    }
+  }
+}
+
 // One level of Algorithm 8 (HOHCT-Rec): all subsets R of `level` pairs, in
 // lexicographic order, depth-first over the prefixes of level - 1 pairs; the
 // leaves below each prefix are swept by sweepLeaves. Prefix depth d holds
@@ -102,12 +281,18 @@ void sweepLeaves(ConstMatrixView<S> L, const S* w, const S* pair_blocks, int m, 
 // ws.depth_factor); depth_d2[d + 1] accumulates w_P^T L_PP^-1 w_P. Writes the
 // smallest D²_(all but R) and its R (ws.best_index); returns the leaves.
 template <typename S>
-std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const S* pair_blocks, int m, int level,
-                         S d2Full, const Workspace<S>& ws, S* bestD2) {
+std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& Ljj, int m,
+                         int level, S d2Full, const Workspace<S>& ws, S* bestD2) {
   const int ld = 2 * kMaxRejectDepth;
   const MatrixView<S> C{ws.depth_factor, ld, ld, ld};
-  S* t0 = ws.vec_c;
-  S* t1 = ws.vec_d;
+  S t0[2 * kMaxRejectDepth];
+  S t1[2 * kMaxRejectDepth];
+  // Level 3's rows 0, 1 of X_j per first pair, in vec_c and vec_d (free
+  // during the level search).
+  const PrefixRows01<S> X{ws.vec_c, ws.vec_c + ws.capacity, ws.vec_d, ws.vec_d + ws.capacity};
+  // w by component (validateHohct splits it into vec_a for levels >= 2).
+  const S* w0 = ws.vec_a;
+  const S* w1 = ws.vec_a + ws.capacity;
   int* index = ws.index;
   int prefixRows[2 * kMaxRejectDepth];
   S invDiag[2 * kMaxRejectDepth];
@@ -119,22 +304,15 @@ std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const S* pair_blocks,
     const int rows = 2 * prefixSize;
     const ConstMatrixView<S> Cc(C);
     const S removedP = ws.depth_d2[prefixSize];
-    switch (rows) {
-      case 0:
-        sweepLeaves<0>(L, w, pair_blocks, m, rows, prefixRows, invDiag, Cc, ws.depth_vec, d2Full,
-                       removedP, first, index, ws, &leaves, &found, bestD2);
-        break;
-      case 2:
-        sweepLeaves<2>(L, w, pair_blocks, m, rows, prefixRows, invDiag, Cc, ws.depth_vec, d2Full,
-                       removedP, first, index, ws, &leaves, &found, bestD2);
-        break;
-      case 4:
-        sweepLeaves<4>(L, w, pair_blocks, m, rows, prefixRows, invDiag, Cc, ws.depth_vec, d2Full,
-                       removedP, first, index, ws, &leaves, &found, bestD2);
-        break;
-      default:
-        sweepLeaves<-1>(L, w, pair_blocks, m, rows, prefixRows, invDiag, Cc, ws.depth_vec, d2Full,
-                        removedP, first, index, ws, &leaves, &found, bestD2);
+    if (kVectorisedSweeps && rows == 2) {
+      sweepLeavesVectorised<2>(L, w0, w1, Ljj, m, prefixRows, invDiag, Cc, ws.depth_vec, d2Full,
+                               removedP, first, index, X, ws, &leaves, &found, bestD2);
+    } else if (kVectorisedSweeps && rows == 4) {
+      sweepLeavesVectorised<4>(L, w0, w1, Ljj, m, prefixRows, invDiag, Cc, ws.depth_vec, d2Full,
+                               removedP, first, index, X, ws, &leaves, &found, bestD2);
+    } else {
+      sweepLeaves(L, w, Ljj, m, rows, prefixRows, invDiag, Cc, ws.depth_vec, d2Full, removedP,
+                  first, index, ws, &leaves, &found, bestD2);
     }
   };
   if (prefixSize == 0) {
@@ -158,9 +336,8 @@ std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const S* pair_blocks,
         t1[2 * a + 1] = L(pa + 1, 2 * j + 1);
       }
       PairExtension<S> e;
-      if (!detail::extendByPair<S>(C, rows, t0, t1, pair_blocks[3 * j], pair_blocks[3 * j + 1],
-                                   pair_blocks[3 * j + 2], ws.depth_vec, w[2 * j], w[2 * j + 1],
-                                   &e))
+      if (!detail::extendByPair<S>(C, rows, t0, t1, Ljj.l00[j], Ljj.l10[j], Ljj.l11[j],
+                                   ws.depth_vec, w[2 * j], w[2 * j + 1], &e))
         continue;  // L_PP numerically singular: no hypothesis below this one
       detail::storeExtension(C, rows, t0, t1, e);
       ws.depth_vec[rows] = e.y0;
@@ -170,6 +347,8 @@ std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const S* pair_blocks,
       prefixRows[rows + 1] = 2 * j + 1;
       invDiag[rows] = S(1) / e.c00;
       invDiag[rows + 1] = S(1) / e.c11;
+      if (kVectorisedSweeps && level == 3 && d == 0)
+        fillPrefixRows01(L, prefixRows, invDiag, ConstMatrixView<S>(C), m, j + 1, X);
       if (d + 1 == prefixSize) {
         sweep(j + 1);
         continue;
@@ -180,6 +359,83 @@ std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const S* pair_blocks,
   }
   if (!found) *bestD2 = d2Full;  // every subset was singular: never passes
   return leaves;
+}
+
+// Level 1 by bound (see the top of the file). C holds the factor of S (lower
+// triangle), y = C^-1 g; writes w = S^-1 g into w. Decides every hypothesis
+// of the level, computing q_j exactly only where the bound q_j <= w_j^T S_jj
+// w_j could still beat the best; writes the smallest D²_(all but j) (d2Full
+// when every L_jj is numerically singular, so it never passes) and its j
+// (ws.best_index[0]); returns the hypotheses computed exactly. Ties go to the
+// smaller j, as the exhaustive sweep in pair order gives them. Scratch:
+// vec_c, vec_d (two columns of C^-1), pair_blocks (the bounds), stage.
+template <typename S>
+std::int64_t boundedLevelOne(ConstMatrixView<S> Sj, ConstMatrixView<S> C, const S* y, S* w, int m,
+                             S d2Full, const Workspace<S>& ws, S* bestD2) {
+  const int n = 2 * m;
+  for (int p = 0; p < n; ++p) w[p] = y[p];
+  dense::solveLowerTransposeInPlace(C, w);
+  // The bounds, widened by a relative margin so that rounding in the exact
+  // q_j (from a factor of S, in float for the engine) cannot slip past them.
+  constexpr S kMargin = S(1) + S(1) / S(256);
+  S* bound = ws.pair_blocks;
+  for (int j = 0; j < m; ++j) {
+    const S w0 = w[2 * j], w1 = w[2 * j + 1];
+    const S b = Sj(2 * j, 2 * j) * w0 * w0 + S(2) * Sj(2 * j + 1, 2 * j) * w0 * w1 +
+                Sj(2 * j + 1, 2 * j + 1) * w1 * w1;
+    bound[j] = b * kMargin;
+    ws.stage[j] = 0;
+  }
+  S* a0 = ws.vec_c;
+  S* a1 = ws.vec_d;
+  std::int64_t exact = 0;
+  bool found = false;
+  int bestJ = -1;
+  *bestD2 = d2Full;
+  while (true) {
+    int j = -1;
+    for (int k = 0; k < m; ++k)
+      if (!ws.stage[k] && (j < 0 || bound[k] > bound[j])) j = k;
+    if (j < 0) break;
+    // D²_(all but k) >= d2Full - bound[k] for every k left: none can win.
+    if (found && d2Full - bound[j] > *bestD2) break;
+    ws.stage[j] = 1;
+    // Columns 2j, 2j+1 of C^-1 (zero above row 2j) by forward substitution,
+    // then the 2x2 block L_jj = (C^-1)^T C^-1 over those rows.
+    const int p = 2 * j;
+    for (int i = p; i < n; ++i) a0[i] = a1[i] = S(0);
+    a0[p] = S(1);
+    a1[p + 1] = S(1);
+    for (int k = p; k < n; ++k) {
+      const S* __restrict ck = &C(0, k);
+      const S x0 = a0[k] / ck[k], x1 = a1[k] / ck[k];
+      a0[k] = x0;
+      a1[k] = x1;
+      S* __restrict u0 = a0;
+      S* __restrict u1 = a1;
+      for (int i = k + 1; i < n; ++i) {
+        u0[i] -= ck[i] * x0;
+        u1[i] -= ck[i] * x1;
+      }
+    }
+    S l00 = S(0), l10 = S(0), l11 = S(0);
+    for (int i = p; i < n; ++i) {
+      l00 += a0[i] * a0[i];
+      l10 += a0[i] * a1[i];
+      l11 += a1[i] * a1[i];
+    }
+    S q = S(0);
+    if (!detail::quadForm2(l00, l10, l11, w[p], w[p + 1], &q)) continue;  // numerically singular
+    ++exact;
+    const S d2 = d2Full - q;
+    if (!found || d2 < *bestD2 || (d2 == *bestD2 && j < bestJ)) {
+      found = true;
+      *bestD2 = d2;
+      bestJ = j;
+    }
+  }
+  if (found) ws.best_index[0] = bestJ;
+  return exact;
 }
 
 template <typename S>
@@ -232,26 +488,46 @@ Status validateHohct(const Problem<S>& problem, const ValidationOptions& options
     return Status::kOk;
   }
 
-  // Levels 1..r_max (Algorithm 8's reducer loop, "while i < m").
-  invertLowerInPlace(A);
+  // Levels 1..r_max (Algorithm 8's reducer loop, "while i < m"). Level 1
+  // first by bound, on the factor alone.
   S* w = ws.vec_b;
-  levelOneTerms(ConstMatrixView<S>(A), y, w, ws.pair_blocks, m);
-  bool haveInformation = false;
   const int lastLevel = options.max_rejected < m - 1 ? options.max_rejected : m - 1;
   int completed = 0;
   bool cut = options.max_rejected < m - 1;
-  for (int level = 1; level <= lastLevel; ++level) {
+  if (lastLevel >= 1 && detail::binomial(m, 1) <= options.hypothesis_budget - result->evaluated) {
+    S best = S(0);
+    result->leaves += boundedLevelOne(problem.S_joint, ConstMatrixView<S>(A), y, w, m, d2, ws,
+                                      &best);
+    result->evaluated += m;  // every hypothesis of the level decided
+    completed = 1;
+    if (best <= thresholds[2 * (m - 1)]) {
+      accepted[ws.best_index[0]] = 0;
+      finish(result, m, m - 1, best, thresholds);
+      return Status::kOk;
+    }
+  }
+  invertLowerInPlace(A, ws.vec_c);
+  const PairBlocks<S> Ljj{ws.pair_blocks, ws.pair_blocks + ws.capacity,
+                          ws.pair_blocks + 2 * ws.capacity};
+  levelOneTerms(ConstMatrixView<S>(A), y, w, Ljj, m);
+  // y is not read again: vec_a takes w by component for the level sweeps.
+  for (int j = 0; j < m; ++j) {
+    ws.vec_a[j] = w[2 * j];
+    ws.vec_a[ws.capacity + j] = w[2 * j + 1];
+  }
+  bool haveInformation = false;
+  for (int level = completed + 1; level <= lastLevel; ++level) {
     if (detail::binomial(m, level) > options.hypothesis_budget - result->evaluated) {
       cut = true;
       break;
     }
     if (level >= 2 && !haveInformation) {
-      buildInformation(A, ws.vec_c);
+      buildInformation(A);
       haveInformation = true;
     }
     S best = S(0);
     const std::int64_t leaves =
-        searchLevel(ConstMatrixView<S>(A), w, ws.pair_blocks, m, level, d2, ws, &best);
+        searchLevel(ConstMatrixView<S>(A), w, Ljj, m, level, d2, ws, &best);
     result->evaluated += leaves;
     result->leaves += leaves;
     completed = level;
@@ -271,7 +547,7 @@ Status validateHohct(const Problem<S>& problem, const ValidationOptions& options
 
   // Greedy fallback (flagged), on the information form.
   result->budget_hit = true;
-  if (!haveInformation) buildInformation(A, ws.vec_c);
+  if (!haveInformation) buildInformation(A);
   int active = m;
   S d2Active = d2;
   if (completed >= 1) {

@@ -15,31 +15,47 @@ namespace didslam::validation::detail {
 
 // A <- A^-1 for lower-triangular A (n x n), in place, column by column from
 // the right. Column j below the diagonal becomes -A22^-1 a21 / a_jj, where
-// A22^-1 (columns j+1..) is already final; the triangular product is done as
-// axpys over contiguous columns, processing k downwards so that every entry
-// is read before it is overwritten.
+// A22^-1 (columns j+1..) is already final: a triangular matrix-vector
+// product, taken eight columns of A22^-1 at a time by
+// dense::subtractCombination (one load and store of the output per eight
+// terms, vectorised). The strict upper triangle is zeroed first, so that a
+// block's own triangle is part of its rectangle (a zero term changes no sum).
+// t (n) holds -a21 while the column is rebuilt.
 template <typename S>
-void invertLowerInPlace(MatrixView<S> A) {
+void invertLowerInPlace(MatrixView<S> A, S* t) {
   const int n = A.rows;
+  for (int c = 1; c < n; ++c)
+    for (int r = 0; r < c; ++r) A(r, c) = S(0);
   for (int j = n - 1; j >= 0; --j) {
     const S djj = S(1) / A(j, j);
     A(j, j) = djj;
-    S* __restrict col = &A(0, j);  // columns j and k > j never overlap
-    for (int k = n - 1; k > j; --k) {
-      const S t = col[k];
-      const S* __restrict ak = &A(0, k);
-      col[k] = ak[k] * t;
-      for (int i = k + 1; i < n; ++i) col[i] += ak[i] * t;
+    S* col = &A(0, j);
+    for (int k = j + 1; k < n; ++k) {
+      t[k] = -col[k];
+      col[k] = S(0);
+    }
+    for (int k0 = j + 1; k0 < n; k0 += 8) {
+      const int kb = n - k0 < 8 ? n - k0 : 8;
+      dense::subtractCombination(col, &A(0, k0), A.stride, &t[k0], 1, kb, k0, n);
     }
     for (int i = j + 1; i < n; ++i) col[i] *= -djj;
   }
 }
 
+// The 2x2 diagonal blocks L_jj of L = S^-1, one array per entry (00, 10,
+// 11) so that a sweep over j loads them as vectors.
+template <typename S>
+struct PairBlocks {
+  S* l00;
+  S* l10;
+  S* l11;
+};
+
 // From A = C^-1 (lower): w = C^-T y (= S^-1 g, since y = C^-1 g) and the 2x2
 // diagonal blocks of L = S^-1 = C^-T C^-1, L(p, q) = sum_{k >= max(p,q)}
 // A(k, p) A(k, q): contiguous column dot products, O(m^2).
 template <typename S>
-void levelOneTerms(ConstMatrixView<S> A, const S* y, S* w, S* pair_blocks, int m) {
+void levelOneTerms(ConstMatrixView<S> A, const S* y, S* w, const PairBlocks<S>& Ljj, int m) {
   const int n = 2 * m;
   for (int p = 0; p < n; ++p) {
     const S* ap = &A(0, p);
@@ -56,35 +72,48 @@ void levelOneTerms(ConstMatrixView<S> A, const S* y, S* w, S* pair_blocks, int m
       s10 += a0[k] * a1[k];
       s11 += a1[k] * a1[k];
     }
-    pair_blocks[3 * j + 0] = s00;
-    pair_blocks[3 * j + 1] = s10;
-    pair_blocks[3 * j + 2] = s11;
+    Ljj.l00[j] = s00;
+    Ljj.l10[j] = s10;
+    Ljj.l11[j] = s11;
   }
 }
 
-// A = C^-1 (lower) becomes the full symmetric L = C^-T C^-1. U = C^-T is
-// first moved into the strict upper triangle (its diagonal into diagU), which
-// frees the lower triangle for L: column j of L is sum_{k >= j} U(j, k) U(:, k)
-// restricted to rows j..k, an axpy over a contiguous column of U, so reads
-// (strict upper, diagU) and writes (lower, diagonal) never overlap.
+// A = C^-1 (lower) becomes the full symmetric L = C^-T C^-1, in place:
+// L(i, j) = sum_{k >= i} A(k, i) A(k, j) for i >= j, a dot product of two
+// contiguous columns. Columns are done in pairs j, j+1 and rows i upwards:
+// L(i, j) overwrites A(i, j), which no later entry reads (they need rows k >
+// i of columns j, j+1, or columns > j+1). Each dot is summed in two
+// interleaved partial sums (even and odd k from i), so it vectorises without
+// reassociation by the compiler, and the pair shares its loads of column i.
 template <typename S>
-void buildInformation(MatrixView<S> A, S* diagU) {
+void buildInformation(MatrixView<S> A) {
   const int n = A.rows;
-  for (int c = 0; c < n; ++c) {
-    diagU[c] = A(c, c);
-    for (int r = 0; r < c; ++r) A(r, c) = A(c, r);
-  }
-  for (int j = 0; j < n; ++j) {
-    S* __restrict lj = &A(0, j);
-    for (int i = j; i < n; ++i) lj[i] = S(0);
-    lj[j] = diagU[j] * diagU[j];
-    for (int k = j + 1; k < n; ++k) {
-      const S* __restrict uk = &A(0, k);  // k > j: a different column
-      const S ujk = uk[j];
-      for (int i = j; i < k; ++i) lj[i] += ujk * uk[i];
-      lj[k] += ujk * diagU[k];
+  int j = 0;
+  for (; j + 1 < n; j += 2) {
+    const S* __restrict a0 = &A(0, j);
+    const S* __restrict a1 = &A(0, j + 1);
+    S d00 = S(0);  // L(j, j): column j with itself, from row j
+    for (int k = j; k < n; ++k) d00 += a0[k] * a0[k];
+    A(j, j) = d00;
+    for (int i = j + 1; i < n; ++i) {
+      const S* __restrict ai = &A(0, i);
+      S p0 = S(0), p1 = S(0), q0 = S(0), q1 = S(0);
+      int k = i;
+      for (; k + 2 <= n; k += 2) {
+        p0 += ai[k] * a0[k];
+        p1 += ai[k + 1] * a0[k + 1];
+        q0 += ai[k] * a1[k];
+        q1 += ai[k + 1] * a1[k + 1];
+      }
+      if (k < n) {
+        p0 += ai[k] * a0[k];
+        q0 += ai[k] * a1[k];
+      }
+      A(i, j) = p0 + p1;
+      A(i, j + 1) = q0 + q1;
     }
   }
+  if (j < n) A(j, j) = A(j, j) * A(j, j);  // n odd: the last column is its diagonal
   dense::mirrorLowerToUpper(A);
 }
 

@@ -181,3 +181,70 @@ TEST_CASE("HOHCT's reported D² equals the direct D² for large m and for the gr
               greedy);
   CHECK(greedy > 0);
 }
+
+// Level 1 is decided by the bound q_j <= w_j^T S_jj w_j (hohct.cpp): only the
+// pairs the bound cannot rule out get their D² computed. These check that the
+// answer is still the exhaustive one: against every single removal's direct
+// D² at m beyond brute force, with the bound loose (pose-correlated pairs) and
+// exact (uncorrelated pairs, S block-diagonal), and on an exact tie.
+TEST_CASE("HOHCT's level 1 by bound picks the smallest direct D² of all single removals") {
+  static BatchValidator<ConfigD> v;
+  ProblemRng rng(20261224);
+  int levelOne = 0, computedFew = 0;
+  for (int i = 0; i < 300; ++i) {
+    const int m = rng.uniformInt(2, 32);
+    GeneratorOptions go;
+    go.pose_scale = i % 3 == 0 ? 0.0 : rng.uniform(0.05, 3.0);  // 0: the bound is exact
+    go.outlier_min_sigma = rng.uniform(0.5, 4.0);
+    go.outlier_max_sigma = go.outlier_min_sigma + rng.uniform(0.0, 20.0);
+    const GeneratedProblem p = generateProblem(rng, m, rng.uniformInt(0, 1), go);
+    std::uint8_t accepted[ConfigD::kMaxPairs];
+    ValidationResult<double> res;
+    REQUIRE(ok(v.validate(ValidationMethod::kHohct, viewOf(p.S), p.g.data(), accepted, &res)));
+    if (res.r != 1) continue;
+    ++levelOne;
+    const std::uint64_t all = m == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << m) - 1;
+    int best = -1;
+    double bestD2 = 0.0;
+    for (int j = 0; j < m; ++j) {
+      const double d2 = directD2(p, all & ~(std::uint64_t(1) << j));
+      if (best < 0 || d2 < bestD2) {
+        best = j;
+        bestD2 = d2;
+      }
+    }
+    int rejected = -1;
+    for (int j = 0; j < m; ++j)
+      if (!accepted[j]) rejected = j;
+    const double chosen = directD2(p, all & ~(std::uint64_t(1) << rejected));
+    CHECK_MESSAGE((rejected == best || std::fabs(chosen - bestD2) <= 1e-9 * bestD2),
+                  "problem " << i << " m=" << m << " rejected " << rejected << " best " << best);
+    CHECK(res.leaves >= 1);
+    CHECK(res.leaves <= m);
+    CHECK(res.evaluated == 1 + m);  // every hypothesis of the level decided
+    computedFew += res.leaves < m ? 1 : 0;
+  }
+  std::printf("HOHCT level 1 by bound: %d problems answered at level 1, %d with fewer D² "
+              "computed than hypotheses\n",
+              levelOne, computedFew);
+  CHECK(levelOne > 50);
+  CHECK(computedFew > 0);  // the bound really rules hypotheses out
+}
+
+TEST_CASE("HOHCT's level 1 by bound breaks an exact tie as the exhaustive sweep: smaller pair") {
+  static BatchValidator<ConfigD> v;
+  const int m = 10;
+  // S = I and g = 0 but pairs 3 and 7 at (5, 0): D² = 50 > chi2(20) = 31.4,
+  // and removing either leaves 25 <= chi2(18) = 28.9 — the same D² both ways.
+  Eigen::MatrixXd S = Eigen::MatrixXd::Identity(2 * m, 2 * m);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(2 * m);
+  g(2 * 3) = 5.0;
+  g(2 * 7) = 5.0;
+  std::uint8_t accepted[ConfigD::kMaxPairs];
+  ValidationResult<double> res;
+  REQUIRE(ok(v.validate(ValidationMethod::kHohct, viewOf(S), g.data(), accepted, &res)));
+  CHECK(res.r == 1);
+  CHECK(accepted[3] == 0);
+  CHECK(accepted[7] == 1);
+  CHECK(res.d2 == doctest::Approx(25.0).epsilon(1e-12));
+}

@@ -49,8 +49,11 @@ TEST_CASE("HOHCT past r_max: greedy removal, flagged, jointly compatible") {
     CHECK(res.r >= 4);
     checkCompatible(p, acc, res, v);
     for (int j : p.outliers) CHECK(acc[j] == 0);
-    // 1 + C(20,1) + C(20,2) exact hypotheses, then greedy pair trials.
-    CHECK(res.leaves == 20 + 190);
+    // 1 + C(20,1) + C(20,2) hypotheses decided, then greedy pair trials.
+    // Level 1 computes only the hypotheses its bound cannot rule out (at
+    // least the best), level 2 all of its 190.
+    CHECK(res.leaves >= 1 + 190);
+    CHECK(res.leaves <= 20 + 190);
     CHECK(res.evaluated > 1 + 20 + 190);
   }
 }
@@ -67,7 +70,13 @@ TEST_CASE("HOHCT past its hypothesis budget: greedy removal, flagged, jointly co
     ValidationResult<double> res;
     REQUIRE(ok(v.validate(ValidationMethod::kHohct, viewOf(p.S), p.g.data(), acc, &res)));
     CHECK(res.budget_hit);
-    CHECK(res.leaves == (budget >= 21 ? 20 : 0));
+    if (budget >= 21) {  // level 1 decided, its best at least computed
+      CHECK(res.leaves >= 1);
+      CHECK(res.leaves <= 20);
+      CHECK(res.evaluated > 21);  // and then greedy pair trials
+    } else {
+      CHECK(res.leaves == 0);
+    }
     checkCompatible(p, acc, res, v);
   }
   // With enough budget the same problem is solved exactly at level 4.
