@@ -86,7 +86,8 @@ struct ValidationResult {
   /// HOHCT: hypotheses decided, the full set included, so an exact answer at
   /// level r costs 1 + sum_{i<=r} C(m, i) (Eq. 16 + 1), plus one per pair
   /// tried by greedy removal; a hypothesis is decided when its D² is computed
-  /// or, at level 1, bounded above the level's best. JCBB: interpretation-tree
+  /// or, at level 1, bounded above the level's best (at levels >= 2 a
+  /// numerically singular hypothesis is not counted). JCBB: interpretation-tree
   /// nodes visited, root included. IC: m. 1-point RANSAC: hypotheses drawn.
   /// None: 0.
   std::int64_t evaluated = 0;
@@ -111,11 +112,11 @@ template <typename S>
 struct Workspace {
   int capacity = 0;            ///< M: pairs the storage is sized for
   S* matrix = nullptr;         ///< (2M)^2: factor, inverse, information matrix
-  S* vec_a = nullptr;           ///< 2M
+  S* vec_a = nullptr;           ///< 2M (HOHCT: y, then w by component in two halves)
   S* vec_b = nullptr;           ///< 2M
   S* vec_c = nullptr;           ///< 2M
   S* vec_d = nullptr;           ///< 2M
-  S* pair_blocks = nullptr;     ///< 3M: per-pair 2x2 blocks (00, 10, 11)
+  S* pair_blocks = nullptr;     ///< 3M: per-pair 2x2 blocks (HOHCT: 00, 10, 11 at 0, M, 2M)
   S* depth_factor = nullptr;    ///< (2 kMaxRejectDepth)^2: HOHCT level factor
   S* depth_vec = nullptr;       ///< 2 kMaxRejectDepth + 2
   S* depth_d2 = nullptr;        ///< kMaxRejectDepth + 1
@@ -138,7 +139,9 @@ struct Problem {
 /// d = 0 .. 2 * ws.capacity. `accepted` receives m flags (1 = accepted).
 /// kInvalidArgument (shape), kCapacityExceeded (m > ws.capacity), kNonFinite,
 /// kNotPositiveDefinite (S or a sub-block of it fails its factorisation); on
-/// an error `accepted` and `result` are unspecified.
+/// an error `accepted` and `result` are unspecified. S_joint and g must not
+/// overlap the workspace (HOHCT reads S_joint again after factoring it in
+/// ws.matrix).
 template <typename S>
 [[nodiscard]] Status validateHohct(const Problem<S>& problem, const ValidationOptions& options,
                                    const S* thresholds, const Workspace<S>& ws,

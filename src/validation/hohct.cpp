@@ -62,8 +62,9 @@ using detail::removePair;
 //     D²_(all but P+j) = D² - removedP - (r_j^T Z_j^-1 r_j),
 // Z_j = L_jj - X_j^T X_j and r_j = w_j - X_j^T yP with X_j = C^-1 L_Pj: the
 // last step of the downdate, with no factor stored. Updates the level's
-// best. Levels 2 and 3 (rows 2 and 4) take sweepLeavesInChunks instead, the
-// same arithmetic in the same order, laid out for the vectoriser.
+// best. Levels 2 and 3 (rows 2 and 4) take sweepLeavesVectorised instead —
+// the same arithmetic in the same order, laid out for the vectoriser — except
+// in a build optimised for size.
 template <typename S>
 void sweepLeaves(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& Ljj, int m, int rows,
                  const int* prefixRows, const S* invDiag, ConstMatrixView<S> C, const S* yP,
@@ -112,7 +113,7 @@ void sweepLeaves(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& Ljj, int
 // Levels 2 and 3 have their own sweeps, laid out for the vectoriser, except
 // in a build optimised for size (-Os: the firmware), which does not
 // vectorise: there they would only add code, and the one generic sweep gives
-// the same D² bit for bit.
+// the same D² bit for bit (detail::validateHohctGenericSweep, tested).
 #if defined(__OPTIMIZE_SIZE__)
 constexpr bool kVectorisedSweeps = false;
 #else
@@ -157,8 +158,9 @@ void fillPrefixRows01(ConstMatrixView<S> L, const int* prefixRows, const S* invD
 // same bit for bit. A branch-free pass over all the leaves gives each its
 // r_j^T Z_j^-1 r_j and the two pivots of Z_j, and the compiler vectorises it
 // across the leaves; a scalar pass then drops the numerically singular (a
-// pivot not positive, as detail::quadForm2) and keeps the best. Leaf by leaf,
-// each waited for its own three divisions. The pair blocks L_jj and w are in
+// pivot not positive, as detail::quadForm2) and keeps the best. Vectorised,
+// the leaves share their divisions, which leaf by leaf were most of a leaf's
+// latency (each waits for three in a chain). The pair blocks L_jj and w are in
 // structure-of-arrays form (levelOneTerms, validateHohct) so the pass loads
 // them as vectors.
 template <int kRows, typename S>
@@ -276,11 +278,14 @@ void sweepLeavesVectorised(ConstMatrixView<S> L, const S* w0, const S* w1,
 
 // One level of Algorithm 8 (HOHCT-Rec): all subsets R of `level` pairs, in
 // lexicographic order, depth-first over the prefixes of level - 1 pairs; the
-// leaves below each prefix are swept by sweepLeaves. Prefix depth d holds
-// pair index[d] and rows 2d, 2d+1 of the Cholesky factor of L_PP (in
-// ws.depth_factor); depth_d2[d + 1] accumulates w_P^T L_PP^-1 w_P. Writes the
-// smallest D²_(all but R) and its R (ws.best_index); returns the leaves.
-template <typename S>
+// leaves below each prefix are swept by sweepLeaves (sweepLeavesVectorised at
+// levels 2 and 3 when kVectorised). Prefix depth d holds pair index[d] and
+// rows 2d, 2d+1 of the Cholesky factor of L_PP (in ws.depth_factor);
+// depth_d2[d + 1] accumulates w_P^T L_PP^-1 w_P. Writes the smallest
+// D²_(all but R) and its R (ws.best_index); returns the leaves. validateHohct
+// calls it for levels 2 and deeper (level 1 goes by bound); level 1 here
+// would be the one-sweep case, prefixSize 0.
+template <bool kVectorised, typename S>
 std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& Ljj, int m,
                          int level, S d2Full, const Workspace<S>& ws, S* bestD2) {
   const int ld = 2 * kMaxRejectDepth;
@@ -304,16 +309,20 @@ std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& 
     const int rows = 2 * prefixSize;
     const ConstMatrixView<S> Cc(C);
     const S removedP = ws.depth_d2[prefixSize];
-    if (kVectorisedSweeps && rows == 2) {
-      sweepLeavesVectorised<2>(L, w0, w1, Ljj, m, prefixRows, invDiag, Cc, ws.depth_vec, d2Full,
-                               removedP, first, index, X, ws, &leaves, &found, bestD2);
-    } else if (kVectorisedSweeps && rows == 4) {
-      sweepLeavesVectorised<4>(L, w0, w1, Ljj, m, prefixRows, invDiag, Cc, ws.depth_vec, d2Full,
-                               removedP, first, index, X, ws, &leaves, &found, bestD2);
-    } else {
-      sweepLeaves(L, w, Ljj, m, rows, prefixRows, invDiag, Cc, ws.depth_vec, d2Full, removedP,
-                  first, index, ws, &leaves, &found, bestD2);
+    if constexpr (kVectorised) {
+      if (rows == 2) {
+        sweepLeavesVectorised<2>(L, w0, w1, Ljj, m, prefixRows, invDiag, Cc, ws.depth_vec,
+                                 d2Full, removedP, first, index, X, ws, &leaves, &found, bestD2);
+        return;
+      }
+      if (rows == 4) {
+        sweepLeavesVectorised<4>(L, w0, w1, Ljj, m, prefixRows, invDiag, Cc, ws.depth_vec,
+                                 d2Full, removedP, first, index, X, ws, &leaves, &found, bestD2);
+        return;
+      }
     }
+    sweepLeaves(L, w, Ljj, m, rows, prefixRows, invDiag, Cc, ws.depth_vec, d2Full, removedP,
+                first, index, ws, &leaves, &found, bestD2);
   };
   if (prefixSize == 0) {
     sweep(0);
@@ -347,7 +356,7 @@ std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& 
       prefixRows[rows + 1] = 2 * j + 1;
       invDiag[rows] = S(1) / e.c00;
       invDiag[rows + 1] = S(1) / e.c11;
-      if (kVectorisedSweeps && level == 3 && d == 0)
+      if (kVectorised && level == 3 && d == 0)
         fillPrefixRows01(L, prefixRows, invDiag, ConstMatrixView<S>(C), m, j + 1, X);
       if (d + 1 == prefixSize) {
         sweep(j + 1);
@@ -375,8 +384,11 @@ std::int64_t boundedLevelOne(ConstMatrixView<S> Sj, ConstMatrixView<S> C, const 
   const int n = 2 * m;
   for (int p = 0; p < n; ++p) w[p] = y[p];
   dense::solveLowerTransposeInPlace(C, w);
-  // The bounds, widened by a relative margin so that rounding in the exact
-  // q_j (from a factor of S, in float for the engine) cannot slip past them.
+  // The bounds, widened by a relative margin for the rounding of the exact
+  // q_j (from a factor of S, in float for the engine). The margin is not tied
+  // to S's condition: on an ill-conditioned S a hypothesis whose computed q_j
+  // rounds above its bound by more could be missed, which is a near-tie within
+  // rounding of the exhaustive answer, not a different level.
   constexpr S kMargin = S(1) + S(1) / S(256);
   S* bound = ws.pair_blocks;
   for (int j = 0; j < m; ++j) {
@@ -451,12 +463,11 @@ void finish(ValidationResult<S>* result, int m, int accepted, S d2, const S* thr
   result->threshold = thresholds[2 * accepted];
 }
 
-}  // namespace
-
-template <typename S>
-Status validateHohct(const Problem<S>& problem, const ValidationOptions& options,
-                     const S* thresholds, const Workspace<S>& ws, std::uint8_t* accepted,
-                     ValidationResult<S>* result) {
+// The whole test (validateHohct), with the vectorised sweeps at levels 2 and
+// 3 or with the generic sweep at every level.
+template <bool kVectorised, typename S>
+Status hohct(const Problem<S>& problem, const ValidationOptions& options, const S* thresholds,
+             const Workspace<S>& ws, std::uint8_t* accepted, ValidationResult<S>* result) {
   const Status checked = checkProblem(problem, ws.capacity);
   if (!ok(checked)) return checked;
   if (options.max_rejected < 0 || options.max_rejected > kMaxRejectDepth ||
@@ -493,13 +504,16 @@ Status validateHohct(const Problem<S>& problem, const ValidationOptions& options
   S* w = ws.vec_b;
   const int lastLevel = options.max_rejected < m - 1 ? options.max_rejected : m - 1;
   int completed = 0;
+  int bestLevel = 0;  // the deepest level whose best is in ws.best_index
   bool cut = options.max_rejected < m - 1;
   if (lastLevel >= 1 && detail::binomial(m, 1) <= options.hypothesis_budget - result->evaluated) {
     S best = S(0);
-    result->leaves += boundedLevelOne(problem.S_joint, ConstMatrixView<S>(A), y, w, m, d2, ws,
-                                      &best);
+    const std::int64_t exact = boundedLevelOne(problem.S_joint, ConstMatrixView<S>(A), y, w, m,
+                                               d2, ws, &best);
+    result->leaves += exact;
     result->evaluated += m;  // every hypothesis of the level decided
     completed = 1;
+    if (exact > 0) bestLevel = 1;
     if (best <= thresholds[2 * (m - 1)]) {
       accepted[ws.best_index[0]] = 0;
       finish(result, m, m - 1, best, thresholds);
@@ -527,10 +541,11 @@ Status validateHohct(const Problem<S>& problem, const ValidationOptions& options
     }
     S best = S(0);
     const std::int64_t leaves =
-        searchLevel(ConstMatrixView<S>(A), w, Ljj, m, level, d2, ws, &best);
+        searchLevel<kVectorised>(ConstMatrixView<S>(A), w, Ljj, m, level, d2, ws, &best);
     result->evaluated += leaves;
     result->leaves += leaves;
     completed = level;
+    if (leaves > 0) bestLevel = level;
     if (best <= thresholds[2 * (m - level)]) {
       for (int a = 0; a < level; ++a) accepted[ws.best_index[a]] = 0;
       finish(result, m, m - level, best, thresholds);
@@ -550,11 +565,12 @@ Status validateHohct(const Problem<S>& problem, const ValidationOptions& options
   if (!haveInformation) buildInformation(A);
   int active = m;
   S d2Active = d2;
-  if (completed >= 1) {
-    // Start from the best hypothesis of the deepest completed level (still
-    // in ws.best_index: no later level was started): it is the smallest-D²
-    // set of that size, a better start than the full set.
-    for (int a = 0; a < completed; ++a) {
+  if (bestLevel >= 1) {
+    // Start from the best hypothesis of the deepest completed level that had
+    // one (still in ws.best_index: no later level wrote it): it is the
+    // smallest-D² set of that size, a better start than the full set. A level
+    // whose every hypothesis was numerically singular leaves none.
+    for (int a = 0; a < bestLevel; ++a) {
       const int j = ws.best_index[a];
       if (!removePair(A, w, &d2Active, accepted, m, j, ws.vec_c, ws.vec_d))
         return Status::kNotPositiveDefinite;
@@ -587,6 +603,31 @@ Status validateHohct(const Problem<S>& problem, const ValidationOptions& options
   finish(result, m, active, d2Active, thresholds);
   return Status::kOk;
 }
+
+}  // namespace
+
+template <typename S>
+Status validateHohct(const Problem<S>& problem, const ValidationOptions& options,
+                     const S* thresholds, const Workspace<S>& ws, std::uint8_t* accepted,
+                     ValidationResult<S>* result) {
+  return hohct<kVectorisedSweeps>(problem, options, thresholds, ws, accepted, result);
+}
+
+namespace detail {
+template <typename S>
+Status validateHohctGenericSweep(const Problem<S>& problem, const ValidationOptions& options,
+                                 const S* thresholds, const Workspace<S>& ws,
+                                 std::uint8_t* accepted, ValidationResult<S>* result) {
+  return hohct<false>(problem, options, thresholds, ws, accepted, result);
+}
+template Status validateHohctGenericSweep<float>(const Problem<float>&, const ValidationOptions&,
+                                                 const float*, const Workspace<float>&,
+                                                 std::uint8_t*, ValidationResult<float>*);
+template Status validateHohctGenericSweep<double>(const Problem<double>&,
+                                                  const ValidationOptions&, const double*,
+                                                  const Workspace<double>&, std::uint8_t*,
+                                                  ValidationResult<double>*);
+}  // namespace detail
 
 template Status validateHohct<float>(const Problem<float>&, const ValidationOptions&,
                                      const float*, const Workspace<float>&, std::uint8_t*,

@@ -1,6 +1,7 @@
 // The information form of a factored joint innovation covariance, private
 // to HOHCT (SPEC §5): from S = C C^T, A = C^-1 in place; w = S^-1 g and the
-// 2x2 diagonal blocks of L = S^-1 (level 1); the full L (levels 2 and
+// 2x2 diagonal blocks of L = S^-1 (what the level sweeps start from; level 1
+// itself is decided by bound, in hohct.cpp); the full L (levels 2 and
 // deeper, and the greedy fallback); and the removal of one pair from the
 // active set by a Schur complement. Every routine works on views of the
 // validator's workspace: no allocation.
@@ -90,13 +91,13 @@ void buildInformation(MatrixView<S> A) {
   const int n = A.rows;
   int j = 0;
   for (; j + 1 < n; j += 2) {
-    const S* __restrict a0 = &A(0, j);
-    const S* __restrict a1 = &A(0, j + 1);
+    const S* a0 = &A(0, j);  // the dot loops only read: no restrict needed
+    const S* a1 = &A(0, j + 1);
     S d00 = S(0);  // L(j, j): column j with itself, from row j
     for (int k = j; k < n; ++k) d00 += a0[k] * a0[k];
     A(j, j) = d00;
     for (int i = j + 1; i < n; ++i) {
-      const S* __restrict ai = &A(0, i);
+      const S* ai = &A(0, i);
       S p0 = S(0), p1 = S(0), q0 = S(0), q1 = S(0);
       int k = i;
       for (; k + 2 <= n; k += 2) {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <didslam/types.hpp>
+#include <didslam/validation.hpp>
 
 #include <cmath>
 #include <cstdint>
@@ -134,5 +135,13 @@ inline std::int64_t binomial(int n, int k) {
   }
   return c;
 }
+
+/// HOHCT with the generic leaf sweep at every level: what a build optimised
+/// for size runs (hohct.cpp). validateHohct's vectorised sweeps at levels 2
+/// and 3 must give the same answer bit for bit; the test compares the two.
+template <typename S>
+Status validateHohctGenericSweep(const Problem<S>& problem, const ValidationOptions& options,
+                                 const S* thresholds, const Workspace<S>& ws,
+                                 std::uint8_t* accepted, ValidationResult<S>* result);
 
 }  // namespace didslam::validation::detail

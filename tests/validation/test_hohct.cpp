@@ -7,8 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <type_traits>
+#include <vector>
 
 #include "support/slow_build.hpp"
+#include "validation/validation_detail.hpp"
 #include "validation/validation_test_util.hpp"
 
 using namespace didslam;
@@ -187,9 +191,16 @@ TEST_CASE("HOHCT's reported D² equals the direct D² for large m and for the gr
 // answer is still the exhaustive one: against every single removal's direct
 // D² at m beyond brute force, with the bound loose (pose-correlated pairs) and
 // exact (uncorrelated pairs, S block-diagonal), and on an exact tie.
-TEST_CASE("HOHCT's level 1 by bound picks the smallest direct D² of all single removals") {
-  static BatchValidator<ConfigD> v;
-  ProblemRng rng(20261224);
+namespace {
+
+// Per problem: the direct D² of the full set and of every single removal;
+// when the full set fails its gate and the best single removal passes, HOHCT
+// must answer at level 1, with that removal (or one tied with it to the
+// scalar's rounding). S is the validator's scalar: float is the engine's.
+template <typename S>
+void levelOneByBound(double tieTolerance) {
+  static BatchValidator<typename std::conditional<sizeof(S) == 8, ConfigD, ConfigF>::type> v;
+  ProblemRng rng(20261224 + sizeof(S));
   int levelOne = 0, computedFew = 0;
   for (int i = 0; i < 300; ++i) {
     const int m = rng.uniformInt(2, 32);
@@ -198,12 +209,12 @@ TEST_CASE("HOHCT's level 1 by bound picks the smallest direct D² of all single 
     go.outlier_min_sigma = rng.uniform(0.5, 4.0);
     go.outlier_max_sigma = go.outlier_min_sigma + rng.uniform(0.0, 20.0);
     const GeneratedProblem p = generateProblem(rng, m, rng.uniformInt(0, 1), go);
+    const Eigen::Matrix<S, -1, -1> Sm = p.S.cast<S>();
+    const Eigen::Matrix<S, -1, 1> g = p.g.cast<S>();
     std::uint8_t accepted[ConfigD::kMaxPairs];
-    ValidationResult<double> res;
-    REQUIRE(ok(v.validate(ValidationMethod::kHohct, viewOf(p.S), p.g.data(), accepted, &res)));
-    if (res.r != 1) continue;
-    ++levelOne;
-    const std::uint64_t all = m == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << m) - 1;
+    ValidationResult<S> res;
+    REQUIRE(ok(v.validate(ValidationMethod::kHohct, viewOf(Sm), g.data(), accepted, &res)));
+    const std::uint64_t all = (std::uint64_t(1) << m) - 1;
     int best = -1;
     double bestD2 = 0.0;
     for (int j = 0; j < m; ++j) {
@@ -213,24 +224,46 @@ TEST_CASE("HOHCT's level 1 by bound picks the smallest direct D² of all single 
         bestD2 = d2;
       }
     }
+    const double full = directD2(p, all);
+    // Clear of the gates by the tolerance, so float rounding cannot flip them.
+    const double gateFull = double(v.threshold(2 * m)), gateOne = double(v.threshold(2 * m - 2));
+    if (full > gateFull * (1 + tieTolerance) && bestD2 < gateOne * (1 - tieTolerance))
+      CHECK_MESSAGE(res.r == 1, "problem " << i << " m=" << m << " r=" << res.r);
+    if (res.r != 1) continue;
+    ++levelOne;
     int rejected = -1;
     for (int j = 0; j < m; ++j)
       if (!accepted[j]) rejected = j;
     const double chosen = directD2(p, all & ~(std::uint64_t(1) << rejected));
-    CHECK_MESSAGE((rejected == best || std::fabs(chosen - bestD2) <= 1e-9 * bestD2),
+    CHECK_MESSAGE((rejected == best || std::fabs(chosen - bestD2) <= tieTolerance * bestD2),
                   "problem " << i << " m=" << m << " rejected " << rejected << " best " << best);
+    CHECK(double(res.d2) == doctest::Approx(chosen).epsilon(tieTolerance));
     CHECK(res.leaves >= 1);
     CHECK(res.leaves <= m);
     CHECK(res.evaluated == 1 + m);  // every hypothesis of the level decided
     computedFew += res.leaves < m ? 1 : 0;
   }
-  std::printf("HOHCT level 1 by bound: %d problems answered at level 1, %d with fewer D² "
+  std::printf("HOHCT level 1 by bound (%s): %d problems answered at level 1, %d with fewer D² "
               "computed than hypotheses\n",
-              levelOne, computedFew);
+              sizeof(S) == 8 ? "double" : "float", levelOne, computedFew);
   CHECK(levelOne > 50);
   CHECK(computedFew > 0);  // the bound really rules hypotheses out
 }
 
+}  // namespace
+
+// Level 1 is decided by the bound q_j <= w_j^T S_jj w_j (hohct.cpp): only the
+// pairs the bound cannot rule out get their D² computed. The answer must still
+// be the exhaustive one, at m beyond brute force, with the bound loose
+// (pose-correlated pairs) and exact (uncorrelated pairs, S block-diagonal).
+TEST_CASE("HOHCT's level 1 by bound picks the smallest direct D² of all single removals") {
+  levelOneByBound<double>(1e-9);
+  levelOneByBound<float>(1e-3);
+}
+
+// An exact tie: the two bounds are equal too, so the search meets the tied
+// pairs in pair order and keeps the first; the explicit tie rule in
+// boundedLevelOne (for a tie met out of pair order) is not reached here.
 TEST_CASE("HOHCT's level 1 by bound breaks an exact tie as the exhaustive sweep: smaller pair") {
   static BatchValidator<ConfigD> v;
   const int m = 10;
@@ -247,4 +280,92 @@ TEST_CASE("HOHCT's level 1 by bound breaks an exact tie as the exhaustive sweep:
   CHECK(accepted[3] == 0);
   CHECK(accepted[7] == 1);
   CHECK(res.d2 == doctest::Approx(25.0).epsilon(1e-12));
+}
+
+namespace {
+
+// A validator workspace of capacity M on the heap (the test side), as
+// BatchValidator lays one out.
+template <typename S>
+struct OwnedWorkspace {
+  explicit OwnedWorkspace(int M)
+      : matrix(std::size_t(4) * M * M), a(2 * M), b(2 * M), c(2 * M), d(2 * M), blocks(3 * M),
+        depthFactor(4 * kMaxRejectDepth * kMaxRejectDepth), depthVec(2 * kMaxRejectDepth + 2),
+        depthD2(kMaxRejectDepth + 1), nodeD2(M + 1), index(M + 1), nodeCount(M + 1),
+        bestIndex(M + 1), stage(M + 1) {
+    ws.capacity = M;
+    ws.matrix = matrix.data();
+    ws.vec_a = a.data();
+    ws.vec_b = b.data();
+    ws.vec_c = c.data();
+    ws.vec_d = d.data();
+    ws.pair_blocks = blocks.data();
+    ws.depth_factor = depthFactor.data();
+    ws.depth_vec = depthVec.data();
+    ws.depth_d2 = depthD2.data();
+    ws.node_d2 = nodeD2.data();
+    ws.index = index.data();
+    ws.node_count = nodeCount.data();
+    ws.best_index = bestIndex.data();
+    ws.stage = stage.data();
+  }
+  std::vector<S> matrix, a, b, c, d, blocks, depthFactor, depthVec, depthD2, nodeD2;
+  std::vector<int> index, nodeCount, bestIndex;
+  std::vector<std::uint8_t> stage;
+  validation::Workspace<S> ws;
+};
+
+template <typename S>
+void compareSweeps() {
+  constexpr int M = 40;
+  OwnedWorkspace<S> own(M);
+  std::vector<S> thresholds(2 * M + 1);
+  REQUIRE(ok(validation::fillThresholds(0.95, 2 * M, thresholds.data())));
+  ValidationOptions o;  // r_max = 3: levels 2 and 3 are where the sweeps differ
+  ProblemRng rng(sizeof(S) * 1000 + 7);
+  int deep = 0, level2 = 0;
+  for (int i = 0; i < 400; ++i) {
+    const int m = rng.uniformInt(3, M);
+    GeneratorOptions go;  // clear outliers, so that most answers come from levels 2 and 3
+    go.outlier_min_sigma = 5.0;
+    go.outlier_max_sigma = 25.0;
+    const GeneratedProblem gp = generateProblem(rng, m, rng.uniformInt(2, 3), go);
+    const Eigen::Matrix<S, -1, -1> Sm = gp.S.cast<S>();
+    const Eigen::Matrix<S, -1, 1> g = gp.g.cast<S>();
+    validation::Problem<S> problem;
+    problem.m = m;
+    problem.g = g.data();
+    problem.S_joint = ConstMatrixView<S>(Sm.data(), 2 * m, 2 * m, 2 * m);
+    std::uint8_t accV[M], accG[M];
+    ValidationResult<S> resV, resG;
+    const Status sV = validation::validateHohct(problem, o, thresholds.data(), own.ws, accV, &resV);
+    const Status sG = validation::detail::validateHohctGenericSweep(problem, o, thresholds.data(),
+                                                                    own.ws, accG, &resG);
+    REQUIRE(sV == sG);
+    if (!ok(sV)) continue;
+    CHECK(std::memcmp(accV, accG, std::size_t(m)) == 0);
+    // Bit for bit. D² = D²_full - (removed + q) cancels most of q's low bits,
+    // so a one-ulp change in a leaf's q shows in some problems only: a
+    // division in place of the multiply by a reciprocal fails this, a swap
+    // of two subtractions did not in these 400 problems (both tried).
+    CHECK(std::memcmp(&resV.d2, &resG.d2, sizeof(S)) == 0);
+    CHECK(resV.r == resG.r);
+    CHECK(resV.evaluated == resG.evaluated);
+    CHECK(resV.leaves == resG.leaves);
+    CHECK(resV.budget_hit == resG.budget_hit);
+    deep += resV.r == 3 ? 1 : 0;  // answered by level 3's sweep
+    level2 += resV.r == 2 ? 1 : 0;
+  }
+  std::printf("HOHCT vectorised vs generic sweep (%s): 400 problems, %d answered at level 2, %d "
+              "at level 3\n",
+              sizeof(S) == 8 ? "double" : "float", level2, deep);
+  CHECK(level2 > 50);
+  CHECK(deep > 50);
+}
+
+}  // namespace
+
+TEST_CASE("HOHCT's vectorised sweeps give the generic sweep's answers bit for bit") {
+  compareSweeps<double>();
+  compareSweeps<float>();
 }
