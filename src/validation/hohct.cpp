@@ -200,6 +200,15 @@ void sweepLeavesVectorised(ConstMatrixView<S> L, const S* w0, const S* w1,
       const int j = j0 + t;
       S s00 = l00[j], s10 = l10[j], s11 = l11[j];
       S r0 = wa[j], r1 = wb[j];
+      // One row (u0, u1) of X_j taken out of the Schur terms, as sweepLeaves
+      // does row by row.
+      auto downdate = [&](S u0, S u1, S yl) {
+        s00 -= u0 * u0;
+        s10 -= u1 * u0;
+        s11 -= u1 * u1;
+        r0 -= u0 * yl;
+        r1 -= u1 * yl;
+      };
       S p0, p1;  // rows 0, 1 of the first column of X_j
       S e0, e1;  // ... of the second
       if (kRows == 2) {
@@ -209,11 +218,7 @@ void sweepLeavesVectorised(ConstMatrixView<S> L, const S* w0, const S* w1,
         p0 = x00[j];
         e0 = x10[j];
       }
-      s00 -= p0 * p0;
-      s10 -= e0 * p0;
-      s11 -= e0 * e0;
-      r0 -= p0 * y0;
-      r1 -= e0 * y0;
+      downdate(p0, e0, y0);
       if (kRows == 2) {
         p1 = (colB[2 * j] - c10 * p0) * inv1;
         e1 = (colB[2 * j + 1] - c10 * e0) * inv1;
@@ -221,11 +226,7 @@ void sweepLeavesVectorised(ConstMatrixView<S> L, const S* w0, const S* w1,
         p1 = x01[j];
         e1 = x11[j];
       }
-      s00 -= p1 * p1;
-      s10 -= e1 * p1;
-      s11 -= e1 * e1;
-      r0 -= p1 * y1;
-      r1 -= e1 * y1;
+      downdate(p1, e1, y1);
       if (kRows == 4) {
         S a0 = colA[2 * j], a1 = colA[2 * j + 1];
         a0 -= c20 * p0;
@@ -234,11 +235,7 @@ void sweepLeavesVectorised(ConstMatrixView<S> L, const S* w0, const S* w1,
         a1 -= c21 * e1;
         a0 *= invA;
         a1 *= invA;
-        s00 -= a0 * a0;
-        s10 -= a1 * a0;
-        s11 -= a1 * a1;
-        r0 -= a0 * yA;
-        r1 -= a1 * yA;
+        downdate(a0, a1, yA);
         S b0 = colB[2 * j], b1 = colB[2 * j + 1];
         b0 -= c30 * p0;
         b1 -= c30 * e0;
@@ -248,11 +245,7 @@ void sweepLeavesVectorised(ConstMatrixView<S> L, const S* w0, const S* w1,
         b1 -= c32 * a1;
         b0 *= invB;
         b1 *= invB;
-        s00 -= b0 * b0;
-        s10 -= b1 * b0;
-        s11 -= b1 * b1;
-        r0 -= b0 * yB;
-        r1 -= b1 * yB;
+        downdate(b0, b1, yB);
       }
       // detail::quadForm2, without its branches.
       const S c = s10 / s00;
@@ -282,9 +275,9 @@ void sweepLeavesVectorised(ConstMatrixView<S> L, const S* w0, const S* w1,
 // levels 2 and 3 when kVectorised). Prefix depth d holds pair index[d] and
 // rows 2d, 2d+1 of the Cholesky factor of L_PP (in ws.depth_factor);
 // depth_d2[d + 1] accumulates w_P^T L_PP^-1 w_P. Writes the smallest
-// D²_(all but R) and its R (ws.best_index); returns the leaves. validateHohct
-// calls it for levels 2 and deeper (level 1 goes by bound); level 1 here
-// would be the one-sweep case, prefixSize 0.
+// D²_(all but R) and its R (ws.best_index); returns the leaves. Levels 2 and
+// deeper only (level >= 2: a prefix of at least one pair); level 1 goes by
+// bound (boundedLevelOne).
 template <bool kVectorised, typename S>
 std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& Ljj, int m,
                          int level, S d2Full, const Workspace<S>& ws, S* bestD2) {
@@ -324,47 +317,43 @@ std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& 
     sweepLeaves(L, w, Ljj, m, rows, prefixRows, invDiag, Cc, ws.depth_vec, d2Full, removedP,
                 first, index, ws, &leaves, &found, bestD2);
   };
-  if (prefixSize == 0) {
-    sweep(0);
-  } else {
-    int d = 0;
-    index[0] = -1;
-    while (true) {
-      const int j = ++index[d];
-      if (j > m - level + d) {  // no room left for the deeper pairs
-        if (d == 0) break;
-        --d;
-        continue;
-      }
-      const int rows = 2 * d;
-      for (int a = 0; a < d; ++a) {  // gather L_{P,j}
-        const int pa = 2 * index[a];
-        t0[2 * a] = L(pa, 2 * j);
-        t0[2 * a + 1] = L(pa + 1, 2 * j);
-        t1[2 * a] = L(pa, 2 * j + 1);
-        t1[2 * a + 1] = L(pa + 1, 2 * j + 1);
-      }
-      PairExtension<S> e;
-      if (!detail::extendByPair<S>(C, rows, t0, t1, Ljj.l00[j], Ljj.l10[j], Ljj.l11[j],
-                                   ws.depth_vec, w[2 * j], w[2 * j + 1], &e))
-        continue;  // L_PP numerically singular: no hypothesis below this one
-      detail::storeExtension(C, rows, t0, t1, e);
-      ws.depth_vec[rows] = e.y0;
-      ws.depth_vec[rows + 1] = e.y1;
-      ws.depth_d2[d + 1] = ws.depth_d2[d] + e.d2_increment;
-      prefixRows[rows] = 2 * j;
-      prefixRows[rows + 1] = 2 * j + 1;
-      invDiag[rows] = S(1) / e.c00;
-      invDiag[rows + 1] = S(1) / e.c11;
-      if (kVectorised && level == 3 && d == 0)
-        fillPrefixRows01(L, prefixRows, invDiag, ConstMatrixView<S>(C), m, j + 1, X);
-      if (d + 1 == prefixSize) {
-        sweep(j + 1);
-        continue;
-      }
-      ++d;
-      index[d] = j;
+  int d = 0;
+  index[0] = -1;
+  while (true) {
+    const int j = ++index[d];
+    if (j > m - level + d) {  // no room left for the deeper pairs
+      if (d == 0) break;
+      --d;
+      continue;
     }
+    const int rows = 2 * d;
+    for (int a = 0; a < d; ++a) {  // gather L_{P,j}
+      const int pa = 2 * index[a];
+      t0[2 * a] = L(pa, 2 * j);
+      t0[2 * a + 1] = L(pa + 1, 2 * j);
+      t1[2 * a] = L(pa, 2 * j + 1);
+      t1[2 * a + 1] = L(pa + 1, 2 * j + 1);
+    }
+    PairExtension<S> e;
+    if (!detail::extendByPair<S>(C, rows, t0, t1, Ljj.l00[j], Ljj.l10[j], Ljj.l11[j],
+                                 ws.depth_vec, w[2 * j], w[2 * j + 1], &e))
+      continue;  // L_PP numerically singular: no hypothesis below this one
+    detail::storeExtension(C, rows, t0, t1, e);
+    ws.depth_vec[rows] = e.y0;
+    ws.depth_vec[rows + 1] = e.y1;
+    ws.depth_d2[d + 1] = ws.depth_d2[d] + e.d2_increment;
+    prefixRows[rows] = 2 * j;
+    prefixRows[rows + 1] = 2 * j + 1;
+    invDiag[rows] = S(1) / e.c00;
+    invDiag[rows + 1] = S(1) / e.c11;
+    if (kVectorised && level == 3 && d == 0)
+      fillPrefixRows01(L, prefixRows, invDiag, ConstMatrixView<S>(C), m, j + 1, X);
+    if (d + 1 == prefixSize) {
+      sweep(j + 1);
+      continue;
+    }
+    ++d;
+    index[d] = j;
   }
   if (!found) *bestD2 = d2Full;  // every subset was singular: never passes
   return leaves;
@@ -412,24 +401,16 @@ std::int64_t boundedLevelOne(ConstMatrixView<S> Sj, ConstMatrixView<S> C, const 
     // D²_(all but k) >= d2Full - bound[k] for every k left: none can win.
     if (found && d2Full - bound[j] > *bestD2) break;
     ws.stage[j] = 1;
-    // Columns 2j, 2j+1 of C^-1 (zero above row 2j) by forward substitution,
-    // then the 2x2 block L_jj = (C^-1)^T C^-1 over those rows.
+    // Columns 2j, 2j+1 of C^-1 (zero above row 2j): forward substitution
+    // with C's trailing block from row 2j, then the 2x2 block
+    // L_jj = (C^-1)^T C^-1 over those rows.
     const int p = 2 * j;
     for (int i = p; i < n; ++i) a0[i] = a1[i] = S(0);
     a0[p] = S(1);
     a1[p + 1] = S(1);
-    for (int k = p; k < n; ++k) {
-      const S* __restrict ck = &C(0, k);
-      const S x0 = a0[k] / ck[k], x1 = a1[k] / ck[k];
-      a0[k] = x0;
-      a1[k] = x1;
-      S* __restrict u0 = a0;
-      S* __restrict u1 = a1;
-      for (int i = k + 1; i < n; ++i) {
-        u0[i] -= ck[i] * x0;
-        u1[i] -= ck[i] * x1;
-      }
-    }
+    const ConstMatrixView<S> trailing(&C(p, p), n - p, n - p, C.stride);
+    dense::solveLowerInPlace(trailing, a0 + p);
+    dense::solveLowerInPlace(trailing, a1 + p);
     S l00 = S(0), l10 = S(0), l11 = S(0);
     for (int i = p; i < n; ++i) {
       l00 += a0[i] * a0[i];

@@ -86,11 +86,11 @@ void levelOneTerms(ConstMatrixView<S> A, const S* y, S* w, const PairBlocks<S>& 
 // i of columns j, j+1, or columns > j+1). Each dot is summed in two
 // interleaved partial sums (even and odd k from i), so it vectorises without
 // reassociation by the compiler, and the pair shares its loads of column i.
+// n = 2m is even, so the columns pair up exactly.
 template <typename S>
 void buildInformation(MatrixView<S> A) {
   const int n = A.rows;
-  int j = 0;
-  for (; j + 1 < n; j += 2) {
+  for (int j = 0; j + 1 < n; j += 2) {
     const S* a0 = &A(0, j);  // the dot loops only read: no restrict needed
     const S* a1 = &A(0, j + 1);
     S d00 = S(0);  // L(j, j): column j with itself, from row j
@@ -114,7 +114,6 @@ void buildInformation(MatrixView<S> A) {
       A(i, j + 1) = q0 + q1;
     }
   }
-  if (j < n) A(j, j) = A(j, j) * A(j, j);  // n odd: the last column is its diagonal
   dense::mirrorLowerToUpper(A);
 }
 
