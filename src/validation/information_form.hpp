@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "dense.hpp"
+#include "lanes.hpp"
 #include "validation/validation_detail.hpp"
 
 namespace didslam::validation::detail {
@@ -81,14 +82,20 @@ void levelOneTerms(ConstMatrixView<S> A, const S* y, S* w, const PairBlocks<S>& 
 
 // A = C^-1 (lower) becomes the full symmetric L = C^-T C^-1, in place:
 // L(i, j) = sum_{k >= i} A(k, i) A(k, j) for i >= j, a dot product of two
-// contiguous columns. Columns are done in pairs j, j+1 and rows i upwards:
-// L(i, j) overwrites A(i, j), which no later entry reads (they need rows k >
-// i of columns j, j+1, or columns > j+1). Each dot is summed in two
-// interleaved partial sums (even and odd k from i), so it vectorises without
-// reassociation by the compiler, and the pair shares its loads of column i.
-// n = 2m is even, so the columns pair up exactly.
+// contiguous columns. Columns are done in pairs j, j+1 and rows i upwards,
+// two rows at a time: a 2x2 tile of L, four dots sharing their loads of
+// columns i, i+1, j, j+1. L(i, j) overwrites A(i, j), which no later entry
+// reads (they need rows k > i+1 of columns j, j+1, or columns > j+1).
+// Each dot is summed in two partial sums, over even and odd k from its own
+// first row, the two lanes of a lanes::Lanes2 (row i+1's lanes are row i's
+// swapped), so it is one SIMD multiply-add per two terms and the same bits
+// as a scalar sum in that order. n = 2m is even, so the columns pair up
+// exactly, and below a column pair rows j+1..n-1 are an odd count: pairs of
+// rows, then row n-1 alone.
 template <typename S>
 void buildInformation(MatrixView<S> A) {
+  using lanes::Lanes2;
+  using lanes::load2;
   const int n = A.rows;
   for (int j = 0; j + 1 < n; j += 2) {
     const S* a0 = &A(0, j);  // the dot loops only read: no restrict needed
@@ -96,23 +103,40 @@ void buildInformation(MatrixView<S> A) {
     S d00 = S(0);  // L(j, j): column j with itself, from row j
     for (int k = j; k < n; ++k) d00 += a0[k] * a0[k];
     A(j, j) = d00;
-    for (int i = j + 1; i < n; ++i) {
+    int i = j + 1;
+    for (; i + 1 < n; i += 2) {
       const S* ai = &A(0, i);
-      S p0 = S(0), p1 = S(0), q0 = S(0), q1 = S(0);
-      int k = i;
+      const S* bi = &A(0, i + 1);
+      // Lanes, by the k of a step: row i, {odd, even} from i (its k = i
+      // term first); row i+1, {even, odd} from i+1.
+      Lanes2<S> p = {S(0), S(0) + ai[i] * a0[i]};  // L(i, j)
+      Lanes2<S> q = {S(0), S(0) + ai[i] * a1[i]};  // L(i, j+1)
+      Lanes2<S> u = {S(0), S(0)};                  // L(i+1, j)
+      Lanes2<S> v = {S(0), S(0)};                  // L(i+1, j+1)
+      int k = i + 1;
       for (; k + 2 <= n; k += 2) {
-        p0 += ai[k] * a0[k];
-        p1 += ai[k + 1] * a0[k + 1];
-        q0 += ai[k] * a1[k];
-        q1 += ai[k + 1] * a1[k + 1];
+        const Lanes2<S> x0 = load2(a0 + k), x1 = load2(a1 + k);
+        const Lanes2<S> yi = load2(ai + k), yb = load2(bi + k);
+        p += yi * x0;
+        q += yi * x1;
+        u += yb * x0;
+        v += yb * x1;
       }
-      if (k < n) {
-        p0 += ai[k] * a0[k];
-        q0 += ai[k] * a1[k];
+      if (k < n) {  // k = n-1: lane 0 of each
+        p[0] += ai[k] * a0[k];
+        q[0] += ai[k] * a1[k];
+        u[0] += bi[k] * a0[k];
+        v[0] += bi[k] * a1[k];
       }
-      A(i, j) = p0 + p1;
-      A(i, j + 1) = q0 + q1;
+      A(i, j) = p[1] + p[0];
+      A(i, j + 1) = q[1] + q[0];
+      A(i + 1, j) = u[0] + u[1];
+      A(i + 1, j + 1) = v[0] + v[1];
     }
+    // Row n-1: one term per dot (the odd partial sums are empty).
+    const S* ai = &A(0, i);
+    A(i, j) = (S(0) + ai[i] * a0[i]) + S(0);
+    A(i, j + 1) = (S(0) + ai[i] * a1[i]) + S(0);
   }
   dense::mirrorLowerToUpper(A);
 }

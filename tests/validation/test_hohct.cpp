@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "support/slow_build.hpp"
+#include "validation/information_form.hpp"
 #include "validation/validation_detail.hpp"
 #include "validation/validation_test_util.hpp"
 
@@ -368,4 +369,63 @@ void compareSweeps() {
 TEST_CASE("HOHCT's vectorised sweeps give the generic sweep's answers bit for bit") {
   compareSweeps<double>();
   compareSweeps<float>();
+}
+
+namespace {
+
+// L = A^T A from a lower-triangular A (A = C^-1), summed as buildInformation
+// documents it: L(j, j) of an even j one sum from row j, every other entry
+// L(i, j), i >= j, two partial sums over k = i, i+2, ... and k = i+1, i+3,
+// ..., added at the end.
+template <typename S>
+S orderedEntry(const std::vector<S>& A, int n, int i, int j) {
+  const S* ai = &A[std::size_t(i) * std::size_t(n)];
+  const S* aj = &A[std::size_t(j) * std::size_t(n)];
+  if (i == j && j % 2 == 0) {
+    S d = S(0);
+    for (int k = j; k < n; ++k) d += aj[k] * aj[k];
+    return d;
+  }
+  S p0 = S(0), p1 = S(0);
+  for (int k = i; k < n; ++k) (((k - i) % 2 == 0) ? p0 : p1) += ai[k] * aj[k];
+  return p0 + p1;
+}
+
+template <typename S>
+void checkInformation() {
+  ProblemRng rng(4242u);
+  int checked = 0;
+  for (int n = 2; n <= 64; n += 2) {
+    std::vector<S> A(std::size_t(n) * std::size_t(n), S(0));
+    Eigen::Matrix<double, -1, -1> Ad = Eigen::Matrix<double, -1, -1>::Zero(n, n);
+    for (int c = 0; c < n; ++c)
+      for (int r = c; r < n; ++r) {
+        const S v = S(r == c ? rng.uniform(0.5, 2.0) : rng.uniform(-1.0, 1.0));
+        A[std::size_t(c) * std::size_t(n) + std::size_t(r)] = v;
+        Ad(r, c) = double(v);
+      }
+    const std::vector<S> A0 = A;
+    validation::detail::buildInformation(MatrixView<S>{A.data(), n, n, n});
+    const Eigen::Matrix<double, -1, -1> Lref = Ad.transpose() * Ad;
+    const double tol = std::is_same<S, float>::value ? 1e-4 : 1e-12;
+    for (int j = 0; j < n; ++j)
+      for (int i = j; i < n; ++i) {
+        const S got = A[std::size_t(j) * std::size_t(n) + std::size_t(i)];
+        const S want = orderedEntry(A0, n, i, j);
+        REQUIRE(std::memcmp(&got, &want, sizeof(S)) == 0);  // bit for bit
+        CHECK(std::abs(double(got) - Lref(i, j)) <= tol * (1.0 + std::abs(Lref(i, j))));
+        const S mirrored = A[std::size_t(i) * std::size_t(n) + std::size_t(j)];
+        CHECK(std::memcmp(&got, &mirrored, sizeof(S)) == 0);  // symmetric exactly
+        ++checked;
+      }
+  }
+  CHECK(checked == 23408);  // sum over n = 2, 4, ..., 64 of n (n + 1) / 2
+}
+
+}  // namespace
+
+TEST_CASE("the information form L = C^-T C^-1: Eigen's product, and each entry summed in its "
+          "documented order bit for bit") {
+  checkInformation<double>();
+  checkInformation<float>();
 }
