@@ -23,7 +23,6 @@
 #include <didslam/validation.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -31,10 +30,11 @@
 #include <memory>
 #include <vector>
 
-// The problem generator is shared with the tests (test-side code, heap allowed).
-#include "../../tests/validation/problem_generator.hpp"
+// The problem generator (shared with the tests), the mix's draw and the timing.
+#include "validation_bench_util.hpp"
 
 using namespace didslam;
+using didslam::bench::quantile;
 using didslam::test::GeneratedProblem;
 using didslam::test::GeneratorOptions;
 using didslam::test::ProblemRng;
@@ -62,32 +62,17 @@ template <typename ConfigT>
 Sample timeOne(BatchValidator<ConfigT>& v, ValidationMethod method,
                const Eigen::Matrix<typename ConfigT::Scalar, -1, -1>& S,
                const Eigen::Matrix<typename ConfigT::Scalar, -1, 1>& g) {
-  using Clock = std::chrono::steady_clock;
   using Scalar = typename ConfigT::Scalar;
   const ConstMatrixView<Scalar> view(S.data(), int(S.rows()), int(S.cols()), int(S.rows()));
   std::uint8_t accepted[ConfigT::kMaxPairs];
   ValidationResult<Scalar> res;
   Sample s;
-  // Best of kWindows windows of >= 300 us each (or gFixedReps calls when
-  // set, for instruction counting): the minimum resists other processes on
-  // a shared machine better than the mean.
-  constexpr int kWindows = 5;
-  double best = 1e300;
-  for (int w = 0; w < (gFixedReps > 0 ? 1 : kWindows); ++w) {
-    int reps = 0;
-    const auto start = Clock::now();
-    double elapsed = 0.0;
-    do {
-      if (!ok(v.validate(method, view, g.data(), accepted, &res))) {
-        std::fprintf(stderr, "validation failed\n");
-        std::exit(1);
-      }
-      ++reps;
-      elapsed = std::chrono::duration<double, std::micro>(Clock::now() - start).count();
-    } while (gFixedReps > 0 ? reps < gFixedReps : (elapsed < 300.0 && reps < 100000));
-    best = std::min(best, elapsed / reps);
+  s.us = bench::bestOfWindowsUs(
+      [&] { return ok(v.validate(method, view, g.data(), accepted, &res)); }, gFixedReps);
+  if (s.us < 0.0) {
+    std::fprintf(stderr, "validation failed\n");
+    std::exit(1);
   }
-  s.us = best;
   s.evaluated = double(res.evaluated);
   s.leaves = double(res.leaves);
   s.r = res.r;
@@ -161,12 +146,6 @@ void runTable(int problems, int onlyM, int onlyR) {
   }
 }
 
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const size_t i = size_t(q * double(v.size() - 1) + 0.5);
-  return v[std::min(i, v.size() - 1)];
-}
-
 template <typename ConfigT>
 void runMix(int m, int rMax, int problems) {
   using Scalar = typename ConfigT::Scalar;
@@ -179,7 +158,7 @@ void runMix(int m, int rMax, int problems) {
   const ValidationMethod methods[] = {ValidationMethod::kHohct, ValidationMethod::kOnePointRansac,
                                       ValidationMethod::kJcbb};
   constexpr int kMethods = 3;
-  ProblemRng rng(777u * m + rMax);
+  ProblemRng rng(bench::mixSeed(m, rMax));
   GeneratorOptions go;
   go.outlier_min_sigma = gOutlierMin;
   go.outlier_max_sigma = gOutlierMax;
@@ -187,8 +166,7 @@ void runMix(int m, int rMax, int problems) {
   std::vector<int> found[kMethods];
   int cut[kMethods] = {};
   for (int p = 0; p < problems; ++p) {
-    const int planted = rng.uniformInt(0, rMax);
-    const GeneratedProblem gp = test::generateProblem(rng, m, planted, go);
+    const GeneratedProblem gp = bench::drawMixProblem(rng, m, rMax, go);
     const Eigen::Matrix<Scalar, -1, -1> S = gp.S.cast<Scalar>();
     const Eigen::Matrix<Scalar, -1, 1> g = gp.g.cast<Scalar>();
     for (int k = 0; k < kMethods; ++k) {
