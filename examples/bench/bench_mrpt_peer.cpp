@@ -117,82 +117,58 @@ MrptProblem toMrpt(const GeneratedProblem& gp) {
 
 double ratio(double num, double den) { return den > 0.0 ? num / den : 0.0; }
 
-template <typename ConfigT>
-int run(int m, int rMax, int problems, const GeneratorOptions& go) {
-  using Scalar = typename ConfigT::Scalar;
-  auto v = std::make_unique<BatchValidator<ConfigT>>();  // large: not on the stack
-  const ValidationOptions& o = v->options();
-  std::printf("didslam_bench_mrpt_peer: m=%d planted r uniform in 0..%d, %d problems (the seeds of "
-              "didslam_bench_validation --mix %d %d %d), didslam scalar=%s, MRPT %d.%d.%d double\n",
-              m, rMax, problems, m, rMax, problems, sizeof(Scalar) == 8 ? "double" : "float",
-              (MRPT_VERSION >> 8) & 0xf, (MRPT_VERSION >> 4) & 0xf, MRPT_VERSION & 0xf);
-  std::printf("tau=%.2f r_max=%d outliers=%.1f..%.1f sigma; chi2(2, tau): didslam %.6f, MRPT "
-              "chi2inv %.6f; MRPT: assocJCBB, metricMaha, grid step %g x the largest sigma\n",
-              o.confidence, o.max_rejected, go.outlier_min_sigma, go.outlier_max_sigma,
-              double(v->threshold(2)), mrpt::math::chi2inv(o.confidence, 2), gGridStepSigmas);
+// Problems on which two methods accepted the same set.
+int countEqual(const Column& a, const Column& b) {
+  int n = 0;
+  for (size_t p = 0; p < a.accepted.size(); ++p) n += a.accepted[p] == b.accepted[p] ? 1 : 0;
+  return n;
+}
 
-  Column didslamCols[kMethodCount], mrptCols[kMrptCount];
-  std::vector<double> mrptNodes;
-  int crossAssociations = 0;  // MRPT pairing observation i with another prediction
-  ProblemRng rng(bench::mixSeed(m, rMax));
-  std::uint8_t accepted[ConfigT::kMaxPairs];
-  for (int p = 0; p < problems; ++p) {
-    const GeneratedProblem gp = bench::drawMixProblem(rng, m, rMax, go);
-    const Eigen::Matrix<Scalar, -1, -1> S = gp.S.cast<Scalar>();
-    const Eigen::Matrix<Scalar, -1, 1> g = gp.g.cast<Scalar>();
-    const ConstMatrixView<Scalar> view(S.data(), int(S.rows()), int(S.cols()), int(S.rows()));
-    for (int k = 0; k < kMethodCount; ++k) {
-      ValidationResult<Scalar> res;
-      const double us = bench::bestOfWindowsUs(
-          [&] { return ok(v->validate(kMethods[k], view, g.data(), accepted, &res)); }, 0);
-      if (us < 0.0) {
-        std::fprintf(stderr, "didslam_bench_mrpt_peer: %s failed on problem %d\n",
-                     toString(kMethods[k]), p);
-        return 1;
-      }
-      didslamCols[k].us.push_back(us);
-      didslamCols[k].r.push_back(res.r);
-      didslamCols[k].accepted.emplace_back(accepted, accepted + m);
+// MRPT, with and without its KD-tree, on problem p: appends to cols[k];
+// nodes and cross (observations paired with another pair's prediction) from
+// the KD-tree run. False when MRPT throws.
+bool timeMrpt(const MrptProblem& mp, int m, double confidence, int p, Column* cols,
+              std::vector<double>* nodes, int* cross) {
+  for (int k = 0; k < kMrptCount; ++k) {
+    mrpt::slam::TDataAssociationResults res;
+    const double us = bench::bestOfWindowsUs(
+        [&] {
+          try {
+            mrpt::slam::data_association_full_covariance(mp.Z, mp.Y, mp.C, res,
+                                                         mrpt::slam::assocJCBB,
+                                                         mrpt::slam::metricMaha, confidence,
+                                                         kMrptKdTree[k]);
+          } catch (const std::exception& e) {
+            std::fprintf(stderr, "MRPT: %s\n", e.what());
+            return false;
+          }
+          return true;
+        },
+        0);
+    if (us < 0.0) {
+      std::fprintf(stderr, "didslam_bench_mrpt_peer: %s failed on problem %d\n", kMrptNames[k], p);
+      return false;
     }
-    const MrptProblem mp = toMrpt(gp);
-    for (int k = 0; k < kMrptCount; ++k) {
-      mrpt::slam::TDataAssociationResults res;
-      const double us = bench::bestOfWindowsUs(
-          [&] {
-            try {
-              mrpt::slam::data_association_full_covariance(
-                  mp.Z, mp.Y, mp.C, res, mrpt::slam::assocJCBB, mrpt::slam::metricMaha,
-                  o.confidence, kMrptKdTree[k]);
-            } catch (const std::exception& e) {
-              std::fprintf(stderr, "MRPT: %s\n", e.what());
-              return false;
-            }
-            return true;
-          },
-          0);
-      if (us < 0.0) {
-        std::fprintf(stderr, "didslam_bench_mrpt_peer: %s failed on problem %d\n", kMrptNames[k],
-                     p);
-        return 1;
+    std::vector<std::uint8_t> mine(m, 0);
+    int acceptedCount = 0;
+    for (const auto& [obs, pred] : res.associations) {
+      if (obs == pred) {
+        mine[obs] = 1;
+        ++acceptedCount;
+      } else if (k == 0) {
+        ++*cross;
       }
-      std::vector<std::uint8_t> mine(m, 0);
-      int acceptedCount = 0;
-      for (const auto& [obs, pred] : res.associations) {
-        if (obs == pred) {
-          mine[obs] = 1;
-          ++acceptedCount;
-        } else if (k == 0) {
-          ++crossAssociations;
-        }
-      }
-      mrptCols[k].us.push_back(us);
-      mrptCols[k].r.push_back(m - acceptedCount);
-      mrptCols[k].accepted.push_back(std::move(mine));
-      if (k == 0) mrptNodes.push_back(double(res.nNodesExploredInJCBB));
     }
+    cols[k].us.push_back(us);
+    cols[k].r.push_back(m - acceptedCount);
+    cols[k].accepted.push_back(std::move(mine));
+    if (k == 0) nodes->push_back(double(res.nNodesExploredInJCBB));
   }
+  return true;
+}
 
-  // Times, ratios, r found.
+// Times, the ratios MRPT / method, r found.
+void printTimes(const Column* didslamCols, const Column* mrptCols) {
   std::printf("\n%-10s | %8s %8s %8s %8s | %-21s | %-21s | %s\n", "method", "median", "p90", "p99",
               "worst", "mrpt_kd/: med wst min", "mrpt_nokd/: med wst min",
               "problems with r = 0/1/2/3/4+");
@@ -219,42 +195,66 @@ int run(int m, int rMax, int problems, const GeneratorOptions& go) {
   for (int k = 0; k < kMrptCount; ++k) printRow(kMrptNames[k], mrptCols[k]);
   std::printf("(med, wst: ratio of the medians, of the worsts; min: the smallest per-problem "
               "ratio)\n");
+}
 
-  // Agreement of the accepted sets.
+// How often the accepted sets agree (kMethods: onepoint, hohct, jcbb, ic).
+void printAgreement(const Column* didslamCols, const Column* mrptCols, int problems,
+                    const std::vector<double>& mrptNodes, int crossAssociations) {
   std::printf("\naccepted set equal to MRPT's (problems of %d):", problems);
-  for (int k = 0; k < kMethodCount; ++k) {
-    int same[kMrptCount] = {};
-    for (int j = 0; j < kMrptCount; ++j)
-      for (int p = 0; p < problems; ++p)
-        same[j] += didslamCols[k].accepted[p] == mrptCols[j].accepted[p] ? 1 : 0;
-    std::printf("%s %s %d (kd) %d (nokd)", k ? "," : "", toString(kMethods[k]), same[0], same[1]);
-  }
-  int kdSame = 0;
-  for (int p = 0; p < problems; ++p)
-    kdSame += mrptCols[0].accepted[p] == mrptCols[1].accepted[p] ? 1 : 0;
-  std::printf("; mrpt_kd = mrpt_nokd %d\n", kdSame);
+  for (int k = 0; k < kMethodCount; ++k)
+    std::printf("%s %s %d (kd) %d (nokd)", k ? "," : "", toString(kMethods[k]),
+                countEqual(didslamCols[k], mrptCols[0]), countEqual(didslamCols[k], mrptCols[1]));
+  std::printf("; mrpt_kd = mrpt_nokd %d\n", countEqual(mrptCols[0], mrptCols[1]));
   std::printf("hohct = jcbb (didslam) %d, onepoint = hohct %d, onepoint = jcbb %d\n",
-              [&] {
-                int n = 0;
-                for (int p = 0; p < problems; ++p)
-                  n += didslamCols[1].accepted[p] == didslamCols[2].accepted[p] ? 1 : 0;
-                return n;
-              }(),
-              [&] {
-                int n = 0;
-                for (int p = 0; p < problems; ++p)
-                  n += didslamCols[0].accepted[p] == didslamCols[1].accepted[p] ? 1 : 0;
-                return n;
-              }(),
-              [&] {
-                int n = 0;
-                for (int p = 0; p < problems; ++p)
-                  n += didslamCols[0].accepted[p] == didslamCols[2].accepted[p] ? 1 : 0;
-                return n;
-              }());
+              countEqual(didslamCols[1], didslamCols[2]), countEqual(didslamCols[0], didslamCols[1]),
+              countEqual(didslamCols[0], didslamCols[2]));
   std::printf("MRPT: observations paired with another pair's prediction %d; JCBB nodes explored "
               "median %.0f, worst %.0f\n",
               crossAssociations, quantile(mrptNodes, 0.5), quantile(mrptNodes, 1.0));
+}
+
+template <typename ConfigT>
+int run(int m, int rMax, int problems, const GeneratorOptions& go) {
+  using Scalar = typename ConfigT::Scalar;
+  auto v = std::make_unique<BatchValidator<ConfigT>>();  // large: not on the stack
+  const ValidationOptions& o = v->options();
+  std::printf("didslam_bench_mrpt_peer: m=%d planted r uniform in 0..%d, %d problems (the seeds of "
+              "didslam_bench_validation --mix %d %d %d), didslam scalar=%s, MRPT %d.%d.%d double\n",
+              m, rMax, problems, m, rMax, problems, sizeof(Scalar) == 8 ? "double" : "float",
+              (MRPT_VERSION >> 8) & 0xf, (MRPT_VERSION >> 4) & 0xf, MRPT_VERSION & 0xf);
+  std::printf("tau=%.2f r_max=%d outliers=%.1f..%.1f sigma; chi2(2, tau): didslam %.6f, MRPT "
+              "chi2inv %.6f; MRPT: assocJCBB, metricMaha, grid step %g x the largest sigma\n",
+              o.confidence, o.max_rejected, go.outlier_min_sigma, go.outlier_max_sigma,
+              double(v->threshold(2)), mrpt::math::chi2inv(o.confidence, 2), gGridStepSigmas);
+
+  Column didslamCols[kMethodCount], mrptCols[kMrptCount];
+  std::vector<double> mrptNodes;
+  int crossAssociations = 0;
+  ProblemRng rng(bench::mixSeed(m, rMax));
+  std::uint8_t accepted[ConfigT::kMaxPairs];
+  for (int p = 0; p < problems; ++p) {
+    const GeneratedProblem gp = bench::drawMixProblem(rng, m, rMax, go);
+    const Eigen::Matrix<Scalar, -1, -1> S = gp.S.cast<Scalar>();
+    const Eigen::Matrix<Scalar, -1, 1> g = gp.g.cast<Scalar>();
+    const ConstMatrixView<Scalar> view(S.data(), int(S.rows()), int(S.cols()), int(S.rows()));
+    for (int k = 0; k < kMethodCount; ++k) {
+      ValidationResult<Scalar> res;
+      const double us = bench::bestOfWindowsUs(
+          [&] { return ok(v->validate(kMethods[k], view, g.data(), accepted, &res)); }, 0);
+      if (us < 0.0) {
+        std::fprintf(stderr, "didslam_bench_mrpt_peer: %s failed on problem %d\n",
+                     toString(kMethods[k]), p);
+        return 1;
+      }
+      didslamCols[k].us.push_back(us);
+      didslamCols[k].r.push_back(res.r);
+      didslamCols[k].accepted.emplace_back(accepted, accepted + m);
+    }
+    if (!timeMrpt(toMrpt(gp), m, o.confidence, p, mrptCols, &mrptNodes, &crossAssociations))
+      return 1;
+  }
+  printTimes(didslamCols, mrptCols);
+  printAgreement(didslamCols, mrptCols, problems, mrptNodes, crossAssociations);
   return 0;
 }
 
