@@ -120,35 +120,75 @@ constexpr bool kVectorisedSweeps = false;
 constexpr bool kVectorisedSweeps = true;
 #endif
 
-// Rows 0 and 1 of X_j = C^-1 L_Pj for every j >= first below the first pair
-// a of a prefix (columns 2a, 2a+1 of L; C's rows 0, 1 are a's factor):
-// x<k>_<l> is row l of column k of X_j, kept in four arrays of the
-// capacity. They are the same for every prefix that starts with a, so level 3
-// computes them once per a instead of once per leaf.
+// What the first pair a of a level-3 prefix gives every leaf j >= first
+// below it (columns 2a, 2a+1 of L; C's rows 0, 1 are a's factor, yP's
+// entries 0, 1 its C^-1 w_a): rows 0 and 1 of X_j = C^-1 L_Pj, x<k>_<l> row l
+// of column k, and the Schur terms of Z_j and r_j after those two rows'
+// downdates (s00, s10, s11 from L_jj, r0, r1 from w_j), one array each. They
+// are the same for every prefix that starts with a, so level 3 computes them
+// once per a instead of once per leaf.
 template <typename S>
 struct PrefixRows01 {
   S* x0_0;
   S* x0_1;
   S* x1_0;
   S* x1_1;
+  S* s00;
+  S* s10;
+  S* s11;
+  S* r0;
+  S* r1;
 };
 
+// One row (u0, u1) of X_j taken out of the Schur terms, as sweepLeaves does
+// row by row.
 template <typename S>
-void fillPrefixRows01(ConstMatrixView<S> L, const int* prefixRows, const S* invDiag,
-                      ConstMatrixView<S> C, int m, int first, const PrefixRows01<S>& X) {
+inline void downdateRow(S u0, S u1, S yl, S* s00, S* s10, S* s11, S* r0, S* r1) {
+  *s00 -= u0 * u0;
+  *s10 -= u1 * u0;
+  *s11 -= u1 * u1;
+  *r0 -= u0 * yl;
+  *r1 -= u1 * yl;
+}
+
+template <typename S>
+void fillPrefixRows01(ConstMatrixView<S> L, const S* w0, const S* w1, const PairBlocks<S>& Ljj,
+                      const int* prefixRows, const S* invDiag, ConstMatrixView<S> C,
+                      const S* yP, int m, int first, const PrefixRows01<S>& X) {
   const S* __restrict col0 = &L(0, prefixRows[0]);
   const S* __restrict col1 = &L(0, prefixRows[1]);
+  const S* __restrict l00 = Ljj.l00;
+  const S* __restrict l10 = Ljj.l10;
+  const S* __restrict l11 = Ljj.l11;
+  const S* __restrict wa = w0;
+  const S* __restrict wb = w1;
   const S c10 = C(1, 0), inv0 = invDiag[0], inv1 = invDiag[1];
+  const S y0 = yP[0], y1 = yP[1];
   S* __restrict x00 = X.x0_0;
   S* __restrict x01 = X.x0_1;
   S* __restrict x10 = X.x1_0;
   S* __restrict x11 = X.x1_1;
+  S* __restrict z00 = X.s00;
+  S* __restrict z10 = X.s10;
+  S* __restrict z11 = X.s11;
+  S* __restrict zr0 = X.r0;
+  S* __restrict zr1 = X.r1;
   for (int j = first; j < m; ++j) {
-    const S a0 = col0[2 * j] * inv0, a1 = col0[2 * j + 1] * inv0;
-    x00[j] = a0;
-    x10[j] = a1;
-    x01[j] = (col1[2 * j] - c10 * a0) * inv1;
-    x11[j] = (col1[2 * j + 1] - c10 * a1) * inv1;
+    const S p0 = col0[2 * j] * inv0, e0 = col0[2 * j + 1] * inv0;
+    const S p1 = (col1[2 * j] - c10 * p0) * inv1;
+    const S e1 = (col1[2 * j + 1] - c10 * e0) * inv1;
+    x00[j] = p0;
+    x10[j] = e0;
+    x01[j] = p1;
+    x11[j] = e1;
+    S s00 = l00[j], s10 = l10[j], s11 = l11[j], r0 = wa[j], r1 = wb[j];
+    downdateRow(p0, e0, y0, &s00, &s10, &s11, &r0, &r1);
+    downdateRow(p1, e1, y1, &s00, &s10, &s11, &r0, &r1);
+    z00[j] = s00;
+    z10[j] = s10;
+    z11[j] = s11;
+    zr0[j] = r0;
+    zr1[j] = r1;
   }
 }
 
@@ -182,6 +222,11 @@ void sweepLeavesVectorised(ConstMatrixView<S> L, const S* w0, const S* w1,
   const S* __restrict x01 = X.x0_1;
   const S* __restrict x10 = X.x1_0;
   const S* __restrict x11 = X.x1_1;
+  const S* __restrict z00 = X.s00;
+  const S* __restrict z10 = X.s10;
+  const S* __restrict z11 = X.s11;
+  const S* __restrict zr0 = X.r0;
+  const S* __restrict zr1 = X.r1;
   // The prefix factor's entries this sweep reads (kRows = 2 uses c10 and
   // yP[0..1] only).
   const S c10 = C(1, 0);
@@ -192,42 +237,35 @@ void sweepLeavesVectorised(ConstMatrixView<S> L, const S* w0, const S* w1,
   const S invA = invDiag[kRows - 2], invB = invDiag[kRows - 1];
   const S y0 = yP[0], y1 = yP[1];
   const S yA = yP[kRows - 2], yB = yP[kRows - 1];
-  constexpr int kChunk = 32;  // one chunk for up to 32 leaves; 768 B of stack in double
-  S q[kChunk], pivot0[kChunk], pivot1[kChunk];
+  constexpr int kChunk = 32;  // one chunk for up to 32 leaves; 512 B of stack in double
+  S d2s[kChunk], pivot[kChunk];
+  // The level's best so far, kept here (not through the pointers, which the
+  // compiler must reload after every store) and written back at the end.
+  bool foundHere = *found;
+  S best = *bestD2;
+  int bestJ = -1;
+  std::int64_t computed = 0;
   for (int j0 = first; j0 < m; j0 += kChunk) {
     const int len = m - j0 < kChunk ? m - j0 : kChunk;
     for (int t = 0; t < len; ++t) {
       const int j = j0 + t;
-      S s00 = l00[j], s10 = l10[j], s11 = l11[j];
-      S r0 = wa[j], r1 = wb[j];
-      // One row (u0, u1) of X_j taken out of the Schur terms, as sweepLeaves
-      // does row by row.
-      auto downdate = [&](S u0, S u1, S yl) {
-        s00 -= u0 * u0;
-        s10 -= u1 * u0;
-        s11 -= u1 * u1;
-        r0 -= u0 * yl;
-        r1 -= u1 * yl;
-      };
-      S p0, p1;  // rows 0, 1 of the first column of X_j
-      S e0, e1;  // ... of the second
+      S s00, s10, s11, r0, r1;  // the Schur terms of Z_j and r_j
+      S p0, p1;                 // rows 0, 1 of the first column of X_j
+      S e0, e1;                 // ... of the second
       if (kRows == 2) {
+        s00 = l00[j], s10 = l10[j], s11 = l11[j], r0 = wa[j], r1 = wb[j];
         p0 = colA[2 * j] * inv0;
         e0 = colA[2 * j + 1] * inv0;
-      } else {
-        p0 = x00[j];
-        e0 = x10[j];
-      }
-      downdate(p0, e0, y0);
-      if (kRows == 2) {
+        downdateRow(p0, e0, y0, &s00, &s10, &s11, &r0, &r1);
         p1 = (colB[2 * j] - c10 * p0) * inv1;
         e1 = (colB[2 * j + 1] - c10 * e0) * inv1;
-      } else {
+        downdateRow(p1, e1, y1, &s00, &s10, &s11, &r0, &r1);
+      } else {  // rows 0, 1 and their downdates from the first pair
+        s00 = z00[j], s10 = z10[j], s11 = z11[j], r0 = zr0[j], r1 = zr1[j];
+        p0 = x00[j];
+        e0 = x10[j];
         p1 = x01[j];
         e1 = x11[j];
-      }
-      downdate(p1, e1, y1);
-      if (kRows == 4) {
         S a0 = colA[2 * j], a1 = colA[2 * j + 1];
         a0 -= c20 * p0;
         a1 -= c20 * e0;
@@ -235,7 +273,7 @@ void sweepLeavesVectorised(ConstMatrixView<S> L, const S* w0, const S* w1,
         a1 -= c21 * e1;
         a0 *= invA;
         a1 *= invA;
-        downdate(a0, a1, yA);
+        downdateRow(a0, a1, yA, &s00, &s10, &s11, &r0, &r1);
         S b0 = colB[2 * j], b1 = colB[2 * j + 1];
         b0 -= c30 * p0;
         b1 -= c30 * e0;
@@ -245,27 +283,33 @@ void sweepLeavesVectorised(ConstMatrixView<S> L, const S* w0, const S* w1,
         b1 -= c32 * a1;
         b0 *= invB;
         b1 *= invB;
-        downdate(b0, b1, yB);
+        downdateRow(b0, b1, yB, &s00, &s10, &s11, &r0, &r1);
       }
       // detail::quadForm2, without its branches.
       const S c = s10 / s00;
       const S e11 = s11 - c * s10;
       const S u1 = r1 - c * r0;
-      q[t] = r0 * r0 / s00 + u1 * u1 / e11;
-      pivot0[t] = s00;
-      pivot1[t] = e11;
+      const S q = r0 * r0 / s00 + u1 * u1 / e11;
+      d2s[t] = d2Full - (removedP + q);  // the downdate
+      // One number for both pivots: positive iff both are (a NaN s00 is not).
+      pivot[t] = s00 > S(0) ? e11 : s00;
     }
     for (int t = 0; t < len; ++t) {
-      if (!(pivot0[t] > S(0)) || !(pivot1[t] > S(0))) continue;  // numerically singular
-      ++*leaves;
-      const S d2 = d2Full - (removedP + q[t]);  // the downdate
-      if (!*found || d2 < *bestD2) {
-        *found = true;
-        *bestD2 = d2;
-        for (int a = 0; a < kRows / 2; ++a) ws.best_index[a] = prefix[a];
-        ws.best_index[kRows / 2] = j0 + t;
+      if (!(pivot[t] > S(0))) continue;  // numerically singular, as detail::quadForm2
+      ++computed;
+      if (!foundHere || d2s[t] < best) {
+        foundHere = true;
+        best = d2s[t];
+        bestJ = j0 + t;
       }
     }
+  }
+  *leaves += computed;
+  if (bestJ >= 0) {
+    *found = true;
+    *bestD2 = best;
+    for (int a = 0; a < kRows / 2; ++a) ws.best_index[a] = prefix[a];
+    ws.best_index[kRows / 2] = bestJ;
   }
 }
 
@@ -280,14 +324,26 @@ void sweepLeavesVectorised(ConstMatrixView<S> L, const S* w0, const S* w1,
 // bound (boundedLevelOne).
 template <bool kVectorised, typename S>
 std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& Ljj, int m,
-                         int level, S d2Full, const Workspace<S>& ws, S* bestD2) {
+                         int level, S d2Full, S* upper, const Workspace<S>& ws, S* bestD2) {
   const int ld = 2 * kMaxRejectDepth;
   const MatrixView<S> C{ws.depth_factor, ld, ld, ld};
   S t0[2 * kMaxRejectDepth];
   S t1[2 * kMaxRejectDepth];
-  // Level 3's rows 0, 1 of X_j per first pair, in vec_c and vec_d (free
-  // during the level search).
-  const PrefixRows01<S> X{ws.vec_c, ws.vec_c + ws.capacity, ws.vec_d, ws.vec_d + ws.capacity};
+  // What level 3's first pair gives its leaves: rows 0, 1 of X_j in vec_c
+  // and vec_d (free during the level search), the Schur terms in five
+  // arrays of `upper`, L's strict upper triangle (validateHohct; null when m
+  // is too small to hold them: then the generic sweep).
+  const int n = 2 * m;
+  const bool level3Vectorised = kVectorised && upper != nullptr;
+  const PrefixRows01<S> X{ws.vec_c,
+                          ws.vec_c + ws.capacity,
+                          ws.vec_d,
+                          ws.vec_d + ws.capacity,
+                          upper,
+                          upper == nullptr ? nullptr : upper + n,
+                          upper == nullptr ? nullptr : upper + 2 * n,
+                          upper == nullptr ? nullptr : upper + 3 * n,
+                          upper == nullptr ? nullptr : upper + 4 * n};
   // w by component (validateHohct splits it into vec_a for levels >= 2).
   const S* w0 = ws.vec_a;
   const S* w1 = ws.vec_a + ws.capacity;
@@ -308,7 +364,7 @@ std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& 
                                  d2Full, removedP, first, index, X, ws, &leaves, &found, bestD2);
         return;
       }
-      if (rows == 4) {
+      if (rows == 4 && level3Vectorised) {
         sweepLeavesVectorised<4>(L, w0, w1, Ljj, m, prefixRows, invDiag, Cc, ws.depth_vec,
                                  d2Full, removedP, first, index, X, ws, &leaves, &found, bestD2);
         return;
@@ -327,12 +383,12 @@ std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& 
       continue;
     }
     const int rows = 2 * d;
-    for (int a = 0; a < d; ++a) {  // gather L_{P,j}
+    for (int a = 0; a < d; ++a) {  // gather L_{P,j} = L_{j,P}^T, L's lower triangle
       const int pa = 2 * index[a];
-      t0[2 * a] = L(pa, 2 * j);
-      t0[2 * a + 1] = L(pa + 1, 2 * j);
-      t1[2 * a] = L(pa, 2 * j + 1);
-      t1[2 * a + 1] = L(pa + 1, 2 * j + 1);
+      t0[2 * a] = L(2 * j, pa);
+      t0[2 * a + 1] = L(2 * j, pa + 1);
+      t1[2 * a] = L(2 * j + 1, pa);
+      t1[2 * a + 1] = L(2 * j + 1, pa + 1);
     }
     PairExtension<S> e;
     if (!detail::extendByPair<S>(C, rows, t0, t1, Ljj.l00[j], Ljj.l10[j], Ljj.l11[j],
@@ -346,8 +402,9 @@ std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& 
     prefixRows[rows + 1] = 2 * j + 1;
     invDiag[rows] = S(1) / e.c00;
     invDiag[rows + 1] = S(1) / e.c11;
-    if (kVectorised && level == 3 && d == 0)
-      fillPrefixRows01(L, prefixRows, invDiag, ConstMatrixView<S>(C), m, j + 1, X);
+    if (level3Vectorised && level == 3 && d == 0)
+      fillPrefixRows01(L, w0, w1, Ljj, prefixRows, invDiag, ConstMatrixView<S>(C), ws.depth_vec,
+                       m, j + 1, X);
     if (d + 1 == prefixSize) {
       sweep(j + 1);
       continue;
@@ -521,8 +578,11 @@ Status hohct(const Problem<S>& problem, const ValidationOptions& options, const 
       haveInformation = true;
     }
     S best = S(0);
+    // Level 3's per-first-pair terms in L's strict upper triangle, rows
+    // 0..m-1 of columns m..m+4 (buildInformation writes the lower only).
+    S* upper = level == 3 && m >= 5 ? &A(0, m) : nullptr;
     const std::int64_t leaves =
-        searchLevel<kVectorised>(ConstMatrixView<S>(A), w, Ljj, m, level, d2, ws, &best);
+        searchLevel<kVectorised>(ConstMatrixView<S>(A), w, Ljj, m, level, d2, upper, ws, &best);
     result->evaluated += leaves;
     result->leaves += leaves;
     completed = level;
@@ -544,6 +604,7 @@ Status hohct(const Problem<S>& problem, const ValidationOptions& options, const 
   // Greedy fallback (flagged), on the information form.
   result->budget_hit = true;
   if (!haveInformation) buildInformation(A);
+  dense::mirrorLowerToUpper(A);  // removePair reads and updates the whole of L
   int active = m;
   S d2Active = d2;
   if (bestLevel >= 1) {

@@ -80,7 +80,9 @@ void levelOneTerms(ConstMatrixView<S> A, const S* y, S* w, const PairBlocks<S>& 
   }
 }
 
-// A = C^-1 (lower) becomes the full symmetric L = C^-T C^-1, in place:
+// A = C^-1 (lower) becomes the lower triangle of L = C^-T C^-1, in place;
+// the strict upper triangle is left as it was (HOHCT's level 3 borrows it,
+// and the greedy fallback mirrors L whole before it reads it):
 // L(i, j) = sum_{k >= i} A(k, i) A(k, j) for i >= j, a dot product of two
 // contiguous columns. Columns are done in pairs j, j+1 and rows i upwards,
 // two rows at a time: a 2x2 tile of L, four dots sharing their loads of
@@ -138,7 +140,6 @@ void buildInformation(MatrixView<S> A) {
     A(i, j) = (S(0) + ai[i] * a0[i]) + S(0);
     A(i, j + 1) = (S(0) + ai[i] * a1[i]) + S(0);
   }
-  dense::mirrorLowerToUpper(A);
 }
 
 // Remove pair j from the active set of the information form (L, w, D²) by a

@@ -396,7 +396,9 @@ void checkInformation() {
   ProblemRng rng(4242u);
   int checked = 0;
   for (int n = 2; n <= 64; n += 2) {
-    std::vector<S> A(std::size_t(n) * std::size_t(n), S(0));
+    // The strict upper triangle a sentinel: read, it would change L; it must
+    // come back as it went in.
+    std::vector<S> A(std::size_t(n) * std::size_t(n), S(7));
     Eigen::Matrix<double, -1, -1> Ad = Eigen::Matrix<double, -1, -1>::Zero(n, n);
     for (int c = 0; c < n; ++c)
       for (int r = c; r < n; ++r) {
@@ -414,8 +416,9 @@ void checkInformation() {
         const S want = orderedEntry(A0, n, i, j);
         REQUIRE(std::memcmp(&got, &want, sizeof(S)) == 0);  // bit for bit
         CHECK(std::abs(double(got) - Lref(i, j)) <= tol * (1.0 + std::abs(Lref(i, j))));
-        const S mirrored = A[std::size_t(i) * std::size_t(n) + std::size_t(j)];
-        CHECK(std::memcmp(&got, &mirrored, sizeof(S)) == 0);  // symmetric exactly
+        if (i > j)  // the strict upper triangle left as it was
+          CHECK(A[std::size_t(i) * std::size_t(n) + std::size_t(j)] ==
+                A0[std::size_t(i) * std::size_t(n) + std::size_t(j)]);
         ++checked;
       }
   }
@@ -424,8 +427,8 @@ void checkInformation() {
 
 }  // namespace
 
-TEST_CASE("the information form L = C^-T C^-1: Eigen's product, and each entry summed in its "
-          "documented order bit for bit") {
+TEST_CASE("the information form L = C^-T C^-1: Eigen's product, each entry summed in its "
+          "documented order bit for bit, the upper triangle untouched") {
   checkInformation<double>();
   checkInformation<float>();
 }
