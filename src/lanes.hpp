@@ -1,6 +1,6 @@
 // Two-lane arithmetic: a pair of scalars added and multiplied lane by lane,
-// one SIMD instruction where the target has one (SSE2, NEON), two scalar
-// operations where it has none. For the sums that must vectorise without the
+// one SIMD instruction where the target has one (SSE2; NEON, in double on
+// AArch64 only), two scalar operations where it has none. For the sums that must vectorise without the
 // compiler reassociating them: each lane is its own partial sum, summed in
 // the order the code writes, so the result is the same bit for bit with or
 // without SIMD. GCC and Clang vector extensions (both compilers the project

@@ -21,8 +21,9 @@
 //
 // Only what a level needs is computed: level 0 needs C alone; level 1 the
 // 2x2 diagonal blocks of L and w, and only for the pairs its bound cannot
-// rule out (below); level 2 and deeper the full L (C^-1 and one more O(m^3)
-// product).
+// rule out (below); level 2 and deeper L's lower triangle (C^-1 and one
+// more O(m^3) product), the strict upper triangle holding what level 3's
+// first pairs give their leaves.
 //
 // Level 1 by bound. Removing pair j lowers D² by q_j = w_j^T (L_jj)^-1 w_j,
 // and (L_jj)^-1 = S_jj|rest, the Schur complement of the other pairs in S,
@@ -64,7 +65,8 @@ using detail::removePair;
 // last step of the downdate, with no factor stored. Updates the level's
 // best. Levels 2 and 3 (rows 2 and 4) take sweepLeavesVectorised instead —
 // the same arithmetic in the same order, laid out for the vectoriser — except
-// in a build optimised for size.
+// in a build optimised for size, and level 3 with m < 5 (too small to hold
+// its first pairs' terms).
 template <typename S>
 void sweepLeaves(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& Ljj, int m, int rows,
                  const int* prefixRows, const S* invDiag, ConstMatrixView<S> C, const S* yP,
@@ -196,7 +198,7 @@ void fillPrefixRows01(ConstMatrixView<S> L, const S* w0, const S* w1, const Pair
 // 4, level 3, rows 0 and 1 of X_j from fillPrefixRows01): each product, sum
 // and quotient is the one sweepLeaves forms, in its order, so the D² are the
 // same bit for bit. A branch-free pass over all the leaves gives each its
-// r_j^T Z_j^-1 r_j and the two pivots of Z_j, and the compiler vectorises it
+// D² and one number for the two pivots of Z_j, and the compiler vectorises it
 // across the leaves; a scalar pass then drops the numerically singular (a
 // pivot not positive, as detail::quadForm2) and keeps the best. Vectorised,
 // the leaves share their divisions, which leaf by leaf were most of a leaf's
@@ -316,7 +318,7 @@ void sweepLeavesVectorised(ConstMatrixView<S> L, const S* w0, const S* w1,
 // One level of Algorithm 8 (HOHCT-Rec): all subsets R of `level` pairs, in
 // lexicographic order, depth-first over the prefixes of level - 1 pairs; the
 // leaves below each prefix are swept by sweepLeaves (sweepLeavesVectorised at
-// levels 2 and 3 when kVectorised). Prefix depth d holds pair index[d] and
+// level 2 when kVectorised, and at level 3 when `upper` holds its terms). Prefix depth d holds pair index[d] and
 // rows 2d, 2d+1 of the Cholesky factor of L_PP (in ws.depth_factor);
 // depth_d2[d + 1] accumulates w_P^T L_PP^-1 w_P. Writes the smallest
 // D²_(all but R) and its R (ws.best_index); returns the leaves. Levels 2 and

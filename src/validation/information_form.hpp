@@ -1,8 +1,8 @@
 // The information form of a factored joint innovation covariance, private
 // to HOHCT (SPEC §5): from S = C C^T, A = C^-1 in place; w = S^-1 g and the
 // 2x2 diagonal blocks of L = S^-1 (what the level sweeps start from; level 1
-// itself is decided by bound, in hohct.cpp); the full L (levels 2 and
-// deeper, and the greedy fallback); and the removal of one pair from the
+// itself is decided by bound, in hohct.cpp); L's lower triangle (levels 2
+// and deeper; the greedy fallback mirrors it whole); and the removal of one pair from the
 // active set by a Schur complement. Every routine works on views of the
 // validator's workspace: no allocation.
 #pragma once
@@ -115,20 +115,15 @@ void buildInformation(MatrixView<S> A) {
       Lanes2<S> q = {S(0), S(0) + ai[i] * a1[i]};  // L(i, j+1)
       Lanes2<S> u = {S(0), S(0)};                  // L(i+1, j)
       Lanes2<S> v = {S(0), S(0)};                  // L(i+1, j+1)
-      int k = i + 1;
-      for (; k + 2 <= n; k += 2) {
+      // i is odd (j even), so k runs over even starts up to n exactly: no
+      // odd tail.
+      for (int k = i + 1; k + 2 <= n; k += 2) {
         const Lanes2<S> x0 = load2(a0 + k), x1 = load2(a1 + k);
         const Lanes2<S> yi = load2(ai + k), yb = load2(bi + k);
         p += yi * x0;
         q += yi * x1;
         u += yb * x0;
         v += yb * x1;
-      }
-      if (k < n) {  // k = n-1: lane 0 of each
-        p[0] += ai[k] * a0[k];
-        q[0] += ai[k] * a1[k];
-        u[0] += bi[k] * a0[k];
-        v[0] += bi[k] * a1[k];
       }
       A(i, j) = p[1] + p[0];
       A(i, j + 1) = q[1] + q[0];
