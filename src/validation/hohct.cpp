@@ -68,7 +68,8 @@ using detail::removePair;
 // in a build optimised for size, and level 3 with m < 5 (too small to hold
 // its first pairs' terms).
 template <typename S>
-void sweepLeaves(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& Ljj, int m, int rows,
+void sweepLeaves(ConstMatrixView<S> L, const S* w0, const S* w1, const PairBlocks<S>& Ljj, int m,
+                 int rows,
                  const int* prefixRows, const S* invDiag, ConstMatrixView<S> C, const S* yP,
                  S d2Full, S removedP, int first, const int* prefix, const Workspace<S>& ws,
                  std::int64_t* leaves, bool* found, S* bestD2) {
@@ -82,7 +83,7 @@ void sweepLeaves(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& Ljj, int
       x1[l] = col[2 * j + 1];
     }
     S s00 = Ljj.l00[j], s10 = Ljj.l10[j], s11 = Ljj.l11[j];
-    S r0 = w[2 * j], r1 = w[2 * j + 1];
+    S r0 = w0[j], r1 = w1[j];
     for (int l = 0; l < rows; ++l) {  // X = C^-1 L_Pj, and the Schur terms on the fly
       S a0 = x0[l], a1 = x1[l];
       for (int k = 0; k < l; ++k) {
@@ -153,6 +154,30 @@ inline void downdateRow(S u0, S u1, S yl, S* s00, S* s10, S* s11, S* r0, S* r1) 
   *r1 -= u1 * yl;
 }
 
+// Rows 0 and 1 of X_j below a first pair (its columns col0, col1 of L, its
+// factor's c10 and reciprocal pivots inv0, inv1, its C^-1 w in y0, y1) and
+// the Schur terms after their two downdates, from L_jj and w_j: what every
+// leaf j below that pair starts from.
+template <typename S>
+struct FirstPairRows {
+  S p0, e0, p1, e1;        ///< rows 0, 1 of X_j's two columns
+  S s00, s10, s11, r0, r1;  ///< Z_j and r_j after those rows
+};
+
+template <typename S>
+inline FirstPairRows<S> firstPairRows(const S* col0, const S* col1, int j, S c10, S inv0, S inv1,
+                                      S y0, S y1, S l00, S l10, S l11, S w0, S w1) {
+  FirstPairRows<S> f;
+  f.p0 = col0[2 * j] * inv0;
+  f.e0 = col0[2 * j + 1] * inv0;
+  f.p1 = (col1[2 * j] - c10 * f.p0) * inv1;
+  f.e1 = (col1[2 * j + 1] - c10 * f.e0) * inv1;
+  f.s00 = l00, f.s10 = l10, f.s11 = l11, f.r0 = w0, f.r1 = w1;
+  downdateRow(f.p0, f.e0, y0, &f.s00, &f.s10, &f.s11, &f.r0, &f.r1);
+  downdateRow(f.p1, f.e1, y1, &f.s00, &f.s10, &f.s11, &f.r0, &f.r1);
+  return f;
+}
+
 template <typename S>
 void fillPrefixRows01(ConstMatrixView<S> L, const S* w0, const S* w1, const PairBlocks<S>& Ljj,
                       const int* prefixRows, const S* invDiag, ConstMatrixView<S> C,
@@ -176,21 +201,17 @@ void fillPrefixRows01(ConstMatrixView<S> L, const S* w0, const S* w1, const Pair
   S* __restrict zr0 = X.r0;
   S* __restrict zr1 = X.r1;
   for (int j = first; j < m; ++j) {
-    const S p0 = col0[2 * j] * inv0, e0 = col0[2 * j + 1] * inv0;
-    const S p1 = (col1[2 * j] - c10 * p0) * inv1;
-    const S e1 = (col1[2 * j + 1] - c10 * e0) * inv1;
-    x00[j] = p0;
-    x10[j] = e0;
-    x01[j] = p1;
-    x11[j] = e1;
-    S s00 = l00[j], s10 = l10[j], s11 = l11[j], r0 = wa[j], r1 = wb[j];
-    downdateRow(p0, e0, y0, &s00, &s10, &s11, &r0, &r1);
-    downdateRow(p1, e1, y1, &s00, &s10, &s11, &r0, &r1);
-    z00[j] = s00;
-    z10[j] = s10;
-    z11[j] = s11;
-    zr0[j] = r0;
-    zr1[j] = r1;
+    const FirstPairRows<S> f =
+        firstPairRows(col0, col1, j, c10, inv0, inv1, y0, y1, l00[j], l10[j], l11[j], wa[j], wb[j]);
+    x00[j] = f.p0;
+    x10[j] = f.e0;
+    x01[j] = f.p1;
+    x11[j] = f.e1;
+    z00[j] = f.s00;
+    z10[j] = f.s10;
+    z11[j] = f.s11;
+    zr0[j] = f.r0;
+    zr1[j] = f.r1;
   }
 }
 
@@ -229,15 +250,14 @@ void sweepLeavesVectorised(ConstMatrixView<S> L, const S* w0, const S* w1,
   const S* __restrict z11 = X.s11;
   const S* __restrict zr0 = X.r0;
   const S* __restrict zr1 = X.r1;
-  // The prefix factor's entries this sweep reads (kRows = 2 uses c10 and
-  // yP[0..1] only).
-  const S c10 = C(1, 0);
+  // The prefix factor's entries this sweep reads: its last pair's (A, B)
+  // reciprocal pivots and C^-1 w entries, and c10 (kRows = 2) or the rows
+  // 2, 3 of C (kRows = 4).
+  const S c10 = kRows == 2 ? C(1, 0) : S(0);
   const S c20 = kRows == 4 ? C(2, 0) : S(0), c21 = kRows == 4 ? C(2, 1) : S(0);
   const S c30 = kRows == 4 ? C(3, 0) : S(0), c31 = kRows == 4 ? C(3, 1) : S(0);
   const S c32 = kRows == 4 ? C(3, 2) : S(0);
-  const S inv0 = invDiag[0], inv1 = invDiag[1];
   const S invA = invDiag[kRows - 2], invB = invDiag[kRows - 1];
-  const S y0 = yP[0], y1 = yP[1];
   const S yA = yP[kRows - 2], yB = yP[kRows - 1];
   constexpr int kChunk = 32;  // one chunk for up to 32 leaves; 512 B of stack in double
   S d2s[kChunk], pivot[kChunk];
@@ -254,33 +274,33 @@ void sweepLeavesVectorised(ConstMatrixView<S> L, const S* w0, const S* w1,
       S s00, s10, s11, r0, r1;  // the Schur terms of Z_j and r_j
       S p0, p1;                 // rows 0, 1 of the first column of X_j
       S e0, e1;                 // ... of the second
-      if (kRows == 2) {
-        s00 = l00[j], s10 = l10[j], s11 = l11[j], r0 = wa[j], r1 = wb[j];
-        p0 = colA[2 * j] * inv0;
-        e0 = colA[2 * j + 1] * inv0;
-        downdateRow(p0, e0, y0, &s00, &s10, &s11, &r0, &r1);
-        p1 = (colB[2 * j] - c10 * p0) * inv1;
-        e1 = (colB[2 * j + 1] - c10 * e0) * inv1;
-        downdateRow(p1, e1, y1, &s00, &s10, &s11, &r0, &r1);
+      if (kRows == 2) {  // the prefix is the first pair
+        const FirstPairRows<S> f = firstPairRows(colA, colB, j, c10, invA, invB, yA, yB, l00[j],
+                                                 l10[j], l11[j], wa[j], wb[j]);
+        s00 = f.s00, s10 = f.s10, s11 = f.s11, r0 = f.r0, r1 = f.r1;
+        p0 = f.p0, e0 = f.e0, p1 = f.p1, e1 = f.e1;
       } else {  // rows 0, 1 and their downdates from the first pair
         s00 = z00[j], s10 = z10[j], s11 = z11[j], r0 = zr0[j], r1 = zr1[j];
         p0 = x00[j];
         e0 = x10[j];
         p1 = x01[j];
         e1 = x11[j];
-        S a0 = colA[2 * j], a1 = colA[2 * j + 1];
-        a0 -= c20 * p0;
-        a1 -= c20 * e0;
-        a0 -= c21 * p1;
-        a1 -= c21 * e1;
+        // Rows 2 and 3 of X_j by forward substitution: a column pair of L
+        // less rows 0 and 1 (weights ck0, ck1 from C), each component alone.
+        auto lessRows01 = [&](const S* col, S ck0, S ck1, S* u0, S* u1) {
+          *u0 = col[2 * j];
+          *u1 = col[2 * j + 1];
+          *u0 -= ck0 * p0;
+          *u1 -= ck0 * e0;
+          *u0 -= ck1 * p1;
+          *u1 -= ck1 * e1;
+        };
+        S a0, a1, b0, b1;
+        lessRows01(colA, c20, c21, &a0, &a1);
         a0 *= invA;
         a1 *= invA;
         downdateRow(a0, a1, yA, &s00, &s10, &s11, &r0, &r1);
-        S b0 = colB[2 * j], b1 = colB[2 * j + 1];
-        b0 -= c30 * p0;
-        b1 -= c30 * e0;
-        b0 -= c31 * p1;
-        b1 -= c31 * e1;
+        lessRows01(colB, c30, c31, &b0, &b1);
         b0 -= c32 * a0;
         b1 -= c32 * a1;
         b0 *= invB;
@@ -318,15 +338,17 @@ void sweepLeavesVectorised(ConstMatrixView<S> L, const S* w0, const S* w1,
 // One level of Algorithm 8 (HOHCT-Rec): all subsets R of `level` pairs, in
 // lexicographic order, depth-first over the prefixes of level - 1 pairs; the
 // leaves below each prefix are swept by sweepLeaves (sweepLeavesVectorised at
-// level 2 when kVectorised, and at level 3 when `upper` holds its terms). Prefix depth d holds pair index[d] and
-// rows 2d, 2d+1 of the Cholesky factor of L_PP (in ws.depth_factor);
-// depth_d2[d + 1] accumulates w_P^T L_PP^-1 w_P. Writes the smallest
+// level 2 when kVectorised, and at level 3 when `upper` holds its terms).
+// Prefix depth d holds pair index[d] and rows 2d, 2d+1 of the Cholesky
+// factor of L_PP (in ws.depth_factor); depth_d2[d + 1] accumulates w_P^T
+// L_PP^-1 w_P. w is read by component (w0, w1). Writes the smallest
 // D²_(all but R) and its R (ws.best_index); returns the leaves. Levels 2 and
 // deeper only (level >= 2: a prefix of at least one pair); level 1 goes by
 // bound (boundedLevelOne).
 template <bool kVectorised, typename S>
-std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& Ljj, int m,
-                         int level, S d2Full, S* upper, const Workspace<S>& ws, S* bestD2) {
+std::int64_t searchLevel(ConstMatrixView<S> L, const S* w0, const S* w1, const PairBlocks<S>& Ljj,
+                         int m, int level, S d2Full, S* upper, const Workspace<S>& ws,
+                         S* bestD2) {
   const int ld = 2 * kMaxRejectDepth;
   const MatrixView<S> C{ws.depth_factor, ld, ld, ld};
   S t0[2 * kMaxRejectDepth];
@@ -346,9 +368,6 @@ std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& 
                           upper == nullptr ? nullptr : upper + 2 * n,
                           upper == nullptr ? nullptr : upper + 3 * n,
                           upper == nullptr ? nullptr : upper + 4 * n};
-  // w by component (validateHohct splits it into vec_a for levels >= 2).
-  const S* w0 = ws.vec_a;
-  const S* w1 = ws.vec_a + ws.capacity;
   int* index = ws.index;
   int prefixRows[2 * kMaxRejectDepth];
   S invDiag[2 * kMaxRejectDepth];
@@ -372,7 +391,7 @@ std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& 
         return;
       }
     }
-    sweepLeaves(L, w, Ljj, m, rows, prefixRows, invDiag, Cc, ws.depth_vec, d2Full, removedP,
+    sweepLeaves(L, w0, w1, Ljj, m, rows, prefixRows, invDiag, Cc, ws.depth_vec, d2Full, removedP,
                 first, index, ws, &leaves, &found, bestD2);
   };
   int d = 0;
@@ -394,7 +413,7 @@ std::int64_t searchLevel(ConstMatrixView<S> L, const S* w, const PairBlocks<S>& 
     }
     PairExtension<S> e;
     if (!detail::extendByPair<S>(C, rows, t0, t1, Ljj.l00[j], Ljj.l10[j], Ljj.l11[j],
-                                 ws.depth_vec, w[2 * j], w[2 * j + 1], &e))
+                                 ws.depth_vec, w0[j], w1[j], &e))
       continue;  // L_PP numerically singular: no hypothesis below this one
     detail::storeExtension(C, rows, t0, t1, e);
     ws.depth_vec[rows] = e.y0;
@@ -546,7 +565,9 @@ Status hohct(const Problem<S>& problem, const ValidationOptions& options, const 
   int completed = 0;
   int bestLevel = 0;  // the deepest level whose best is in ws.best_index
   bool cut = options.max_rejected < m - 1;
-  if (lastLevel >= 1 && detail::binomial(m, 1) <= options.hypothesis_budget - result->evaluated) {
+  if (lastLevel >= 1 && detail::binomial(m, 1) > options.hypothesis_budget - result->evaluated) {
+    cut = true;  // not even level 1 fits the budget
+  } else if (lastLevel >= 1) {
     S best = S(0);
     const std::int64_t exact = boundedLevelOne(problem.S_joint, ConstMatrixView<S>(A), y, w, m,
                                                d2, ws, &best);
@@ -570,12 +591,12 @@ Status hohct(const Problem<S>& problem, const ValidationOptions& options, const 
     ws.vec_a[ws.capacity + j] = w[2 * j + 1];
   }
   bool haveInformation = false;
-  for (int level = completed + 1; level <= lastLevel; ++level) {
+  for (int level = 2; level <= lastLevel && completed == level - 1; ++level) {
     if (detail::binomial(m, level) > options.hypothesis_budget - result->evaluated) {
       cut = true;
       break;
     }
-    if (level >= 2 && !haveInformation) {
+    if (!haveInformation) {
       buildInformation(A);
       haveInformation = true;
     }
@@ -584,7 +605,8 @@ Status hohct(const Problem<S>& problem, const ValidationOptions& options, const 
     // 0..m-1 of columns m..m+4 (buildInformation writes the lower only).
     S* upper = level == 3 && m >= 5 ? &A(0, m) : nullptr;
     const std::int64_t leaves =
-        searchLevel<kVectorised>(ConstMatrixView<S>(A), w, Ljj, m, level, d2, upper, ws, &best);
+        searchLevel<kVectorised>(ConstMatrixView<S>(A), ws.vec_a, ws.vec_a + ws.capacity,
+                                 Ljj, m, level, d2, upper, ws, &best);
     result->evaluated += leaves;
     result->leaves += leaves;
     completed = level;
