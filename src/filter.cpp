@@ -160,6 +160,46 @@ Status Filter<C>::predict(S dt, const MotionNoise<S>& noise) {
 }
 
 template <typename C>
+Status Filter<C>::addMotionNoise(S dt, const MotionNoise<S>& extra) {
+  if (!initialised_) return Status::kInvalidArgument;
+  if (!std::isfinite(dt) || !(dt > S(0)) || !std::isfinite(extra.sigma_a) ||
+      !std::isfinite(extra.sigma_alpha) || extra.sigma_a < S(0) || extra.sigma_alpha < S(0))
+    return Status::kInvalidArgument;
+  // The state predict() started from: r - v dt and q (x) q(w dt)^-1.
+  CameraState<S> before = cameraState();
+  const Vec3<S> w = before.template segment<3>(L::kW);
+  before.template segment<3>(L::kR) -= before.template segment<3>(L::kV) * dt;
+  const Quat<S> q = before.template segment<4>(L::kQ);
+  before.template segment<4>(L::kQ) = quatMultiply(q, quatFromRotationVector<S>(-w * dt, nullptr));
+  Mat<S, 13, 6> G;
+  static_cast<void>(predictCameraState<S>(before, dt, nullptr, &G));
+  // predict() renormalised q with its Jacobian; so is the noise added here
+  // (else it would put variance along q itself, which a unit q has none of).
+  Mat4<S> J_norm;
+  static_cast<void>(normalisedQuat<S>(q, &J_norm));
+  G.template middleRows<4>(L::kQ) = (J_norm * G.template middleRows<4>(L::kQ)).eval();
+  // G Q G^T with Q = diag(sigma_a² dt² I3, sigma_alpha² dt² I3), as
+  // impulseCovariance has it: the lower triangle as plain sums (the least
+  // code on a microcontroller), into P only once all of it is finite.
+  const S qa = extra.sigma_a * extra.sigma_a * dt * dt;
+  const S qw = extra.sigma_alpha * extra.sigma_alpha * dt * dt;
+  S add[L::kCameraDim * (L::kCameraDim + 1) / 2];
+  int k = 0;
+  for (int c = 0; c < L::kCameraDim; ++c)
+    for (int r = c; r < L::kCameraDim; ++r, ++k) {
+      S sum = S(0);
+      for (int j = 0; j < 6; ++j) sum += G(r, j) * G(c, j) * (j < 3 ? qa : qw);
+      if (!std::isfinite(sum)) return Status::kNonFinite;
+      add[k] = sum;
+    }
+  k = 0;
+  for (int c = 0; c < L::kCameraDim; ++c)
+    for (int r = c; r < L::kCameraDim; ++r) Pcol(c)[r] += add[k++];
+  rows_ = 0;  // any cached innovation is stale now
+  return Status::kOk;
+}
+
+template <typename C>
 Status Filter<C>::predictMeasurement(int i, const CameraModel<S>& camera,
                                      Measurement<S>& out) const {
   if (!initialised_ || i < 0 || i >= n_) return Status::kNotFound;

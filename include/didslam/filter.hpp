@@ -82,6 +82,14 @@ class Filter {
   /// prediction overflows.
   Status predict(S dt, const MotionNoise<S>& noise);
 
+  /// After predict(dt, ...): P_vv += G Q_extra G^T, as if that prediction
+  /// had had the impulses of `extra` besides its own (independent noises
+  /// add; F and the state are unchanged, so P_vy and P_yy are too). G is
+  /// taken at the state before the prediction, recovered from the one after
+  /// it (v and w are unchanged by it). kInvalidArgument for dt <= 0 or a
+  /// NaN; kNonFinite if the result overflows (P then unchanged).
+  Status addMotionNoise(S dt, const MotionNoise<S>& extra);
+
   /// h_i and H_i of feature i (Eq. 8; under a rolling shutter from the pose
   /// at its row, measurement_model.hpp) into out (its z and sigma untouched).
   /// kNotFound for a bad slot; kBehindCamera, kOutsideImage (past the lens's

@@ -155,6 +155,44 @@ TEST_CASE("prediction equals the dense F P F^T + G Q G^T") {
          P0.bottomRightCorner(f.dim() - 13, f.dim() - 13)).cwiseAbs().maxCoeff() == 0.0);
 }
 
+TEST_CASE("added motion noise equals a prediction with the impulses' variances summed") {
+  // Independent impulses add their variances: predict(sigma_1) and then
+  // addMotionNoise(sigma_2) is predict(sqrt(sigma_1^2 + sigma_2^2)), and
+  // the state, P_vy and P_yy are what predict(sigma_1) left.
+  using F = Filter<ConfigD>;
+  Running<F> one(6), both(6);
+  const double dt = 1.0 / 30;
+  const MotionNoise<double> n1{2.0, 4.5}, n2{3.0, 8.0};
+  const MotionNoise<double> sum{std::hypot(n1.sigma_a, n2.sigma_a),
+                                std::hypot(n1.sigma_alpha, n2.sigma_alpha)};
+  REQUIRE(one.filter->predict(dt, n1) == Status::kOk);
+  const MatX P_before = denseP(*one.filter);
+  const VecX x_before = denseX(*one.filter);
+  REQUIRE(one.filter->addMotionNoise(dt, n2) == Status::kOk);
+  REQUIRE(both.filter->predict(dt, sum) == Status::kOk);
+  const MatX P1 = denseP(*one.filter), P2 = denseP(*both.filter);
+  const int d = one.filter->dim();
+  CHECK(bitwiseEqual(denseX(*one.filter).data(), x_before.data(), d));
+  CHECK((P1 - P2).cwiseAbs().maxCoeff() < 1e-9 * P2.cwiseAbs().maxCoeff());
+  // Outside the camera block nothing moved, bit for bit.
+  MatX diff = P1 - P_before;
+  diff.topLeftCorner<13, 13>().setZero();
+  CHECK(diff.cwiseAbs().maxCoeff() == 0.0);
+  CHECK(symmetricPositiveDefinite(*one.filter));
+  // The widened block is larger along every impulse direction.
+  CHECK((P1.topLeftCorner<13, 13>() - P_before.topLeftCorner<13, 13>()).diagonal().minCoeff() >= 0.0);
+  CHECK(P1(L::kW, L::kW) > P_before(L::kW, L::kW));
+  // Bad input changes nothing.
+  const Snapshot<F> snap(*one.filter);
+  CHECK(one.filter->addMotionNoise(0.0, n2) == Status::kInvalidArgument);
+  CHECK(one.filter->addMotionNoise(dt, MotionNoise<double>{-1.0, 1.0}) ==
+        Status::kInvalidArgument);
+  CHECK(one.filter->addMotionNoise(std::numeric_limits<double>::quiet_NaN(), n2) ==
+        Status::kInvalidArgument);
+  CHECK(one.filter->addMotionNoise(dt, MotionNoise<double>{1.0, 1e300}) == Status::kNonFinite);
+  CHECK(Snapshot<F>(*one.filter) == snap);
+}
+
 TEST_CASE("batch update equals the dense Kalman update with an explicit inverse") {
   using F = Filter<ConfigD>;
   Running<F> run(8);
