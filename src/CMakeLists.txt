@@ -17,6 +17,8 @@ add_library(didslam_core STATIC
   filter.cpp
   delayed_init.cpp
   candidate_store.cpp
+  detection_cells.cpp
+  noise_adaptation.cpp
 )
 # Each module folder (validation/, frontend/, …) lists its own sources in a
 # sources.cmake of target_sources(didslam_core PRIVATE …).

@@ -1,6 +1,7 @@
 didslam_add_test(test_status test_status.cpp)
 didslam_add_test(test_jacobians test_jacobians.cpp)
 didslam_add_test(test_rolling_shutter test_rolling_shutter.cpp)
+didslam_add_test(test_noise_adaptation test_noise_adaptation.cpp)
 didslam_add_test(test_consistency LONG test_consistency.cpp)
 target_link_libraries(test_consistency PRIVATE didslam::measurement_sim)
 didslam_add_test(test_filter test_filter.cpp)
