@@ -2,8 +2,10 @@
 #include <didslam/candidate_store.hpp>
 #include <didslam/candidate_tracker.hpp>
 #include <didslam/delayed_init.hpp>
+#include <didslam/detection_cells.hpp>
 #include <didslam/inverse_depth.hpp>
 #include <didslam/rolling_shutter.hpp>
+#include <didslam/rotation.hpp>
 #include <didslam/state_layout.hpp>
 
 #include <cmath>
@@ -21,6 +23,18 @@ std::int64_t now(std::int64_t (*clock_ns)()) { return clock_ns ? clock_ns() : 0;
 template <typename S>
 int roundPx(S v) {
   return int(std::floor(v + S(0.5)));
+}
+
+// A candidate tracked this many frames may be promoted before its wait when
+// the motion is about to carry it out of view (trackAndPromote): one frame
+// more than the first power-of-two age past 1, so it has a third view for
+// the track test (promotion_track_px).
+constexpr std::uint32_t kLeavingMinAge = 3;
+
+// The camera's velocity in its own frame, as the motion field takes it.
+template <typename S>
+Vec3<S> cameraVelocity(const Pose<S>& pose, const CameraMotion<S>& motion) {
+  return rotationMatrix<S>(pose.q_WC).transpose() * motion.v_W;
 }
 
 }  // namespace
@@ -61,6 +75,10 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
   const S margin = S(params.track.half_window_px) +
                    S(3) * ctx.camera->intrinsics().fx * std::sqrt(var_w) * ctx.dt;
   const int visible = map.visibleCount(filter.featureCount());
+  // The image motion that says which candidates are about to leave the view.
+  const Vec3<S> t_C = Config::kFastMotion ? cameraVelocity(now_pose, motion) : Vec3<S>::Zero();
+  const S rho_scene =
+      Config::kFastMotion ? map.medianVisibleInverseDepth(filter, S(1) / params.depth_prior_m) : S(0);
   // The map's inverse-depth prior, computed when a promotion first needs it
   // and again after each promotion (the new feature joins the median).
   S rho_prior = S(0);
@@ -92,12 +110,24 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
     // Promote once the parallax suffices, or once the candidate has waited
     // while the map is short of features, and a slot is free; capped per
     // frame (max_promotions_per_frame): a candidate over the cap stays a
-    // candidate and is looked at again next frame.
+    // candidate and is looked at again next frame. A candidate the motion
+    // field carries out of view before its wait is over has waited (beyond
+    // the paper): under a fast turn (tum_fr1_rpy, 70-150 deg/s) candidates
+    // cross the image in fewer frames than candidate_wait_s holds, and the
+    // map starves while they wait.
     const std::int64_t a = now(params.clock_ns);
     const bool under_cap =
         params.max_promotions_per_frame == 0 || out.initialised < params.max_promotions_per_frame;
-    const bool waited = ctx.timestamp_ns - c.first_timestamp_ns >= wait_ns_ &&
-                        visible + out.initialised < params.min_features_on_screen;
+    const std::int64_t waited_ns = ctx.timestamp_ns - c.first_timestamp_ns;
+    bool waited = waited_ns >= wait_ns_;
+    if (Config::kFastMotion && !waited && ctx.frame - c.first_frame >= kLeavingMinAge) {
+      const S left_s = S(1e-9) * S(wait_ns_ - waited_ns);
+      const Vec2<S> f =
+          motionField(intrinsics, t_C, motion.w_C, rho_scene, c.uv_last(0), c.uv_last(1));
+      waited = dwellTime(intrinsics, f, c.uv_last(0), c.uv_last(1), S(Patch::kHalf + 1), left_s) <
+               left_s;
+    }
+    waited = waited && visible + out.initialised < params.min_features_on_screen;
     Outcome outcome = Outcome::kWaits;
     if (filter.featureCount() < kMaxFeatures && under_cap && ctx.may_promote) {
       // Pose 1 as the filter knows it now, for the pre-test and the promotion.
@@ -293,12 +323,41 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
                                Filter<C>& filter, FeatureMap<C>& map,
                                FrameResult<S>& out) {
   // Detect only when visible features + candidates run short, in grid cells
-  // holding neither, strongest first, a patch apart.
+  // holding neither, strongest first, a patch apart. A visible feature
+  // counts only when the motion keeps it in view for candidate_wait_s, the
+  // wait of a candidate detected now (beyond the paper): one about to leave
+  // cannot stand for the corners that must replace it (on tum_fr1_rpy the
+  // camera tilts up while its 18 features crowd the bottom edge, and with
+  // them counted nothing was detected until they had gone). Candidates all
+  // count: counting their leaving ones too detected every frame on the
+  // synthetic sweep, whose pose-clone consistency then failed.
   const int n = filter.featureCount();
-  const int visible = count_ + map.visibleCount(n);
   const int room = kMaxCandidates - count_;
-  if (visible >= ctx.params->min_features_on_screen || room <= 0) return;
+  if (room <= 0) return;
   const std::int64_t t0 = now(ctx.params->clock_ns);
+  DetectionCellsInput<S> in;
+  in.intrinsics = &ctx.camera->intrinsics();
+  in.margin_px = S(Patch::kHalf + 1);
+  if constexpr (Config::kFastMotion) {
+    in.t_C = cameraVelocity(filter.pose(), filter.motion());
+    in.w_C = filter.motion().w_C;
+    in.rho = map.medianVisibleInverseDepth(filter, S(1) / ctx.params->depth_prior_m);
+  }
+  const S horizon = ctx.params->candidate_wait_s;
+  int lasting = count_;
+  for (int i = 0; i < n; ++i) {
+    if (!map[i].visible) continue;
+    const Vec2<S>& uv = map[i].uv;
+    if constexpr (Config::kFastMotion) {
+      const Vec2<S> f = motionField(*in.intrinsics, in.t_C, in.w_C, in.rho, uv(0), uv(1));
+      if (dwellTime(*in.intrinsics, f, uv(0), uv(1), in.margin_px, horizon) < horizon) continue;
+    }
+    ++lasting;
+  }
+  if (lasting >= ctx.params->min_features_on_screen) {
+    out.times.detection_us += stageMicroseconds(t0, now(ctx.params->clock_ns));
+    return;
+  }
   const int cols = detector_.gridCols(image.width), rows = detector_.gridRows(image.height);
   const int cells = cols * rows;
   const int cell = detector_.params().cell_size_px;
@@ -327,6 +386,14 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
   for (int i = 0; i < n; ++i)
     if (map[i].visible) mark(map[i].uv);
   for (int i = 0; i < count_; ++i) mark(candidates_[i].uv_last);
+  // Of the empty cells, those the motion keeps in view longest are scanned:
+  // a corner where the scene enters lives to reach its parallax (or its
+  // wait), one where it leaves does not.
+  in.cell_px = cell;
+  in.cols = cols;
+  in.rows = rows;
+  if constexpr (Config::kFastMotion)
+    selectDetectionCells(in, detector_.params().max_cells_per_call, detect_start_cell_, occupied);
   int found = 0;
   if (detector_.detect(image, occupied, cells, avoid, n_avoid, detect_start_cell_, corners,
                        room, found, workspace) == Status::kOk) {

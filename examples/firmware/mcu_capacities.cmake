@@ -26,3 +26,9 @@ set(DIDSLAM_DEFAULT_SCALAR float CACHE STRING "scalar of didslam::Config: float 
 #   160 KiB; the firmware's sequence does not roll (a board on a rolling
 #   vehicle wants them on and the bytes found elsewhere).
 set(DIDSLAM_ROLLED_PATCHES OFF CACHE BOOL "features keep a neighbourhood to be matched rolled" FORCE)
+# - No fast-motion policies (motion-field detection and promotion, the
+#   widened search, the adaptive process noise): ~4 KB of flash, which the
+#   Cortex-M4 build (160 KiB) does not have, for motion the firmware's
+#   smooth rail does not make. A board on a hand-held or flying camera wants
+#   them on and the bytes found elsewhere.
+set(DIDSLAM_FAST_MOTION OFF CACHE BOOL "the policies for fast real motion" FORCE)

@@ -588,6 +588,7 @@ class RunSink {
     row->unsupported = r.unsupported ? 1 : 0;
     row->reloc_pairs = r.reloc_pairs;
     row->reloc_inliers = r.reloc_inliers;
+    row->widened = r.widened ? 1 : 0;
   }
 
   void count(const FrameResult<S>& r) {

@@ -14,7 +14,7 @@ const char kCsvHeader[] =
     "frame,time_s,status,state,predicted,matched,rejected,features,candidates,initialised,"
     "removed,evaluated,prediction_us,measurement_us,search_us,validation_us,update_us,"
     "detection_us,promotion_us,total_us,searched,search_sigma_px,unsupported,reloc_pairs,"
-    "reloc_inliers\n";
+    "reloc_inliers,widened\n";
 
 std::FILE* openForWriting(const std::string& path, std::string* error) {
   std::FILE* f = std::fopen(path.c_str(), "w");
@@ -73,12 +73,12 @@ bool RunOutputs::writeFrame(const FrameRow& r) {
   if (!csv_) return false;
   const StageTimes& s = r.times;
   const bool ok =
-      std::fprintf(csv_, "%ld,%.9f,%s,%s,%d,%d,%d,%d,%d,%d,%d,%lld,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%d,%.2f,%d,%d,%d\n",
+      std::fprintf(csv_, "%ld,%.9f,%s,%s,%d,%d,%d,%d,%d,%d,%d,%lld,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%d,%.2f,%d,%d,%d,%d\n",
                    r.index, r.t, r.status, r.state, r.predicted, r.matched, r.rejected, r.features,
                    r.candidates, r.initialised, r.removed, r.evaluated, s.prediction_us,
                    s.measurement_us, s.search_us, s.validation_us, s.update_us, s.detection_us,
                    s.promotion_us, s.total_us, r.searched, double(r.search_sigma_px), r.unsupported,
-                   r.reloc_pairs, r.reloc_inliers) > 0 &&
+                   r.reloc_pairs, r.reloc_inliers, r.widened) > 0 &&
       std::fflush(csv_) == 0;
   write_failed_ = write_failed_ || !ok;
   return ok;

@@ -32,6 +32,7 @@ struct FrameRow {
   float search_sigma_px = 0;  ///< FrameResult::search_sigma_px
   int unsupported = 0;        ///< 1: the update was not applied (FrameResult::unsupported)
   int reloc_pairs = 0, reloc_inliers = 0;  ///< a lost engine's relocalisation attempt
+  int widened = 0;  ///< 1: searched again with the prediction widened
 };
 
 class RunOutputs {

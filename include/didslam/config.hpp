@@ -28,6 +28,12 @@ struct BasicConfig {
   /// Features keep a PatchSource to be matched rolled (SPEC §4); off, the
   /// stored patch is always matched as it is and the bytes are saved.
   static constexpr bool kRolledPatches = DIDSLAM_ROLLED_PATCHES != 0;
+  /// The policies for fast real motion (beyond the paper; EngineParams):
+  /// detection and promotion by the image motion field (CandidateStore),
+  /// the widened search (widen_match_fraction) and the process noise that
+  /// adapts (noise_memory). Off, the engine runs the paper's policies
+  /// whatever those parameters say, and ~4 KB of code are not linked.
+  static constexpr bool kFastMotion = DIDSLAM_FAST_MOTION != 0;
 
   // Derived sizes.
   /// Largest state dimension 13 + 6 N_max (SPEC §1).

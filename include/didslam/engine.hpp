@@ -16,6 +16,7 @@
 #include <didslam/filter.hpp>
 #include <didslam/frame_result.hpp>
 #include <didslam/image.hpp>
+#include <didslam/noise_adaptation.hpp>
 #include <didslam/patch.hpp>
 #include <didslam/pnp.hpp>
 #include <didslam/pose.hpp>
@@ -114,7 +115,8 @@ class Engine {
   typename CandidateStore<Config>::FrameContext frameContext(S dt) const;
   void searchFeatures(const GreyImageView& image, bool frozen, FrameResult<S>& out);
   const Patch& currentTemplate(int i, const Pose<S>& pose, Patch& rolled) const;
-  void validateAndUpdate(FrameResult<S>& out);
+  void measureAndUpdate(const GreyImageView& image, S dt, bool frozen, FrameResult<S>& out);
+  bool validateAndUpdate(FrameResult<S>& out, bool apply_unsupported);
   void updateTrackingState(FrameResult<S>& out);
   void resetTracking();
   void clearLossCounters();
@@ -143,6 +145,7 @@ class Engine {
   // The median search sigma of the last frame with accepted matches (px);
   // infinite until there is one (see EngineParams::lost_sigma_growth).
   float supported_sigma_px_ = std::numeric_limits<float>::infinity();
+  NoiseAdaptation<S> noise_;  ///< EngineParams::noise_memory
   std::uint32_t reloc_attempts_ = 0;  ///< seeds each attempt's RANSAC samples
   bool relocalising_ = false;
   bool initialised_ = false;

@@ -23,6 +23,30 @@ struct EngineParams {
   S sigma_a = S(2);         ///< m/s²
   S sigma_alpha = S(4.5);   ///< rad/s²
   S sigma_px = S(1);      ///< R_uv = diag(sigma_px²), pixels
+  /// The process noise that adapts to the innovations (beyond the paper):
+  /// after each update the change it made to v and w, squared over 3 dt²,
+  /// is the impulse variance that frame implied (an update corrects the
+  /// velocities by about the impulse they met); its exponential mean, with
+  /// this memory per frame, raises sigma_a and sigma_alpha up to
+  /// noise_max_factor times themselves for the next prediction, never
+  /// below them. 0 = off. A hand-held turn that starts or stops within two
+  /// frames (tum_fr1_rpy: 0.6 to 3 deg a frame) is 5 sigma of sigma_alpha
+  /// = 4.5 and leaves the ellipses behind the features; the mean follows it
+  /// within a frame or two (the widened search below takes the frame it
+  /// starts in). Frames without an accepted update leave the mean as it is.
+  /// Needs Config::kFastMotion (DIDSLAM_FAST_MOTION), as the two below do.
+  S noise_memory = S(0.7);
+  S noise_max_factor = S(3);
+  /// A frame whose search matches fewer than widen_match_fraction of the
+  /// features predicted in view (at least min_predicted_for_support of
+  /// them), or whose validation leaves it unsupported, is searched again
+  /// with its prediction widened (beyond the paper): the impulses of
+  /// widen_noise_factor times sigma_a and sigma_alpha in all, added to P_vv
+  /// (Filter::addMotionNoise), then validated once more. The sudden start
+  /// or stop of a turn, which no constant-velocity prior foresees, then
+  /// costs one search more instead of the track. 0 = off.
+  S widen_match_fraction = S(0.5);
+  S widen_noise_factor = S(3);
   // Initial state (SPEC §9): P0 around the PnP pose.
   S sigma_r0 = S(0.01);   ///< m
   S sigma_q0 = S(0.01);   ///< rad per axis
@@ -91,7 +115,11 @@ struct EngineParams {
   /// A candidate tracked this long while the map is short of visible
   /// features is promoted whatever its parallax, its inverse depth fused
   /// with the prior below (SPEC §7; Civera's undelayed start): under
-  /// rotation a candidate may never reach alpha_min.
+  /// rotation a candidate may never reach alpha_min. With
+  /// Config::kFastMotion, so is one tracked 3 frames or more that the image
+  /// motion would carry out of view before this wait is over, and a visible
+  /// feature counts towards min_features_on_screen only while the motion
+  /// keeps it in view this long (CandidateStore).
   S candidate_wait_s = S(0.3);
   /// The inverse-depth prior: the median inverse depth of the map's visible
   /// features (1/depth_prior_m when none), with a standard deviation of

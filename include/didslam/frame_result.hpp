@@ -80,6 +80,9 @@ struct FrameResult {
   /// The image is the previous frame's (the same pixels at a sparse
   /// lattice): predicted through, nothing matched, nothing detected.
   bool frozen = false;
+  /// The frame was searched a second time with its prediction widened
+  /// (EngineParams::widen_match_fraction): the counts are the second's.
+  bool widened = false;
   /// A lost engine's relocalisation attempt this frame (SPEC §8a): pairs
   /// of map points and corners, and the inliers of the pose found (0 when
   /// none was).

@@ -112,6 +112,7 @@ void Engine<C>::searchFeatures(const GreyImageView& image, bool frozen, FrameRes
   const S margin = S(Patch::kHalf + 1);
   const std::int64_t t0 = now();
   int n_visible = 0;
+  out.searched = 0;  // a widened second search counts afresh
   for (int i = 0; i < filter_.featureCount(); ++i) {
     typename FeatureMap<C>::Entry& f = map_[i];
     f.visible = false;
@@ -166,8 +167,10 @@ void Engine<C>::searchFeatures(const GreyImageView& image, bool frozen, FrameRes
     std::nth_element(sigma_px, sigma_px + n_visible / 2, sigma_px + n_visible);
     out.search_sigma_px = sigma_px[n_visible / 2];
   }
-  out.times.search_us = stageMicroseconds(0, t_search);
-  out.times.measurement_us = stageMicroseconds(t0, now()) - out.times.search_us;
+  // Added, so a frame searched twice (measureAndUpdate) reports both.
+  const float search_us = stageMicroseconds(0, t_search);
+  out.times.search_us += search_us;
+  out.times.measurement_us += stageMicroseconds(t0, now()) - search_us;
 }
 
 template <typename C>
@@ -189,11 +192,41 @@ const Patch& Engine<C>::currentTemplate(int i, const Pose<S>& pose, Patch& rolle
 }
 
 template <typename C>
-void Engine<C>::validateAndUpdate(FrameResult<S>& out) {
+void Engine<C>::measureAndUpdate(const GreyImageView& image, S dt, bool frozen,
+                                 FrameResult<S>& out) {
+  searchFeatures(image, frozen, out);  // Algorithm 5
+  // The sudden start or stop of a turn, which the constant-velocity prior
+  // cannot foresee, leaves most features outside their ellipses, or finds
+  // look-alikes inside them that the validator throws out. Rather than
+  // lose the track, the frame is searched once more with the prediction
+  // widened by widen_noise_factor (EngineParams; beyond the paper).
+  const bool may_widen = Config::kFastMotion && !frozen && params_.widen_match_fraction > S(0) &&
+                         out.predicted >= params_.min_predicted_for_support;
+  if (may_widen) {
+    const bool few = S(out.matched) < params_.widen_match_fraction * S(out.predicted);
+    if (!few && validateAndUpdate(out, false)) return;  // supported: updated
+    const S k = params_.widen_noise_factor;
+    const S extra = std::sqrt(std::fmax(k * k - S(1), S(0)));
+    const MotionNoise<S> noise = noise_.noise(
+        MotionNoise<S>{params_.sigma_a, params_.sigma_alpha}, params_.noise_max_factor);
+    if (filter_.addMotionNoise(dt, MotionNoise<S>{noise.sigma_a * extra,
+                                                  noise.sigma_alpha * extra}) == Status::kOk) {
+      out.widened = true;
+      searchFeatures(image, frozen, out);
+    }
+  }
+  validateAndUpdate(out, true);  // Algorithm 8 (or JCBB, IC, none), Eq. 11–14
+}
+
+template <typename C>
+bool Engine<C>::validateAndUpdate(FrameResult<S>& out, bool apply_unsupported) {
+  // Returns false, with nothing applied and nothing recorded, when the
+  // frame is unsupported and apply_unsupported is false (measureAndUpdate
+  // then searches it again); else true.
   const int m = out.matched;
   if (m == 0) {
     out.unsupported = out.predicted >= params_.min_predicted_for_support;
-    return;
+    return apply_unsupported || !out.unsupported;
   }
   const std::int64_t t0 = now();
   Status st = filter_.computeInnovation(meas_, m);
@@ -203,20 +236,17 @@ void Engine<C>::validateAndUpdate(FrameResult<S>& out) {
                              filter_.innovation(), accepted_, &vr,
                              filter_.lendScratchDuringInnovation(Validator::matrixScalars(m)));
   const std::int64_t t1 = now();
-  out.times.validation_us = stageMicroseconds(t0, t1);
+  out.times.validation_us += stageMicroseconds(t0, t1);
   if (st != Status::kOk) {
     // A bad joint S (or a validator error) skips the update: the frame is
     // prediction only, the filter unchanged (SPEC §6 recovery).
     out.filter_status = st;
     out.matched = 0;
-    return;
+    return true;
   }
   out.rejected = vr.r;
   out.validator_evaluated = vr.evaluated;
   out.validator_budget_hit = vr.budget_hit;
-  if (sink_)
-    sink_(sink_context_, AssociationProblemView<S>{frame_index_, m, filter_.innovation(),
-                                                   filter_.innovationCovariance()});
   const int accepted = m - vr.r;
   // The frame does not support the estimate when few of the features it
   // should see are accepted, or when the validator rejects most of what was
@@ -224,17 +254,22 @@ void Engine<C>::validateAndUpdate(FrameResult<S>& out) {
   out.unsupported = (out.predicted >= params_.min_predicted_for_support &&
                      S(accepted) < params_.min_support_fraction * S(out.predicted)) ||
                     (vr.r > accepted && vr.r >= kMinRejectedMajority);
+  if (out.unsupported && !apply_unsupported) return false;
+  if (sink_)  // the problem the frame's verdict is of (after a widened search, the second)
+    sink_(sink_context_, AssociationProblemView<S>{frame_index_, m, filter_.innovation(),
+                                                   filter_.innovationCovariance()});
   const bool update = accepted > 0 && !out.unsupported;
   if (update) {
     st = filter_.update(accepted_);
     if (st != Status::kOk) out.filter_status = st;
   }
-  out.times.update_us = stageMicroseconds(t1, now());
+  out.times.update_us += stageMicroseconds(t1, now());
   // An unsupported frame's verdicts say nothing of single features (a shake
   // rejects them all): their rejection counts stay as they were, so the map
   // that is kept for relocalisation is not aged out by it.
   if (!out.unsupported)
     map_.recordValidation(meas_, accepted_, m, update && st == Status::kOk, frame_index_);
+  return true;
 }
 
 template <typename C>
@@ -286,6 +321,7 @@ void Engine<C>::clearLossCounters() {
   frames_without_match_ = 0;
   frames_unseen_ = 0;
   supported_sigma_px_ = std::numeric_limits<float>::infinity();
+  noise_.clear();  // the motion restarts at rest: no acceleration seen yet
 }
 
 template <typename C>
@@ -497,13 +533,26 @@ FrameResult<typename C::Scalar> Engine<C>::processFrame(const Frame& frame) {
     return out;
   }
 
-  // Prediction (Eq. 5–7).
-  const Status pst = filter_.predict(dt, MotionNoise<S>{params_.sigma_a, params_.sigma_alpha});
+  // Prediction (Eq. 5–7), with the process noise the last updates asked for.
+  const bool adapts = Config::kFastMotion && params_.noise_memory > S(0);
+  const MotionNoise<S> noise =
+      adapts
+          ? noise_.noise(MotionNoise<S>{params_.sigma_a, params_.sigma_alpha},
+                         params_.noise_max_factor)
+          : MotionNoise<S>{params_.sigma_a, params_.sigma_alpha};
+  const Status pst = filter_.predict(dt, noise);
   if (pst != Status::kOk) out.filter_status = pst;
+  const CameraState<S> predicted = filter_.cameraState();
   out.times.prediction_us = stageMicroseconds(t_start, now());
 
-  searchFeatures(frame.image, out.frozen, out);  // Algorithm 5
-  validateAndUpdate(out);                // Algorithm 8 (or JCBB, IC, none), Eq. 11–14
+  measureAndUpdate(frame.image, dt, out.frozen, out);  // Algorithm 5, then 8 and Eq. 11–14
+  if (adapts && !out.unsupported && out.matched > out.rejected) {
+    const CameraState<S> updated = filter_.cameraState();
+    using L = StateLayout;
+    noise_.observe(predicted.template segment<3>(L::kV), predicted.template segment<3>(L::kW),
+                   updated.template segment<3>(L::kV), updated.template segment<3>(L::kW), dt,
+                   params_.noise_memory);
+  }
   for (int i = 0; i < filter_.featureCount(); ++i) {
     // Those about to age out unrejected are kept for relocalisation (§8a).
     const typename FeatureMap<C>::Entry& f = map_[i];

@@ -46,7 +46,12 @@ bool paramsValid(const EngineParams<S>& p) {
          p.reject_max >= 1 && p.lost_frames >= 1 && p.lost_unseen_frames >= 1 &&
          std::isfinite(p.lost_sigma_growth) && p.lost_sigma_growth > S(1) &&
          std::isfinite(p.min_support_fraction) && p.min_support_fraction >= S(0) &&
-         p.min_support_fraction <= S(1) && p.min_predicted_for_support >= 1 && relocalisationParamsValid(p.relocalisation);
+         p.min_support_fraction <= S(1) && p.min_predicted_for_support >= 1 &&
+         std::isfinite(p.noise_memory) && p.noise_memory >= S(0) && p.noise_memory <= S(1) &&
+         std::isfinite(p.noise_max_factor) && p.noise_max_factor >= S(1) &&
+         std::isfinite(p.widen_match_fraction) && p.widen_match_fraction >= S(0) &&
+         p.widen_match_fraction <= S(1) && std::isfinite(p.widen_noise_factor) &&
+         p.widen_noise_factor >= S(1) && relocalisationParamsValid(p.relocalisation);
 }
 
 template bool paramsValid<float>(const EngineParams<float>&);

@@ -31,7 +31,7 @@ fi
 [ "$(wc -l < "${out}/frames.csv")" = 41 ] || fail "frames.csv: $(wc -l < "${out}/frames.csv") lines, want header + 40"
 head -n 1 "${out}/frames.csv" | grep -q '^frame,time_s,status,state,predicted,matched,rejected,features,candidates' ||
   fail "frames.csv header"
-awk -F, 'NR > 1 && NF != 25 {exit 1}' "${out}/frames.csv" || fail "frames.csv: a row without 25 fields"
+awk -F, 'NR > 1 && NF != 26 {exit 1}' "${out}/frames.csv" || fail "frames.csv: a row without 26 fields"
 grep -q '^ATE SE(3) ' "${out}/summary.txt" || fail "summary.txt has no ATE"
 grep -q '^r histogram' "${work}/short.stdout" || fail "stdout has no r histogram"
 head -c 4 "${out}/trajectory.svg" | grep -q '<svg' || fail "trajectory.svg does not start with <svg"
@@ -100,7 +100,7 @@ st=$(stopped_run KILL "${work}/kill")
 [ "${st}" = 137 ] || fail "SIGKILL run exited ${st}, want 137"
 rows=$(tum_rows "${work}/kill/trajectory.tum")
 { [ "${rows}" != bad ] && [ "${rows}" -ge 20 ]; } || fail "SIGKILL run: trajectory rows ${rows} (every row must be whole)"
-awk -F, 'NR > 1 && NF != 25 {exit 1}' "${work}/kill/frames.csv" || fail "SIGKILL run: a partial frames.csv row"
+awk -F, 'NR > 1 && NF != 26 {exit 1}' "${work}/kill/frames.csv" || fail "SIGKILL run: a partial frames.csv row"
 
 # 4. didslam eval on the short run (only where the tool has the file port).
 if "${emu[@]}" "${tool}" --help | grep -q '^  eval '; then
