@@ -53,7 +53,7 @@ if(DIDSLAM_BUILD_EXAMPLES)
     # without its readout, a rolling-shutter camera run as a global one,
     # was lost at frame ~41 (0.083 m until then); with the fast-motion
     # policies it is tracked to the end while its orientation drifts by up
-    # to 14 deg, 0.11-0.25 m off at the end as the rounding of one change
+    # to 14 deg, 0.11-0.28 m off at the end as the rounding of one change
     # or another falls: 0.3 m (41 % of its path) still fails the run-away
     # this test is for (carried on past the turn-away, TUM's pose once ran
     # 0.77 m off while reported ok).
