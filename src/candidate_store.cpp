@@ -76,9 +76,12 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
                    S(3) * ctx.camera->intrinsics().fx * std::sqrt(var_w) * ctx.dt;
   const int visible = map.visibleCount(filter.featureCount());
   // The image motion that says which candidates are about to leave the view.
-  const Vec3<S> t_C = Config::kFastMotion ? cameraVelocity(now_pose, motion) : Vec3<S>::Zero();
-  const S rho_scene =
-      Config::kFastMotion ? map.medianVisibleInverseDepth(filter, S(1) / params.depth_prior_m) : S(0);
+  Vec3<S> t_C = Vec3<S>::Zero();
+  S rho_scene = S(0);
+  if constexpr (Config::kFastMotion) {
+    t_C = cameraVelocity(now_pose, motion);
+    rho_scene = map.medianVisibleInverseDepth(filter, S(1) / params.depth_prior_m);
+  }
   // The map's inverse-depth prior, computed when a promotion first needs it
   // and again after each promotion (the new feature joins the median).
   S rho_prior = S(0);
@@ -120,12 +123,14 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
         params.max_promotions_per_frame == 0 || out.initialised < params.max_promotions_per_frame;
     const std::int64_t waited_ns = ctx.timestamp_ns - c.first_timestamp_ns;
     bool waited = waited_ns >= wait_ns_;
-    if (Config::kFastMotion && !waited && ctx.frame - c.first_frame >= kLeavingMinAge) {
-      const S left_s = S(1e-9) * S(wait_ns_ - waited_ns);
-      const Vec2<S> f =
-          motionField(intrinsics, t_C, motion.w_C, rho_scene, c.uv_last(0), c.uv_last(1));
-      waited = dwellTime(intrinsics, f, c.uv_last(0), c.uv_last(1), S(Patch::kHalf + 1), left_s) <
-               left_s;
+    if constexpr (Config::kFastMotion) {
+      if (!waited && ctx.frame - c.first_frame >= kLeavingMinAge) {
+        const S left_s = S(1e-9) * S(wait_ns_ - waited_ns);
+        const Vec2<S> f =
+            motionField(intrinsics, t_C, motion.w_C, rho_scene, c.uv_last(0), c.uv_last(1));
+        const S margin_px = S(Patch::kHalf + 1);
+        waited = dwellTime(intrinsics, f, c.uv_last(0), c.uv_last(1), margin_px, left_s) < left_s;
+      }
     }
     waited = waited && visible + out.initialised < params.min_features_on_screen;
     Outcome outcome = Outcome::kWaits;
@@ -334,6 +339,9 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
   const int n = filter.featureCount();
   const int room = kMaxCandidates - count_;
   if (room <= 0) return;
+  if constexpr (!Config::kFastMotion) {  // the paper's count, before any work
+    if (count_ + map.visibleCount(n) >= ctx.params->min_features_on_screen) return;
+  }
   const std::int64_t t0 = now(ctx.params->clock_ns);
   DetectionCellsInput<S> in;
   in.intrinsics = &ctx.camera->intrinsics();
@@ -392,8 +400,9 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
   in.cell_px = cell;
   in.cols = cols;
   in.rows = rows;
-  if constexpr (Config::kFastMotion)
-    selectDetectionCells(in, detector_.params().max_cells_per_call, detect_start_cell_, occupied);
+  if constexpr (Config::kFastMotion)  // on an error the cells stay as marked: the raster order
+    static_cast<void>(selectDetectionCells(in, detector_.params().max_cells_per_call,
+                                           detect_start_cell_, occupied));
   int found = 0;
   if (detector_.detect(image, occupied, cells, avoid, n_avoid, detect_start_cell_, corners,
                        room, found, workspace) == Status::kOk) {

@@ -35,10 +35,19 @@ S dwellTime(const CameraIntrinsics<S>& k, const Vec2<S>& f, S u, S v, S margin, 
 }
 
 template <typename S>
-void selectDetectionCells(const DetectionCellsInput<S>& in, int budget, int start_cell,
-                          std::uint8_t* occupied) {
+Status selectDetectionCells(const DetectionCellsInput<S>& in, int budget, int start_cell,
+                            std::uint8_t* occupied) {
+  if (in.intrinsics == nullptr || occupied == nullptr || in.cell_px <= 0 || in.cols <= 0 ||
+      in.rows <= 0 || budget < 0)
+    return Status::kInvalidArgument;
   const int cells = in.cols * in.rows;
-  if (cells <= 0) return;
+  const CameraIntrinsics<S>& k = *in.intrinsics;
+  // A cell's centre, kept inside the margin on every side (a partial last
+  // row or column, a margin wider than half a cell): it ranks by where its
+  // corners can be.
+  const S lo = in.margin_px + S(1);
+  const S hi_u = S(k.width - 1) - in.margin_px - S(1);
+  const S hi_v = S(k.height - 1) - in.margin_px - S(1);
   // Pass 1: each free cell's step, 1 (longest dwell) .. kDwellBins, kept in
   // `occupied` itself (taken cells are marked 255 meanwhile); a histogram.
   constexpr std::uint8_t kTaken = 255;
@@ -49,11 +58,12 @@ void selectDetectionCells(const DetectionCellsInput<S>& in, int budget, int star
       occupied[idx] = kTaken;
       continue;
     }
+    // The flow at the cell's centre, the time from the centre kept inside.
     const S u = (S(idx % in.cols) + S(0.5)) * S(in.cell_px);
     const S v = (S(idx / in.cols) + S(0.5)) * S(in.cell_px);
-    const Vec2<S> f = motionField(*in.intrinsics, in.t_C, in.w_C, in.rho, u, v);
-    const S t = dwellTime(*in.intrinsics, f, std::fmin(u, S(in.intrinsics->width - 1) - in.margin_px - S(1)),
-                          std::fmin(v, S(in.intrinsics->height - 1) - in.margin_px - S(1)), in.margin_px, cap);
+    const Vec2<S> f = motionField(k, in.t_C, in.w_C, in.rho, u, v);
+    const S t = dwellTime(k, f, std::fmax(lo, std::fmin(hi_u, u)), std::fmax(lo, std::fmin(hi_v, v)),
+                          in.margin_px, cap);
     // t = cap -> step 1; t = 0 -> step kDwellBins. A NaN motion gives every
     // cell the cap (dwellTime's comparisons fail), so all rank alike: the
     // raster order; a NaN t would rank last.
@@ -76,8 +86,8 @@ void selectDetectionCells(const DetectionCellsInput<S>& in, int budget, int star
   // Pass 2: free the cells of steps below the threshold, and of the
   // threshold's step the first room_at_threshold from start_cell.
   const int start = ((start_cell % cells) + cells) % cells;
-  for (int k = 0; k < cells; ++k) {
-    const int idx = (start + k) % cells;
+  for (int i = 0; i < cells; ++i) {
+    const int idx = (start + i) % cells;
     const int step = occupied[idx];
     bool keep = false;
     if (step != kTaken) {
@@ -89,13 +99,14 @@ void selectDetectionCells(const DetectionCellsInput<S>& in, int budget, int star
     }
     occupied[idx] = keep ? 0 : 1;
   }
+  return Status::kOk;
 }
 
 #define DIDSLAM_INSTANTIATE(S)                                                                     \
   template Vec2<S> motionField<S>(const CameraIntrinsics<S>&, const Vec3<S>&, const Vec3<S>&, S, S, \
                                   S);                                                              \
   template S dwellTime<S>(const CameraIntrinsics<S>&, const Vec2<S>&, S, S, S, S);                 \
-  template void selectDetectionCells<S>(const DetectionCellsInput<S>&, int, int, std::uint8_t*);
+  template Status selectDetectionCells<S>(const DetectionCellsInput<S>&, int, int, std::uint8_t*);
 DIDSLAM_INSTANTIATE(float)
 DIDSLAM_INSTANTIATE(double)
 #undef DIDSLAM_INSTANTIATE

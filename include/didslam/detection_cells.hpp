@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include <didslam/camera_model.hpp>
+#include <didslam/status.hpp>
 #include <didslam/types.hpp>
 
 namespace didslam {
@@ -43,10 +44,12 @@ struct DetectionCellsInput {
 /// ranked in kDwellBins steps), and among cells of one step the first in
 /// raster order from `start_cell` (so a camera at rest scans what a plain
 /// rotating raster would). Every other free cell is marked taken (1). No
-/// heap; O(cells).
+/// heap; O(cells). kInvalidArgument, `occupied` untouched, for a null
+/// intrinsics or occupied, a cell, cols or rows not positive, or a budget
+/// below 0.
 template <typename S>
-void selectDetectionCells(const DetectionCellsInput<S>& in, int budget, int start_cell,
-                          std::uint8_t* occupied);
+Status selectDetectionCells(const DetectionCellsInput<S>& in, int budget, int start_cell,
+                            std::uint8_t* occupied);
 
 /// The dwell beyond which cells rank alike: two seconds is longer than any
 /// candidate needs to reach its parallax or its wait (EngineParams).

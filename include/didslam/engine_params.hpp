@@ -140,7 +140,10 @@ struct EngineParams {
   /// their wait) together, and a burst of promotions enters the map with
   /// errors correlated through one pose; the rest wait a frame, still tracked.
   int max_promotions_per_frame = 3;
-  int min_features_on_screen = 20; ///< detect when visible features + candidates fall below
+  /// Detect when visible features + candidates fall below this (with
+  /// Config::kFastMotion, only the visible features that stay in view for
+  /// candidate_wait_s count; candidate_wait_s above)
+  int min_features_on_screen = 20;
   CornerDetectorParams detector{};
   // Bounded map (SPEC §8).
   int age_max = 30;                ///< frames since the last validated match

@@ -81,7 +81,9 @@ struct FrameResult {
   /// lattice): predicted through, nothing matched, nothing detected.
   bool frozen = false;
   /// The frame was searched a second time with its prediction widened
-  /// (EngineParams::widen_match_fraction): the counts are the second's.
+  /// (EngineParams::widen_match_fraction): the counts and the verdict are
+  /// the second's, search_windows and the times both searches' (each search
+  /// within search.budget_windows, so such a frame may use twice it).
   bool widened = false;
   /// A lost engine's relocalisation attempt this frame (SPEC §8a): pairs
   /// of map points and corners, and the inliers of the pose found (0 when

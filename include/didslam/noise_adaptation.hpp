@@ -21,9 +21,11 @@ class NoiseAdaptation {
  public:
   /// The noise of the next prediction: the configured one, raised.
   MotionNoise<S> noise(const MotionNoise<S>& configured, S max_factor) const;
-  /// After a frame's update (or none): the velocities predicted and those
-  /// after the update, over dt seconds. A frame without an update (nothing
-  /// accepted) leaves the mean unchanged; so does a non-finite change.
+  /// After a frame's update: the velocities predicted and those after it,
+  /// over dt seconds. The engine calls it only for a frame whose update was
+  /// applied (one without an update says nothing of the impulses; given
+  /// equal velocities this would decay the mean). A non-finite change or a
+  /// dt not positive and finite leaves the mean unchanged.
   void observe(const Vec3<S>& v_predicted, const Vec3<S>& w_predicted, const Vec3<S>& v_updated,
                const Vec3<S>& w_updated, S dt, S memory);
   /// Forget what was seen (a new start, a reset, a relocalisation).

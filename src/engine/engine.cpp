@@ -162,7 +162,7 @@ void Engine<C>::searchFeatures(const GreyImageView& image, bool frozen, FrameRes
     ++m;
   }
   out.matched = m;
-  out.search_windows = used;
+  out.search_windows += used;  // a widened frame's two searches, each within the budget
   if (n_visible > 0) {
     std::nth_element(sigma_px, sigma_px + n_visible / 2, sigma_px + n_visible);
     out.search_sigma_px = sigma_px[n_visible / 2];
@@ -200,7 +200,9 @@ void Engine<C>::measureAndUpdate(const GreyImageView& image, S dt, bool frozen,
   // look-alikes inside them that the validator throws out. Rather than
   // lose the track, the frame is searched once more with the prediction
   // widened by widen_noise_factor (EngineParams; beyond the paper).
-  const bool may_widen = Config::kFastMotion && !frozen && params_.widen_match_fraction > S(0) &&
+  // (Not after a failed prediction: there is no prediction to widen.)
+  const bool may_widen = Config::kFastMotion && !frozen && out.filter_status == Status::kOk &&
+                         params_.widen_match_fraction > S(0) &&
                          out.predicted >= params_.min_predicted_for_support;
   if (may_widen) {
     const bool few = S(out.matched) < params_.widen_match_fraction * S(out.predicted);
@@ -222,7 +224,12 @@ template <typename C>
 bool Engine<C>::validateAndUpdate(FrameResult<S>& out, bool apply_unsupported) {
   // Returns false, with nothing applied and nothing recorded, when the
   // frame is unsupported and apply_unsupported is false (measureAndUpdate
-  // then searches it again); else true.
+  // then searches it again); else true. The verdict's fields are this
+  // call's alone (a widened frame reports its second).
+  out.rejected = 0;
+  out.validator_evaluated = 0;
+  out.validator_budget_hit = false;
+  out.unsupported = false;
   const int m = out.matched;
   if (m == 0) {
     out.unsupported = out.predicted >= params_.min_predicted_for_support;
@@ -546,7 +553,9 @@ FrameResult<typename C::Scalar> Engine<C>::processFrame(const Frame& frame) {
   out.times.prediction_us = stageMicroseconds(t_start, now());
 
   measureAndUpdate(frame.image, dt, out.frozen, out);  // Algorithm 5, then 8 and Eq. 11–14
-  if (adapts && !out.unsupported && out.matched > out.rejected) {
+  // Only a frame whose update was applied says what the impulses were.
+  if (adapts && !out.unsupported && out.matched > out.rejected &&
+      out.filter_status == Status::kOk) {
     const CameraState<S> updated = filter_.cameraState();
     using L = StateLayout;
     noise_.observe(predicted.template segment<3>(L::kV), predicted.template segment<3>(L::kW),

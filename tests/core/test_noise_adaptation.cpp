@@ -38,9 +38,11 @@ TEST_CASE("the adapted noise recovers the impulses' sigma from the corrections t
   const MotionNoise<double> high = a.noise(MotionNoise<double>{50.0, 90.0}, 3.0);
   CHECK(high.sigma_a == 50.0);  // the floor
   CHECK(high.sigma_alpha == 90.0);
-  const MotionNoise<double> mid = a.noise(MotionNoise<double>{2.0, 6.0}, 3.0);
-  CHECK(mid.sigma_a == doctest::Approx(a.sigmaA()));
-  CHECK(mid.sigma_alpha == doctest::Approx(a.sigmaAlpha()));
+  // Configured at half the estimate: the estimate itself (between 1x and 3x).
+  const MotionNoise<double> mid =
+      a.noise(MotionNoise<double>{0.5 * a.sigmaA(), 0.5 * a.sigmaAlpha()}, 3.0);
+  CHECK(mid.sigma_a == a.sigmaA());
+  CHECK(mid.sigma_alpha == a.sigmaAlpha());
 }
 
 TEST_CASE("the adapted noise follows a burst with its memory and forgets on clear") {

@@ -93,7 +93,7 @@ TEST_CASE("detection scans the free cells the motion keeps in view longest, with
   SUBCASE("at rest: the first free cells in raster order from start_cell, as before") {
     std::vector<std::uint8_t> occ(cells, 0);
     occ[45] = occ[46] = 1;
-    selectDetectionCells(in, 64, 40, occ.data());
+    REQUIRE(selectDetectionCells(in, 64, 40, occ.data()) == Status::kOk);
     const std::vector<int> kept = freeCells(occ);
     REQUIRE(kept.size() == 64u);
     // Cells 40..105 less the two taken ones.
@@ -109,7 +109,7 @@ TEST_CASE("detection scans the free cells the motion keeps in view longest, with
     const Vec2<double> f = motionField(k, in.t_C, in.w_C, in.rho, 318.0, 250.0);
     REQUIRE(f(1) > 100.0);
     std::vector<std::uint8_t> occ(cells, 0);
-    selectDetectionCells(in, 40, 123, occ.data());
+    REQUIRE(selectDetectionCells(in, 40, 123, occ.data()) == Status::kOk);
     const std::vector<int> kept = freeCells(occ);
     REQUIRE(kept.size() == 40u);
     for (int c : kept) CHECK(c / in.cols <= 2);  // 40 cells: the first two rows and some of the third
@@ -121,16 +121,32 @@ TEST_CASE("detection scans the free cells the motion keeps in view longest, with
     for (int i = 0; i < cells; i += 7) occ[i] = 0;
     const std::vector<int> before = freeCells(occ);
     std::vector<std::uint8_t> all = occ;
-    selectDetectionCells(in, cells, 0, all.data());
+    REQUIRE(selectDetectionCells(in, cells, 0, all.data()) == Status::kOk);
     CHECK(freeCells(all) == before);
-    selectDetectionCells(in, 0, 0, occ.data());
+    REQUIRE(selectDetectionCells(in, 0, 0, occ.data()) == Status::kOk);
     CHECK(freeCells(occ).empty());
+  }
+
+  SUBCASE("bad input: refused, the cells untouched") {
+    std::vector<std::uint8_t> occ(cells, 0);
+    occ[3] = 1;
+    const std::vector<std::uint8_t> before = occ;
+    CHECK(selectDetectionCells(in, -1, 0, occ.data()) == Status::kInvalidArgument);
+    CHECK(selectDetectionCells(in, 4, 0, static_cast<std::uint8_t*>(nullptr)) ==
+          Status::kInvalidArgument);
+    DetectionCellsInput<double> bad = in;
+    bad.intrinsics = nullptr;
+    CHECK(selectDetectionCells(bad, 4, 0, occ.data()) == Status::kInvalidArgument);
+    bad = in;
+    bad.cell_px = 0;
+    CHECK(selectDetectionCells(bad, 4, 0, occ.data()) == Status::kInvalidArgument);
+    CHECK(occ == before);
   }
 
   SUBCASE("a NaN motion ranks every cell alike: the raster order again") {
     in.w_C = Vec3<double>(std::numeric_limits<double>::quiet_NaN(), 0, 0);
     std::vector<std::uint8_t> occ(cells, 0);
-    selectDetectionCells(in, 10, 290, occ.data());
+    REQUIRE(selectDetectionCells(in, 10, 290, occ.data()) == Status::kOk);
     const std::vector<int> kept = freeCells(occ);
     CHECK(kept == std::vector<int>{290, 291, 292, 293, 294, 295, 296, 297, 298, 299});
   }
