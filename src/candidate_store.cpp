@@ -31,10 +31,22 @@ int roundPx(S v) {
 // the track test (promotion_track_px).
 constexpr std::uint32_t kLeavingMinAge = 3;
 
-// The camera's velocity in its own frame, as the motion field takes it.
-template <typename S>
-Vec3<S> cameraVelocity(const Pose<S>& pose, const CameraMotion<S>& motion) {
-  return rotationMatrix<S>(pose.q_WC).transpose() * motion.v_W;
+// The image motion of this frame (detection_cells.hpp): the camera's
+// velocities in its own frame and the map's median inverse depth, which is
+// also the inverse-depth prior of a promotion (SPEC §7).
+template <typename C>
+DetectionCellsInput<typename C::Scalar> imageMotion(const CameraIntrinsics<typename C::Scalar>& k,
+                                                    const Filter<C>& filter,
+                                                    const FeatureMap<C>& map,
+                                                    typename C::Scalar depth_prior_m) {
+  using S = typename C::Scalar;
+  DetectionCellsInput<S> in;
+  in.intrinsics = &k;
+  in.margin_px = S(Patch::kHalf + 1);
+  in.t_C = rotationMatrix<S>(filter.pose().q_WC).transpose() * filter.motion().v_W;
+  in.w_C = filter.motion().w_C;
+  in.rho = map.medianVisibleInverseDepth(filter, S(1) / depth_prior_m);
+  return in;
 }
 
 }  // namespace
@@ -75,17 +87,18 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
   const S margin = S(params.track.half_window_px) +
                    S(3) * ctx.camera->intrinsics().fx * std::sqrt(var_w) * ctx.dt;
   const int visible = map.visibleCount(filter.featureCount());
-  // The image motion that says which candidates are about to leave the view.
-  Vec3<S> t_C = Vec3<S>::Zero();
-  S rho_scene = S(0);
-  if constexpr (Config::kFastMotion) {
-    t_C = cameraVelocity(now_pose, motion);
-    rho_scene = map.medianVisibleInverseDepth(filter, S(1) / params.depth_prior_m);
-  }
   // The map's inverse-depth prior, computed when a promotion first needs it
-  // and again after each promotion (the new feature joins the median).
+  // and again after each promotion (the new feature joins the median); the
+  // image motion that says which candidates are about to leave the view
+  // computes it first.
   S rho_prior = S(0);
   bool prior_known = false;
+  DetectionCellsInput<S> motion_now;
+  if constexpr (Config::kFastMotion) {
+    motion_now = imageMotion(intrinsics, filter, map, params.depth_prior_m);
+    rho_prior = motion_now.rho;
+    prior_known = true;
+  }
   const std::int64_t t0 = now(params.clock_ns);
   std::int64_t t_promote = 0;
   int i = 0;
@@ -126,10 +139,7 @@ void CandidateStore<C>::trackAndPromote(const GreyImageView& image, const FrameC
     if constexpr (Config::kFastMotion) {
       if (!waited && ctx.frame - c.first_frame >= kLeavingMinAge) {
         const S left_s = S(1e-9) * S(wait_ns_ - waited_ns);
-        const Vec2<S> f =
-            motionField(intrinsics, t_C, motion.w_C, rho_scene, c.uv_last(0), c.uv_last(1));
-        const S margin_px = S(Patch::kHalf + 1);
-        waited = dwellTime(intrinsics, f, c.uv_last(0), c.uv_last(1), margin_px, left_s) < left_s;
+        waited = dwellAt(motion_now, c.uv_last, left_s) < left_s;
       }
     }
     waited = waited && visible + out.initialised < params.min_features_on_screen;
@@ -344,27 +354,16 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
   }
   const std::int64_t t0 = now(ctx.params->clock_ns);
   DetectionCellsInput<S> in;
-  in.intrinsics = &ctx.camera->intrinsics();
-  in.margin_px = S(Patch::kHalf + 1);
   if constexpr (Config::kFastMotion) {
-    in.t_C = cameraVelocity(filter.pose(), filter.motion());
-    in.w_C = filter.motion().w_C;
-    in.rho = map.medianVisibleInverseDepth(filter, S(1) / ctx.params->depth_prior_m);
-  }
-  const S horizon = ctx.params->candidate_wait_s;
-  int lasting = count_;
-  for (int i = 0; i < n; ++i) {
-    if (!map[i].visible) continue;
-    const Vec2<S>& uv = map[i].uv;
-    if constexpr (Config::kFastMotion) {
-      const Vec2<S> f = motionField(*in.intrinsics, in.t_C, in.w_C, in.rho, uv(0), uv(1));
-      if (dwellTime(*in.intrinsics, f, uv(0), uv(1), in.margin_px, horizon) < horizon) continue;
+    in = imageMotion(ctx.camera->intrinsics(), filter, map, ctx.params->depth_prior_m);
+    const S horizon = ctx.params->candidate_wait_s;
+    int lasting = count_;
+    for (int i = 0; i < n; ++i)
+      if (map[i].visible && dwellAt(in, map[i].uv, horizon) >= horizon) ++lasting;
+    if (lasting >= ctx.params->min_features_on_screen) {
+      out.times.detection_us += stageMicroseconds(t0, now(ctx.params->clock_ns));
+      return;
     }
-    ++lasting;
-  }
-  if (lasting >= ctx.params->min_features_on_screen) {
-    out.times.detection_us += stageMicroseconds(t0, now(ctx.params->clock_ns));
-    return;
   }
   const int cols = detector_.gridCols(image.width), rows = detector_.gridRows(image.height);
   const int cells = cols * rows;
@@ -397,12 +396,13 @@ void CandidateStore<C>::detect(const GreyImageView& image, const FrameContext& c
   // Of the empty cells, those the motion keeps in view longest are scanned:
   // a corner where the scene enters lives to reach its parallax (or its
   // wait), one where it leaves does not.
-  in.cell_px = cell;
-  in.cols = cols;
-  in.rows = rows;
-  if constexpr (Config::kFastMotion)  // on an error the cells stay as marked: the raster order
+  if constexpr (Config::kFastMotion) {  // on an error the cells stay as marked: the raster order
+    in.cell_px = cell;
+    in.cols = cols;
+    in.rows = rows;
     static_cast<void>(selectDetectionCells(in, detector_.params().max_cells_per_call,
                                            detect_start_cell_, occupied));
+  }
   int found = 0;
   if (detector_.detect(image, occupied, cells, avoid, n_avoid, detect_start_cell_, corners,
                        room, found, workspace) == Status::kOk) {

@@ -35,6 +35,12 @@ S dwellTime(const CameraIntrinsics<S>& k, const Vec2<S>& f, S u, S v, S margin, 
 }
 
 template <typename S>
+S dwellAt(const DetectionCellsInput<S>& in, const Vec2<S>& uv, S cap_s) {
+  const Vec2<S> f = motionField(*in.intrinsics, in.t_C, in.w_C, in.rho, uv(0), uv(1));
+  return dwellTime(*in.intrinsics, f, uv(0), uv(1), in.margin_px, cap_s);
+}
+
+template <typename S>
 Status selectDetectionCells(const DetectionCellsInput<S>& in, int budget, int start_cell,
                             std::uint8_t* occupied) {
   if (in.intrinsics == nullptr || occupied == nullptr || in.cell_px <= 0 || in.cols <= 0 ||
@@ -106,6 +112,7 @@ Status selectDetectionCells(const DetectionCellsInput<S>& in, int budget, int st
   template Vec2<S> motionField<S>(const CameraIntrinsics<S>&, const Vec3<S>&, const Vec3<S>&, S, S, \
                                   S);                                                              \
   template S dwellTime<S>(const CameraIntrinsics<S>&, const Vec2<S>&, S, S, S, S);                 \
+  template S dwellAt<S>(const DetectionCellsInput<S>&, const Vec2<S>&, S);                          \
   template Status selectDetectionCells<S>(const DetectionCellsInput<S>&, int, int, std::uint8_t*);
 DIDSLAM_INSTANTIATE(float)
 DIDSLAM_INSTANTIATE(double)

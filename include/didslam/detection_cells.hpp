@@ -38,6 +38,12 @@ struct DetectionCellsInput {
   S margin_px = S(0);             ///< a corner's least distance from the edge
 };
 
+/// Seconds the motion of `in` keeps pixel uv in view, up to cap_s:
+/// dwellTime of motionField there, with in.margin_px (the grid fields of
+/// `in` are not read). What says a feature or candidate is about to leave.
+template <typename S>
+S dwellAt(const DetectionCellsInput<S>& in, const Vec2<S>& uv, S cap_s);
+
 /// Leaves at most `budget` cells free (0) in `occupied` (cols x rows, 0 =
 /// free, else taken): of the free cells, those whose centre stays in view
 /// longest under the current motion (dwellTime, capped at kDwellCap_s and
